@@ -1,0 +1,14 @@
+# Every module of the engine lives in engine/src/<module>/; sources are picked up by glob so that
+# adding a file to a module needs no edit here.
+file(GLOB_RECURSE QUADFACE_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+
+add_library(quadface_engine STATIC ${QUADFACE_ENGINE_SOURCES})
+target_include_directories(quadface_engine
+    PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(quadface_engine
+    PUBLIC glm::glm
+    PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(quadface_engine PRIVATE
+    QUADFACE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/scenes")
+quadface_warnings(quadface_engine)

@@ -1,0 +1,99 @@
+#include "quadface/atomic_file.hpp"
+
+#include "quadface/error.hpp"
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace quadface {
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path temporary_sibling(const fs::path& path) {
+    static std::atomic<unsigned> counter{0};
+    fs::path temp = path;
+    temp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+    return temp;
+}
+
+} // namespace
+
+void check_output_path(const fs::path& path) {
+    std::error_code ec;
+    if (path.empty()) {
+        throw Error(ErrorKind::Output, "output path is empty");
+    }
+    if (fs::is_directory(path, ec)) {
+        throw Error(ErrorKind::Output, path.string() + ": output path is a directory");
+    }
+    fs::path dir = path.parent_path();
+    if (dir.empty()) {
+        dir = ".";
+    }
+    if (!fs::is_directory(dir, ec)) {
+        throw Error(ErrorKind::Output,
+                    path.string() + ": output directory " + dir.string() + " does not exist");
+    }
+    if (::access(dir.c_str(), W_OK) != 0) {
+        throw Error(ErrorKind::Output,
+                    path.string() + ": output directory " + dir.string() + " is not writable");
+    }
+}
+
+void write_atomically_via(const fs::path& path,
+                          const std::function<void(const fs::path&)>& write) {
+    check_output_path(path);
+    const fs::path temp = temporary_sibling(path);
+    try {
+        write(temp);
+    } catch (...) {
+        std::error_code ec;
+        fs::remove(temp, ec);
+        throw;
+    }
+    std::error_code ec;
+    fs::rename(temp, path, ec);
+    if (ec) {
+        fs::remove(temp, ec);
+        throw Error(ErrorKind::Output, path.string() + ": cannot rename into place: " + ec.message());
+    }
+}
+
+void write_file_atomically(const fs::path& path, std::string_view contents) {
+    write_atomically_via(path, [&](const fs::path& temp) {
+        std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+        if (!out) {
+            throw Error(ErrorKind::Output,
+                        path.string() + ": cannot create file: " + std::strerror(errno));
+        }
+        out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+        out.flush();
+        if (!out) {
+            throw Error(ErrorKind::Output, path.string() + ": write failed");
+        }
+    });
+}
+
+std::string read_text_file(const fs::path& path) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) {
+        throw_input(path.string() + ": is a directory, expected a file");
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        throw_input(path.string() + ": cannot open file: " + std::strerror(errno));
+    }
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    if (in.bad()) {
+        throw_input(path.string() + ": read failed");
+    }
+    return buffer.str();
+}
+
+} // namespace quadface

@@ -1,0 +1,73 @@
+// quadface: one program, many subcommands (DESIGN.md "Command line").
+// Exit codes: 0 ok, 1 runtime failure, 2 usage or bad input, 3 no usable Vulkan device.
+#include "cli.hpp"
+
+#include "quadface/error.hpp"
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <new>
+
+namespace {
+
+void print_overview() {
+    std::cout << "usage: quadface <command> [options]\n\ncommands:\n";
+    for (const auto& [name, command] : quadface::cli::commands()) {
+        std::cout << "  " << name << std::string(12 - std::min<std::size_t>(name.size(), 11), ' ')
+                  << command.summary << "\n";
+    }
+    std::cout << "\nquadface <command> --help shows a command's options.\n"
+                 "exit codes: 0 ok, 1 runtime failure, 2 usage or bad input, "
+                 "3 no usable Vulkan device\n";
+}
+
+void print_help(const quadface::cli::Command& command) {
+    std::cout << "usage: " << command.usage << "\n\n" << command.summary << "\n\noptions:\n";
+    for (const auto& option : quadface::cli::with_common_options(command.options)) {
+        std::string left = "--" + option.name + (option.takes_value ? " VALUE" : "");
+        std::cout << "  " << left << std::string(left.size() < 24 ? 24 - left.size() : 1, ' ')
+                  << option.help << "\n";
+    }
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    std::ios::sync_with_stdio(true);
+    if (argc < 2) {
+        print_overview();
+        return 2;
+    }
+    const std::string name = argv[1];
+    if (name == "--help" || name == "-h" || name == "help") {
+        print_overview();
+        return 0;
+    }
+    const auto& all = quadface::cli::commands();
+    auto it = all.find(name);
+    if (it == all.end()) {
+        std::cerr << "quadface: error: unknown command '" << name
+                  << "' (run 'quadface --help' for the list)\n";
+        return 2;
+    }
+    const auto& command = it->second;
+    try {
+        const std::vector<std::string> rest(argv + 2, argv + argc);
+        const quadface::cli::Args args(rest, quadface::cli::with_common_options(command.options));
+        if (args.has("help")) {
+            print_help(command);
+            return 0;
+        }
+        return command.run(args);
+    } catch (const quadface::Error& e) {
+        std::cerr << "quadface " << name << ": error: " << e.what() << "\n";
+        return quadface::exit_code_for(e.kind());
+    } catch (const std::bad_alloc&) {
+        std::cerr << "quadface " << name << ": error: out of memory\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "quadface " << name << ": error: " << e.what() << "\n";
+        return 1;
+    }
+}
