@@ -23,6 +23,17 @@ find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(glm REQUIRED)
+find_package(OpenImageIO REQUIRED)
+# Debian's OpenImageIO config lists /usr/include/opencv4 as an include directory although the
+# OpenImageIO headers we use need no OpenCV; drop it so libopencv-dev is not a build dependency.
+foreach(_oiio_target OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
+    get_target_property(_oiio_dirs ${_oiio_target} INTERFACE_INCLUDE_DIRECTORIES)
+    if(_oiio_dirs)
+        list(FILTER _oiio_dirs EXCLUDE REGEX "opencv")
+        set_target_properties(${_oiio_target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES
+            "${_oiio_dirs}")
+    endif()
+endforeach()
 
 # Where the project reads its data (scenes/) and the shared folder beside the checkout.
 set(QUADFACE_SOURCE_DIR ${PROJECT_SOURCE_DIR})

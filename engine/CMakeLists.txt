@@ -8,7 +8,8 @@ target_include_directories(quadface_engine
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(quadface_engine
     PUBLIC glm::glm
-    PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+    PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
+        OpenImageIO::OpenImageIO)
 target_compile_definitions(quadface_engine PRIVATE
     QUADFACE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/scenes")
 quadface_warnings(quadface_engine)

@@ -1,0 +1,136 @@
+#include "quadface/error.hpp"
+#include "quadface/image_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using quadface::Error;
+using quadface::ErrorKind;
+using quadface::ImageRGBA8;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+    fs::path dir = fs::temp_directory_path() /
+                   ("quadface_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+ImageRGBA8 gradient(int w, int h) {
+    ImageRGBA8 image(w, h);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            auto* p = image.pixel(x, y);
+            p[0] = static_cast<std::uint8_t>(x * 255 / std::max(1, w - 1));
+            p[1] = static_cast<std::uint8_t>(y * 255 / std::max(1, h - 1));
+            p[2] = 77;
+            p[3] = 255;
+        }
+    }
+    return image;
+}
+
+std::vector<fs::path> files_in(const fs::path& dir) {
+    std::vector<fs::path> out;
+    for (const auto& e : fs::directory_iterator(dir)) {
+        out.push_back(e.path().filename());
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+} // namespace
+
+TEST(ImageIo, PngRoundTripIsExact) {
+    const auto dir = fresh_dir("png");
+    const ImageRGBA8 image = gradient(37, 21);
+    quadface::write_image(dir / "a.png", image);
+    const ImageRGBA8 back = quadface::read_image(dir / "a.png");
+    EXPECT_EQ(back.width, 37);
+    EXPECT_EQ(back.height, 21);
+    EXPECT_EQ(back.pixels, image.pixels);
+    EXPECT_EQ(files_in(dir), std::vector<fs::path>{"a.png"}); // no temp file left
+    fs::remove_all(dir);
+}
+
+TEST(ImageIo, OtherFormatsByExtension) {
+    const auto dir = fresh_dir("formats");
+    const ImageRGBA8 image = gradient(16, 8);
+    for (const char* name : {"a.tif", "a.exr", "a.jpg", "a.TIFF"}) {
+        quadface::write_image(dir / name, image);
+        const ImageRGBA8 back = quadface::read_image(dir / name);
+        ASSERT_EQ(back.width, 16) << name;
+        // EXR stores linear light and reads back linear, so compare only lossless 8-bit TIFF.
+        if (std::string(name) == "a.tif") {
+            EXPECT_EQ(back.pixels, image.pixels);
+        }
+    }
+    EXPECT_EQ(files_in(dir).size(), 4u);
+    fs::remove_all(dir);
+}
+
+TEST(ImageIo, BadExtensionAndUnwritableDirectory) {
+    const auto dir = fresh_dir("bad");
+    const ImageRGBA8 image = gradient(4, 4);
+    try {
+        quadface::write_image(dir / "a.gifx", image);
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::Usage);
+        EXPECT_NE(std::string(e.what()).find("a.gifx"), std::string::npos);
+    }
+    try {
+        quadface::write_image(dir / "missing" / "a.png", image);
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::Output);
+    }
+    ImageRGBA8 broken = image;
+    broken.pixels.pop_back();
+    EXPECT_THROW(quadface::write_image(dir / "b.png", broken), Error);
+    EXPECT_TRUE(files_in(dir).empty());
+    fs::remove_all(dir);
+}
+
+TEST(ImageWritePool, WritesEverySubmittedImage) {
+    const auto dir = fresh_dir("pool");
+    quadface::ImageWritePool pool(2, 3);
+    for (int i = 0; i < 12; ++i) {
+        pool.submit(dir / ("f" + std::to_string(i) + ".png"), gradient(64 + i, 32));
+    }
+    pool.finish();
+    EXPECT_EQ(pool.written(), 12u);
+    const auto files = files_in(dir);
+    ASSERT_EQ(files.size(), 12u);
+    EXPECT_EQ(quadface::read_image(dir / "f11.png").width, 75);
+    fs::remove_all(dir);
+}
+
+TEST(ImageWritePool, FirstErrorReachesTheCaller) {
+    const auto dir = fresh_dir("poolerr");
+    quadface::ImageWritePool pool(1, 2);
+    pool.submit(dir / "ok.png", gradient(8, 8));
+    pool.submit(dir / "nodir" / "bad.png", gradient(8, 8));
+    bool thrown = false;
+    try {
+        for (int i = 0; i < 50; ++i) {
+            pool.submit(dir / ("later" + std::to_string(i) + ".png"), gradient(8, 8));
+        }
+        pool.finish();
+    } catch (const Error& e) {
+        thrown = true;
+        EXPECT_EQ(e.kind(), ErrorKind::Output);
+        EXPECT_NE(std::string(e.what()).find("bad.png"), std::string::npos);
+    }
+    EXPECT_TRUE(thrown);
+    pool.cancel();
+    for (const auto& f : files_in(dir)) {
+        EXPECT_EQ(f.string().find(".tmp"), std::string::npos) << f;
+    }
+    fs::remove_all(dir);
+}
