@@ -1,0 +1,165 @@
+#include "quadface/compose.hpp"
+
+#include "quadface/error.hpp"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <algorithm>
+#include <filesystem>
+
+namespace quadface {
+
+namespace {
+
+void check_font(const TextStyle& style) {
+    if (style.size <= 0 || style.size > 1000) {
+        throw_input("text size " + std::to_string(style.size) + " is out of range [1, 1000]");
+    }
+    std::error_code ec;
+    if (style.font.find('/') != std::string::npos && !std::filesystem::exists(style.font, ec)) {
+        throw_input("font " + style.font + " not found: install the fonts-dejavu-core package");
+    }
+}
+
+} // namespace
+
+std::array<int, 2> text_extent(const std::string& text, const TextStyle& style) {
+    check_font(style);
+    if (text.empty()) {
+        return {0, 0};
+    }
+    const OIIO::ROI roi = OIIO::ImageBufAlgo::text_size(text, style.size, style.font);
+    if (!roi.defined()) {
+        throw_input("cannot load font " + style.font + ": " + OIIO::geterror());
+    }
+    return {roi.width(), roi.height()};
+}
+
+void draw_text(ImageRGBA8& image, int x, int y, const std::string& text, const TextStyle& style) {
+    check_font(style);
+    if (text.empty() || image.width <= 0 || image.height <= 0) {
+        return;
+    }
+    // Wrap the caller's pixels; render_text composites "over" them in place.
+    OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
+    spec.alpha_channel = 3;
+    OIIO::ImageBuf buf(spec, image.pixels.data());
+    const float colour[4] = {style.colour[0] / 255.0f, style.colour[1] / 255.0f,
+                             style.colour[2] / 255.0f, style.colour[3] / 255.0f};
+    const auto align = style.align == TextAlign::Left     ? OIIO::ImageBufAlgo::TextAlignX::Left
+                       : style.align == TextAlign::Centre ? OIIO::ImageBufAlgo::TextAlignX::Center
+                                                          : OIIO::ImageBufAlgo::TextAlignX::Right;
+    if (!OIIO::ImageBufAlgo::render_text(buf, x, y, text, style.size, style.font, colour, align,
+                                         OIIO::ImageBufAlgo::TextAlignY::Top)) {
+        throw_input("cannot draw text with font " + style.font + ": " + buf.geterror());
+    }
+}
+
+void blit(ImageRGBA8& dst, const ImageRGBA8& src, int x, int y) {
+    const int x0 = std::max(0, x);
+    const int y0 = std::max(0, y);
+    const int x1 = std::min(dst.width, x + src.width);
+    const int y1 = std::min(dst.height, y + src.height);
+    if (x1 <= x0) {
+        return;
+    }
+    for (int row = y0; row < y1; ++row) {
+        std::copy_n(src.pixel(x0 - x, row - y), static_cast<std::size_t>(x1 - x0) * 4,
+                    dst.pixel(x0, row));
+    }
+}
+
+ImageRGBA8 compose_sheet(const std::vector<ImageRGBA8>& tiles, int rows, int columns,
+                         const std::vector<std::string>& row_labels,
+                         const std::vector<std::string>& column_labels, const SheetLayout& layout) {
+    if (rows <= 0 || columns <= 0 ||
+        tiles.size() != static_cast<std::size_t>(rows) * static_cast<std::size_t>(columns)) {
+        throw_input("sheet: " + std::to_string(tiles.size()) + " tiles for a " +
+                    std::to_string(rows) + "x" + std::to_string(columns) + " grid");
+    }
+    if (!row_labels.empty() && row_labels.size() != static_cast<std::size_t>(rows)) {
+        throw_input("sheet: " + std::to_string(row_labels.size()) + " row labels for " +
+                    std::to_string(rows) + " rows");
+    }
+    if (!column_labels.empty() && column_labels.size() != static_cast<std::size_t>(columns)) {
+        throw_input("sheet: " + std::to_string(column_labels.size()) + " column labels for " +
+                    std::to_string(columns) + " columns");
+    }
+    if (layout.pad < 0 || layout.pad > 4096) {
+        throw_input("sheet: padding " + std::to_string(layout.pad) + " is out of range [0, 4096]");
+    }
+    const int tw = tiles.front().width;
+    const int th = tiles.front().height;
+    for (const auto& tile : tiles) {
+        if (tile.width != tw || tile.height != th) {
+            throw_input("sheet: tiles differ in size");
+        }
+    }
+    // The label band is as tall as the font's line (extent of a string with ascenders and
+    // descenders), so every row of labels lines up whatever its letters.
+    const int line_h = text_extent("Hgjy", layout.label).at(1);
+    int label_w = 0;
+    for (const auto& label : row_labels) {
+        label_w = std::max(label_w, text_extent(label, layout.label)[0]);
+    }
+    const int left = layout.pad + (label_w > 0 ? label_w + layout.pad : 0);
+    const int title_h = layout.title.empty() ? 0 : text_extent("Hgjy", layout.title_style)[1];
+    const int title_band = title_h > 0 ? title_h + layout.pad : 0;
+    const int column_band = column_labels.empty() ? 0 : line_h + layout.pad / 2;
+    const int top = layout.pad + title_band + column_band;
+    const int width = left + columns * tw + (columns - 1) * layout.pad + layout.pad;
+    const int height = top + rows * th + (rows - 1) * layout.pad + layout.pad;
+
+    ImageRGBA8 sheet(width, height, layout.background);
+    if (!layout.title.empty()) {
+        draw_text(sheet, left, layout.pad, layout.title, layout.title_style);
+    }
+    for (int c = 0; c < columns; ++c) {
+        const int x = left + c * (tw + layout.pad);
+        if (!column_labels.empty()) {
+            TextStyle style = layout.label;
+            style.align = TextAlign::Centre;
+            draw_text(sheet, x + tw / 2, layout.pad + title_band,
+                      column_labels[static_cast<std::size_t>(c)], style);
+        }
+    }
+    for (int r = 0; r < rows; ++r) {
+        const int y = top + r * (th + layout.pad);
+        if (!row_labels.empty()) {
+            TextStyle style = layout.label;
+            style.align = TextAlign::Right;
+            draw_text(sheet, left - layout.pad, y + (th - line_h) / 2,
+                      row_labels[static_cast<std::size_t>(r)], style);
+        }
+        for (int c = 0; c < columns; ++c) {
+            blit(sheet,
+                 tiles[static_cast<std::size_t>(r) * static_cast<std::size_t>(columns) +
+                       static_cast<std::size_t>(c)],
+                 left + c * (tw + layout.pad), y);
+        }
+    }
+    return sheet;
+}
+
+ImageRGBA8 tile_images(const std::vector<ImageRGBA8>& tiles, int columns, Rgba background) {
+    if (tiles.empty() || columns <= 0) {
+        throw_input("tiling: no tiles or no columns");
+    }
+    const int tw = tiles.front().width;
+    const int th = tiles.front().height;
+    const int count = static_cast<int>(tiles.size());
+    const int cols = std::min(columns, count);
+    const int rows = (count + cols - 1) / cols;
+    ImageRGBA8 out(cols * tw, rows * th, background);
+    for (int i = 0; i < count; ++i) {
+        const auto& tile = tiles[static_cast<std::size_t>(i)];
+        if (tile.width != tw || tile.height != th) {
+            throw_input("tiling: tiles differ in size");
+        }
+        blit(out, tile, (i % cols) * tw, (i / cols) * th);
+    }
+    return out;
+}
+
+} // namespace quadface
