@@ -6,7 +6,8 @@ file(GLOB QUADFACE_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit
 add_executable(quadface_unit_tests ${QUADFACE_UNIT_TESTS})
 target_link_libraries(quadface_unit_tests PRIVATE quadface_engine nlohmann_json::nlohmann_json
     Eigen3::Eigen GTest::gtest GTest::gtest_main)
-target_include_directories(quadface_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+target_include_directories(quadface_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src
+    ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(quadface_unit_tests PRIVATE
     QUADFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 quadface_warnings(quadface_unit_tests)

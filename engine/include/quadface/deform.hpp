@@ -1,0 +1,103 @@
+#pragma once
+// The CPU reference deformer: the twin of shaders/deform.comp and shaders/normals.comp (same math,
+// same float data, plain threaded C++). It is the oracle GPU results are tested against and the
+// `--backend cpu` deformation path. No Vulkan types here.
+//
+// Per head h and vertex v (DESIGN.md "GPU", "FAP-driven deformation"):
+//   p0   = neutral position (model space)
+//   d_f  = FDT path: Σ_j w_j · (map_hj(x, y) − (x, y)) for the vertex's ≤ 4 regions, where (x, y)
+//          is the vertex in the face frame; the face-frame displacement is taken back to model space
+//          (z is kept in the face frame: the maps only move x and y)
+//   d_a  = FAP path: Σ_k w_k · D_h[fap_k] over the vertex's ≤ 8 influences, where D_h[i] =
+//          value_i × FAPU_i × direction_i (model space) is precomputed per head on the host
+//   p1   = p0 + d_f + d_a
+//   p2   = p1 + jaw_w · (J_h p1 − p1)          jaw: rotation about the jaw pivot (FAP 3)
+//   p3   = E_h p2 for eyeball vertices         eyes: yaw/pitch about the eye centre (FAPs 23-26)
+//   p4   = p3 + head_w · (H_h p3 − p3)         head: pitch/yaw/roll about 7.1 (FAPs 48-50)
+// The rotations are 3×4 affine matrices built on the host (pack_head_params).
+#include "quadface/fdt.hpp"
+#include "quadface/head.hpp"
+#include "quadface/mpeg4.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace quadface {
+
+// ---- per-head parameter block: 128 vec4 (512 floats), shared by the CPU and GPU kernels -------
+inline constexpr std::size_t head_param_texels = 128;
+inline constexpr std::size_t head_param_floats = head_param_texels * 4;
+/// 16 regions × 3 texels: (a1 a2 a3 a4−1) (a5 a6 b1 b2) (b3 b4 b5−1 b6). The identity is stored as
+/// exact zeros, so a neutral map yields an exactly zero displacement.
+inline constexpr std::size_t param_fdt_texel = 0;
+/// 68 texels: xyz = model-space displacement of FAP i+1 at this head's value, w = 0.
+inline constexpr std::size_t param_fap_texel = 48;
+/// 4 matrices × 3 row texels (3×4 affine, row-major): jaw, left eye, right eye, head.
+inline constexpr std::size_t param_rigid_texel = 116;
+
+/// Per FAP: the unit direction of its +motion in the face frame, and model units per FAP unit.
+/// (The host's table; fap_table() in mpeg4.hpp with the head's Fapu gives it.)
+struct FapAxis {
+    glm::dvec3 direction{0.0};
+    double unit = 0.0;
+};
+
+/// The FAPs moved as rotations rather than displacements: FAP 3 (jaw), 23-26 (eyeballs),
+/// 48-50 (head). Their entries of the displacement table are always zero.
+bool is_rigid_fap(int fap_number);
+
+/// Static per-vertex inputs of one mesh, packed as the GPU reads them (one vec4 per texel).
+struct DeformMesh {
+    std::size_t vertex_count = 0;
+    std::vector<float> positions;        ///< 4 per vertex: x y z 1
+    std::vector<float> weights;          ///< 16 per vertex: region w[4] | fap w[8] | jaw, head, 0, 0
+    std::vector<std::uint32_t> indices;  ///< 4 per vertex: region ids (4 × u8), fap ids 0-3,
+                                         ///< fap ids 4-7 (4 × u8 each, 0xff = none), part
+    /// Face frame as 4 vec4: (origin, scale) (x_axis, 0) (y_axis, 0) (z_axis, 0).
+    std::array<float, 16> frame{};
+    // Host-side constants for building the per-head rigid matrices.
+    FaceFrame face_frame;
+    glm::dvec3 jaw_pivot{0.0}, head_pivot{0.0};
+    std::array<glm::dvec3, 2> eye_centre{};
+    double jaw_radius = 0.0; ///< |2.1 − jaw pivot| (model units); 0 when the head has no jaw
+    double mns_unit = 0.0;   ///< model units per MNS (MNS0 / 1024)
+};
+
+/// Packs a head's annotations. Throws Error(Input) naming the head when per-vertex arrays have the
+/// wrong size, indices are out of range or values are not finite.
+DeformMesh make_deform_mesh(const HeadAsset& head);
+
+/// Fills one head's 512-float block. `fdt` must already be interpolated/blended. `axes` is empty
+/// (only rigid FAPs may then be non-zero) or holds all 68 FAPs. Contract: out.size() ==
+/// head_param_floats. Throws Error(Usage) for non-finite values or when non-rigid FAPs are set and
+/// `axes` is empty, Error(Input) when FAP 3 is set on a head without a jaw.
+void pack_head_params(const DeformMesh& mesh, const Fdt& fdt, const FapFrame& faps,
+                      std::span<const FapAxis> axes, std::span<float> out);
+
+/// Deforms `head_count` heads. Contract: params.size() == head_count × head_param_floats;
+/// out.size() == head_count × vertex_count × 4 (xyzw, head-major: out[(h·N + v)·4 + c]).
+/// threads = 0 uses the hardware concurrency.
+void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span<float> out,
+                unsigned threads = 0);
+
+/// Each vertex's incident triangles as CSR: triangles of vertex v are entries
+/// offsets[v] .. offsets[v+1]-1 of `others`, each the pair (b, c) of the triangle's other two
+/// vertices in winding order (v, b, c), so cross(p_b − p_v, p_c − p_v) is its outward normal.
+struct VertexAdjacency {
+    std::vector<std::uint32_t> offsets; ///< vertex_count + 1
+    std::vector<std::uint32_t> others;  ///< 2 per incidence
+};
+/// Contract: indices.size() % 3 == 0, every index < vertex_count (Error(Input) otherwise).
+VertexAdjacency build_adjacency(std::span<const std::uint32_t> indices, std::size_t vertex_count);
+
+/// Area-weighted vertex normals of deformed positions (no atomics: a gather per vertex).
+/// Contract: positions.size() == normals.size() == head_count × vertex_count × 4. Vertices with no
+/// triangle (or a zero sum) get (0, 0, 1).
+void compute_normals_cpu(const VertexAdjacency& adjacency, std::size_t vertex_count,
+                         std::size_t head_count, std::span<const float> positions,
+                         std::span<float> normals, unsigned threads = 0);
+
+} // namespace quadface

@@ -1,0 +1,216 @@
+// CPU reference deformer: each path against independent double-precision math.
+#include "quadface/deform.hpp"
+#include "quadface/error.hpp"
+#include "support/synthetic_head.hpp"
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace qf = quadface;
+using qf::testing::make_synthetic_head;
+
+namespace {
+
+void set_fap(qf::FapFrame& f, int number, double v) {
+    f.value[static_cast<std::size_t>(number - 1)] = v;
+    f.mask.set(static_cast<std::size_t>(number - 1));
+}
+
+std::vector<float> run(const qf::DeformMesh& mesh, const qf::Fdt& fdt, const qf::FapFrame& faps,
+                       std::span<const qf::FapAxis> axes = {}) {
+    std::vector<float> params(qf::head_param_floats);
+    qf::pack_head_params(mesh, fdt, faps, axes, params);
+    std::vector<float> out(mesh.vertex_count * 4);
+    qf::deform_cpu(mesh, params, out);
+    return out;
+}
+
+glm::dvec3 at(const std::vector<float>& v, std::size_t i) {
+    return {v[i * 4], v[i * 4 + 1], v[i * 4 + 2]};
+}
+
+} // namespace
+
+TEST(Deform, NeutralIsExactlyTheRestPose) {
+    const auto head = make_synthetic_head();
+    const auto mesh = qf::make_deform_mesh(head);
+    const auto out = run(mesh, qf::Fdt::neutral(), qf::FapFrame{});
+    for (std::size_t v = 0; v < mesh.vertex_count; ++v)
+        ASSERT_EQ(at(out, v), glm::dvec3(head.mesh.positions[v])) << v;
+}
+
+TEST(Deform, FdtPathAppliesTheWeightedMapsInTheFaceFrame) {
+    const auto head = make_synthetic_head();
+    const auto mesh = qf::make_deform_mesh(head);
+    std::mt19937 rng(7);
+    const qf::Fdt fdt = qf::testing::random_fdt(rng, 0.05);
+    const auto out = run(mesh, fdt, qf::FapFrame{});
+    const auto& f = head.frame;
+    int moved = 0;
+    for (std::size_t v = 0; v < mesh.vertex_count; ++v) {
+        // Rigid weights are zero for these FAP-free params, so only the FDT moves the vertex.
+        const glm::dvec3 p(head.mesh.positions[v]);
+        const glm::dvec3 rel = p - f.origin;
+        const glm::dvec2 xy(glm::dot(rel, f.x_axis) / f.scale, glm::dot(rel, f.y_axis) / f.scale);
+        glm::dvec2 moved_xy = xy;
+        for (std::size_t j = 0; j < 4; ++j) {
+            const auto r = head.regions[v].region[j];
+            if (r == qf::no_region) continue;
+            moved_xy += double(head.regions[v].weight[j]) * (fdt.regions[r].apply(xy) - xy);
+        }
+        const glm::dvec3 expect = p + f.scale * ((moved_xy.x - xy.x) * f.x_axis +
+                                                 (moved_xy.y - xy.y) * f.y_axis);
+        ASSERT_NEAR(glm::length(at(out, v) - expect), 0.0, 2e-6) << v;
+        if (glm::length(expect - p) > 1e-3) ++moved;
+    }
+    EXPECT_GT(moved, 100); // the test moved the face, not nothing
+}
+
+TEST(Deform, FapPathAddsWeightedDisplacements) {
+    const auto head = make_synthetic_head();
+    const auto mesh = qf::make_deform_mesh(head);
+    const auto axes = qf::testing::synthetic_fap_axes(head.fapu.es0 / 1024);
+    qf::FapFrame faps;
+    set_fap(faps, 19, 300.0); // close_t_l_eyelid
+    set_fap(faps, 53, -120.0);
+    const auto out = run(mesh, qf::Fdt::neutral(), faps, axes);
+    for (std::size_t v = 0; v < mesh.vertex_count; ++v) {
+        glm::dvec3 expect(head.mesh.positions[v]);
+        for (std::size_t k = 0; k < 8; ++k) {
+            const auto id = head.influences[v].fap[k];
+            if (id == 18) expect += double(head.influences[v].weight[k]) * 300.0 * axes[18].unit * axes[18].direction;
+            if (id == 52) expect -= double(head.influences[v].weight[k]) * 120.0 * axes[52].unit * axes[52].direction;
+        }
+        ASSERT_NEAR(glm::length(at(out, v) - expect), 0.0, 2e-6) << v;
+    }
+}
+
+TEST(Deform, JawOpensDownAboutItsPivot) {
+    const auto head = make_synthetic_head();
+    const auto mesh = qf::make_deform_mesh(head);
+    qf::FapFrame faps;
+    set_fap(faps, 3, 400.0);
+    const auto out = run(mesh, qf::Fdt::neutral(), faps);
+    const glm::dvec3 pivot = head.rigid.jaw_pivot;
+    const double angle = 400.0 * head.fapu.mns0 / 1024 / mesh.jaw_radius;
+    int full = 0;
+    for (std::size_t v = 0; v < mesh.vertex_count; ++v) {
+        const glm::dvec3 p(head.mesh.positions[v]);
+        const double w = head.rigid.jaw_weight[v];
+        if (w == 0.0) {
+            ASSERT_EQ(at(out, v), p);
+        } else if (w == 1.0) {
+            ++full;
+            const glm::dvec3 q = at(out, v);
+            EXPECT_NEAR(glm::length(q - pivot), glm::length(p - pivot), 1e-5);
+            const glm::dvec2 a(p.y - pivot.y, p.z - pivot.z), b(q.y - pivot.y, q.z - pivot.z);
+            const double turned = std::atan2(a.x * b.y - a.y * b.x, glm::dot(a, b));
+            EXPECT_NEAR(turned, angle, 1e-5); // +angle about +x swings the chin down and back
+            EXPECT_LT(q.y, p.y);
+        }
+    }
+    EXPECT_GT(full, 5);
+}
+
+TEST(Deform, EyesTurnAboutTheirCentres) {
+    const auto head = make_synthetic_head();
+    const auto mesh = qf::make_deform_mesh(head);
+    qf::FapFrame faps;
+    set_fap(faps, 23, 20000.0); // left eye yaw +0.2 rad: gaze towards +x
+    const auto out = run(mesh, qf::Fdt::neutral(), faps);
+    const glm::dvec3 c = head.rigid.eye_centre[0];
+    for (std::size_t v = 0; v < mesh.vertex_count; ++v) {
+        const glm::dvec3 p(head.mesh.positions[v]);
+        const glm::dvec3 q = at(out, v);
+        if (head.mesh.parts[v] == qf::Part::EyeLeft) {
+            EXPECT_NEAR(glm::length(q - c), glm::length(p - c), 1e-5);
+            if (p.z - c.z > 0.15) { // front pole of the eyeball
+                EXPECT_NEAR(q.x - c.x, 0.16 * std::sin(0.2), 1e-4);
+            }
+        } else {
+            ASSERT_EQ(q, p) << v;
+        }
+    }
+}
+
+TEST(Deform, HeadYawTurnsTheFaceLeftWithFalloff) {
+    const auto head = make_synthetic_head();
+    const auto mesh = qf::make_deform_mesh(head);
+    qf::FapFrame faps;
+    set_fap(faps, 49, 1500.0);
+    const auto out = run(mesh, qf::Fdt::neutral(), faps);
+    for (std::size_t v = 0; v < mesh.vertex_count; ++v) {
+        const glm::dvec3 p(head.mesh.positions[v]);
+        const glm::dvec3 q = at(out, v);
+        if (head.rigid.head_weight[v] == 0.0f) {
+            ASSERT_EQ(q, p);
+        }
+        if (head.rigid.head_weight[v] == 1.0f && p.z > 0.9) {
+            EXPECT_GT(q.x, p.x);
+        }
+    }
+}
+
+TEST(Deform, ThreadCountDoesNotChangeTheResult) {
+    const auto head = make_synthetic_head({.rings = 40, .segments = 64, .seed = 3, .jitter = 0.1f});
+    const auto mesh = qf::make_deform_mesh(head);
+    std::mt19937 rng(11);
+    const auto axes = qf::testing::synthetic_fap_axes(0.001);
+    std::vector<float> params(3 * qf::head_param_floats);
+    for (std::size_t h = 0; h < 3; ++h) {
+        qf::FapFrame faps;
+        for (int i = 1; i <= 68; ++i) set_fap(faps, i, std::uniform_real_distribution<>(-200, 200)(rng));
+        qf::pack_head_params(mesh, qf::testing::random_fdt(rng, 0.05), faps, axes,
+                             std::span(params).subspan(h * qf::head_param_floats, qf::head_param_floats));
+    }
+    std::vector<float> a(3 * mesh.vertex_count * 4), b(a.size());
+    qf::deform_cpu(mesh, params, a, 1);
+    qf::deform_cpu(mesh, params, b, 2);
+    EXPECT_EQ(a, b);
+}
+
+TEST(Deform, NormalsOfASpherePointOutwards) {
+    const auto head = make_synthetic_head({.rings = 32, .segments = 48});
+    const auto mesh = qf::make_deform_mesh(head);
+    const auto adj = qf::build_adjacency(head.mesh.indices, mesh.vertex_count);
+    std::vector<float> normals(mesh.positions.size());
+    qf::compute_normals_cpu(adj, mesh.vertex_count, 1, mesh.positions, normals);
+    for (std::size_t v = 0; v < mesh.vertex_count; ++v) {
+        if (head.mesh.parts[v] != qf::Part::Skin || adj.offsets[v] == adj.offsets[v + 1]) continue;
+        const glm::dvec3 n = at(normals, v);
+        EXPECT_GT(glm::dot(n, glm::dvec3(head.mesh.normals[v])), 0.99) << v;
+    }
+}
+
+TEST(Deform, BadInputIsAnError) {
+    auto head = make_synthetic_head();
+    head.regions[5].region[0] = 20;
+    EXPECT_THROW(
+        {
+            try {
+                (void)qf::make_deform_mesh(head);
+            } catch (const qf::Error& e) {
+                EXPECT_EQ(e.kind(), qf::ErrorKind::Input);
+                EXPECT_NE(std::string(e.what()).find("region 20"), std::string::npos);
+                throw;
+            }
+        },
+        qf::Error);
+    head = make_synthetic_head();
+    head.rigid.jaw_weight.resize(3);
+    EXPECT_THROW((void)qf::make_deform_mesh(head), qf::Error);
+
+    const auto mesh = qf::make_deform_mesh(make_synthetic_head());
+    qf::Fdt fdt = qf::Fdt::neutral();
+    fdt.regions[2].a[1] = std::nan("");
+    std::vector<float> params(qf::head_param_floats);
+    EXPECT_THROW(qf::pack_head_params(mesh, fdt, {}, {}, params), qf::Error);
+    qf::FapFrame faps;
+    set_fap(faps, 19, 10.0);
+    EXPECT_THROW(qf::pack_head_params(mesh, qf::Fdt::neutral(), faps, {}, params), qf::Error);
+    const std::uint32_t bad[3] = {0, 1, 999999};
+    EXPECT_THROW((void)qf::build_adjacency(bad, 10), qf::Error);
+}
