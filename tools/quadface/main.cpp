@@ -1,8 +1,10 @@
 // quadface: one program, many subcommands (DESIGN.md "Command line").
-// Exit codes: 0 ok, 1 runtime failure, 2 usage or bad input, 3 no usable Vulkan device.
+// Exit codes: 0 ok, 1 runtime failure, 2 usage or bad input, 3 no usable Vulkan device,
+// 130 interrupted by Ctrl-C (only complete output files are left).
 #include "cli.hpp"
 
 #include "quadface/error.hpp"
+#include "quadface/interrupt.hpp"
 
 #include <cstdio>
 #include <exception>
@@ -19,7 +21,7 @@ void print_overview() {
     }
     std::cout << "\nquadface <command> --help shows a command's options.\n"
                  "exit codes: 0 ok, 1 runtime failure, 2 usage or bad input, "
-                 "3 no usable Vulkan device\n";
+                 "3 no usable Vulkan device, 130 interrupted (Ctrl-C)\n";
 }
 
 void print_help(const quadface::cli::Command& command) {
@@ -60,6 +62,9 @@ int main(int argc, char** argv) {
             return 0;
         }
         return command.run(args);
+    } catch (const quadface::Interrupted& e) {
+        std::cerr << "quadface " << name << ": " << e.what() << "\n";
+        return quadface::interrupted_exit_code;
     } catch (const quadface::Error& e) {
         std::cerr << "quadface " << name << ": error: " << e.what() << "\n";
         return quadface::exit_code_for(e.kind());
