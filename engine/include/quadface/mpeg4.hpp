@@ -95,4 +95,17 @@ struct FapFrame {
     bool operator==(const FapFrame&) const = default;
 };
 
+// ---- FDP position files (schema "quadface.fdps", version 1) ----------------------------------
+// Neutral feature points of one head in model space (y up, the face looks along +z, +x = the
+// face's left), for tools that take FDPs without a whole head asset (`quadface check --fdps`):
+//   {"schema":"quadface.fdps","version":1,"provenance":{"source":"..."},
+//    "points":{"3.5":[3.15,3.0,9.0],"3.6":[-3.15,3.0,9.0], ...}}
+// "provenance" is optional (an object of strings). Keys of "points" are standard FDPs (2.1 .. 11.6),
+// values arrays of 3 finite numbers; any other key or value, or an empty "points", is an
+// Error(Input) naming the file and the field.
+inline constexpr int fdps_schema_version = 1;
+FdpPositions fdp_positions_from_json(std::string_view text, std::string_view source);
+FdpPositions read_fdp_positions_file(const std::string& path);
+std::string fdp_positions_to_json(const FdpPositions& points);
+
 } // namespace quadface
