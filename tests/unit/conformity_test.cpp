@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 using namespace quadface;
@@ -90,7 +91,7 @@ TEST(AuRules, XRulesPointOutwardsOrInwardsOnTheFacesOwnSides) {
     }
 }
 
-TEST(ExpressionAus, SixExpressionsWithTheirAusAndConsistentDominance) {
+TEST(ExpressionAus, SixExpressionsWithTheirAusAndConsistentWaivers) {
     const auto& table = expression_table();
     ASSERT_EQ(table.size(), 6u);
     EXPECT_EQ(expression_aus("smile").aus, (std::vector<int>{6, 12}));
@@ -101,24 +102,36 @@ TEST(ExpressionAus, SixExpressionsWithTheirAusAndConsistentDominance) {
     EXPECT_EQ(expression_aus("disgust").aus, (std::vector<int>{9, 15, 16}));
     EXPECT_EQ(&expression_aus("joy"), &expression_aus("smile"));
     EXPECT_EQ(&expression_aus("sadness"), &expression_aus("sad"));
-    // Every pair of opposite rules inside one expression is settled by a dominance entry, and
-    // every dominance entry settles at least one such pair.
     for (const auto& e : table) {
-        for (std::size_t i = 0; i < e.aus.size(); ++i) {
-            for (std::size_t j = 0; j < e.aus.size(); ++j) {
-                bool conflict = false;
-                for (const auto& a : au_rules_for(e.aus[i])) {
-                    for (const auto& b : au_rules_for(e.aus[j])) {
-                        conflict |= a.fdp == b.fdp && a.axis == b.axis && a.sign == -b.sign;
+        auto waived = [&](const AuRule& r) {
+            return std::any_of(e.waivers.begin(), e.waivers.end(), [&](const RuleWaiver& w) {
+                return w.au == r.au && w.fdp == r.fdp && w.axis == r.axis;
+            });
+        };
+        // No expression may ask for a point to move both ways: every pair of opposite rules
+        // inside one expression has one of its two rules waived.
+        for (int a : e.aus) {
+            for (int b : e.aus) {
+                for (const auto& ra : au_rules_for(a)) {
+                    for (const auto& rb : au_rules_for(b)) {
+                        if (ra.fdp == rb.fdp && ra.axis == rb.axis && ra.sign == -rb.sign) {
+                            EXPECT_TRUE(waived(ra) != waived(rb))
+                                << e.name << ": " << ra.text() << " AU" << a << " vs AU" << b;
+                        }
                     }
                 }
-                const bool settled = std::any_of(
-                    e.dominance.begin(), e.dominance.end(), [&](const AuDominance& d) {
-                        return (d.dominant == e.aus[i] && d.yielding == e.aus[j]) ||
-                               (d.dominant == e.aus[j] && d.yielding == e.aus[i]);
-                    });
-                EXPECT_EQ(conflict, settled) << e.name << " AU" << e.aus[i] << "/AU" << e.aus[j];
             }
+        }
+        // Every waiver names a rule of an AU of the expression, decided by another of its AUs.
+        for (const auto& w : e.waivers) {
+            const auto rules = au_rules_for(w.au);
+            EXPECT_TRUE(std::any_of(rules.begin(), rules.end(), [&](const AuRule& r) {
+                return r.fdp == w.fdp && r.axis == w.axis;
+            })) << e.name;
+            EXPECT_NE(std::find(e.aus.begin(), e.aus.end(), w.au), e.aus.end()) << e.name;
+            EXPECT_NE(std::find(e.aus.begin(), e.aus.end(), w.by_au), e.aus.end()) << e.name;
+            EXPECT_NE(w.au, w.by_au);
+            EXPECT_FALSE(w.reason.empty());
         }
     }
 }
@@ -189,8 +202,8 @@ TEST(Conformity, SadnessRaisesTheInnerBrowsAndWaivesAu4There) {
     EXPECT_TRUE(report.passed());
     const RuleResult& waived = find_result(report, 4, "4.1y' - 4.1y < 0");
     EXPECT_EQ(waived.status, RuleStatus::Waived);
-    ASSERT_TRUE(waived.waived_for.has_value());
-    EXPECT_EQ(waived.waived_for->au, 1);
+    ASSERT_TRUE(waived.waiver.has_value());
+    EXPECT_EQ(waived.waiver->by_au, 1);
     EXPECT_GT(waived.displacement, 0.0);
     EXPECT_EQ(find_result(report, 1, "4.1y' - 4.1y > 0").status, RuleStatus::Pass);
     EXPECT_EQ(find_result(report, 4, "4.1x' - 4.1x < 0").status, RuleStatus::Pass);
@@ -219,4 +232,30 @@ TEST(Conformity, ToleranceAndMissingPoints) {
         EXPECT_NE(std::string(e.what()).find("AU6"), std::string::npos);
     }
     EXPECT_THROW(check_conformity(fdt_with("awe", {}), fixture_face()), Error);
+}
+
+TEST(Conformity, FearRaisesTheWholeBrowsWhileAu4PullsThemTogether) {
+    const Fdt fear = fdt_with("fear", {{Region::BrowLeft, affine(0.9, 0.0, 1.0, 0.03)},
+                                       {Region::BrowRight, affine(0.9, 0.0, 1.0, 0.03)},
+                                       {Region::UpperEyelidLeft, translate(0.0, 0.01)},
+                                       {Region::UpperEyelidRight, translate(0.0, 0.01)},
+                                       {Region::MouthCornerLeft, affine(1.05, 0.0, 1.0, -0.02)},
+                                       {Region::MouthCornerRight, affine(1.05, 0.0, 1.0, -0.02)},
+                                       {Region::UpperLip, translate(0.0, -0.01)},
+                                       {Region::LowerLip, translate(0.0, 0.01)}});
+    const ConformityReport report = check_conformity(fear, fixture_face());
+    EXPECT_TRUE(report.passed());
+    EXPECT_EQ(report.unchecked_aus, (std::vector<int>{26}));
+    const RuleResult& middle = find_result(report, 4, "4.3y' - 4.3y < 0");
+    EXPECT_EQ(middle.status, RuleStatus::Waived);
+    EXPECT_EQ(middle.waiver->by_au, 2);
+    EXPECT_EQ(find_result(report, 4, "4.2x' - 4.2x > 0").status, RuleStatus::Pass);
+    // The same brows without the squeeze fail AU4's horizontal rules, which fear keeps.
+    Fdt unsqueezed = fear;
+    unsqueezed.map(Region::BrowLeft) = translate(0.0, 0.03);
+    unsqueezed.map(Region::BrowRight) = translate(0.0, 0.03);
+    const ConformityReport bad = check_conformity(unsqueezed, fixture_face());
+    ASSERT_EQ(bad.failures().size(), 2u);
+    EXPECT_EQ(bad.failures()[0]->rule.text(), "4.1x' - 4.1x < 0");
+    EXPECT_EQ(bad.failures()[1]->rule.text(), "4.2x' - 4.2x > 0");
 }

@@ -36,13 +36,15 @@ std::span<const AuRule> au_rules();
 /// The rules of one AU; empty when Fig. 3 has none for it (e.g. AU26).
 std::vector<AuRule> au_rules_for(int au);
 
-/// When two AUs of one expression have opposite rules on the same point and axis (AU1 raises the
-/// inner brow, AU4 lowers it), the expression's appearance decides which one holds there; the
-/// other's rule is reported as waived. Data, with its source.
-struct AuDominance {
-    int dominant;
-    int yielding;
-    std::string_view source;
+/// When AUs of one expression disagree on a point (AU1 raises the inner brow, AU4 lowers it), the
+/// expression's appearance decides which holds there; the other AU's rule is reported as waived.
+/// Data, with its source.
+struct RuleWaiver {
+    int au;      ///< the AU whose rule yields
+    FdpId fdp;   ///< the rule's point and axis
+    Axis axis;
+    int by_au;   ///< the AU that decides the motion of that point in this expression
+    std::string_view reason;
 };
 
 /// The AUs of one of the six expressions (reference/expressions.md §4.1).
@@ -50,7 +52,7 @@ struct ExpressionAus {
     std::string_view name;                  ///< the paper's name: "smile", "sad", ...
     std::vector<std::string_view> aliases;  ///< other names accepted: "joy", "sadness", ...
     std::vector<int> aus;
-    std::vector<AuDominance> dominance;
+    std::vector<RuleWaiver> waivers;
 };
 /// smile, sad, fear, surprise, anger, disgust.
 const std::vector<ExpressionAus>& expression_table();
@@ -66,7 +68,7 @@ struct RuleResult {
     AuRule rule;
     double displacement = 0; ///< P'.axis - P.axis in face units (ES0)
     RuleStatus status = RuleStatus::Fail;
-    std::optional<AuRule> waived_for; ///< the dominant AU's opposite rule when Waived
+    std::optional<RuleWaiver> waiver; ///< why, when Waived
 };
 
 struct ConformityReport {

@@ -83,23 +83,32 @@ constexpr std::array<AuRule, 43> fig3_rules{{
 // [MPR-FACS] and Greta's face library [GRETA-FL] also leave it out. Fig. 3 has no rule for AU16,
 // AU23 and AU26; the check lists them as unchecked.
 //
-// Dominance: sadness (1+4) and fear (1+2+4) combine brow raisers with the brow lowerer, whose
+// Waivers: sadness (1+4) and fear (1+2+4) combine brow raisers with the brow lowerer, whose
 // Fig. 3 rules are opposite on 4.1y/4.2y (AU1) and 4.5y/4.6y (AU2). MPEG-4's own description of
-// the expressions (expressions.md §2.5, [MPEG4-TXT]) decides: sadness "inner eyebrow corners bent
-// upward", fear "eyebrows raised and pulled together, inner parts bent upward". So the raisers
-// hold on those points and AU4 keeps its other rules (in both, brows are pulled together: 4.1x,
-// 4.2x).
-constexpr std::string_view sad_brows =
-    "expressions.md §2.5 (MPEG-4): sadness has the inner eyebrow corners bent upward";
-constexpr std::string_view fear_brows =
-    "expressions.md §2.5 (MPEG-4): fear has the eyebrows raised and pulled together, inner parts "
-    "bent upward";
+// the expressions (expressions.md §2.5, [MPEG4-TXT]) decides: sadness has the "inner eyebrow
+// corners bent upward" (AU1 holds at 4.1/4.2; AU4 keeps the rest of the brow), fear has the
+// "eyebrows raised and pulled together, inner parts bent upward" (the raisers hold on every
+// vertical brow rule; AU4 keeps pulling the brows together, 4.1x/4.2x). Greta's fear and sadness
+// (expressions.md §2.2) agree: all brow FAPs 31-36 positive in fear.
+constexpr std::string_view sad_brows = "sadness: inner eyebrow corners bent upward (MPEG-4)";
+constexpr std::string_view fear_brows = "fear: eyebrows raised and pulled together (MPEG-4)";
 
 const std::vector<ExpressionAus>& build_expression_table() {
     static const std::vector<ExpressionAus> table{
         {"smile", {"joy", "happiness", "happy"}, {6, 12}, {}},
-        {"sad", {"sadness"}, {1, 4, 15}, {{1, 4, sad_brows}}},
-        {"fear", {"afraid"}, {1, 2, 4, 5, 20, 26}, {{1, 4, fear_brows}, {2, 4, fear_brows}}},
+        {"sad",
+         {"sadness"},
+         {1, 4, 15},
+         {{4, {4, 1}, Y, 1, sad_brows}, {4, {4, 2}, Y, 1, sad_brows}}},
+        {"fear",
+         {"afraid"},
+         {1, 2, 4, 5, 20, 26},
+         {{4, {4, 1}, Y, 1, fear_brows},
+          {4, {4, 2}, Y, 1, fear_brows},
+          {4, {4, 3}, Y, 2, fear_brows},
+          {4, {4, 4}, Y, 2, fear_brows},
+          {4, {4, 5}, Y, 2, fear_brows},
+          {4, {4, 6}, Y, 2, fear_brows}}},
         {"surprise", {"surprised"}, {1, 2, 5, 26}, {}},
         {"anger", {"angry"}, {4, 5, 7, 23}, {}},
         {"disgust", {"disgusted"}, {9, 15, 16}, {}},
@@ -113,10 +122,6 @@ std::string known_expression_names() {
         names += (names.empty() ? "" : ", ") + std::string(e.name);
     }
     return names;
-}
-
-bool opposite(const AuRule& a, const AuRule& b) {
-    return a.fdp == b.fdp && a.axis == b.axis && a.sign == -b.sign;
 }
 
 } // namespace
@@ -211,15 +216,10 @@ ConformityReport check_conformity(const Fdt& fdt, const NeutralFace& neutral,
             RuleResult result{rule, d, rule.sign * d > tolerance ? RuleStatus::Pass
                                                                  : RuleStatus::Fail,
                               std::nullopt};
-            for (const AuDominance& dom : aus.dominance) {
-                if (dom.yielding != au) {
-                    continue;
-                }
-                for (const AuRule& other : au_rules_for(dom.dominant)) {
-                    if (opposite(rule, other)) {
-                        result.status = RuleStatus::Waived;
-                        result.waived_for = other;
-                    }
+            for (const RuleWaiver& waiver : aus.waivers) {
+                if (waiver.au == au && waiver.fdp == rule.fdp && waiver.axis == rule.axis) {
+                    result.status = RuleStatus::Waived;
+                    result.waiver = waiver;
                 }
             }
             report.results.push_back(result);

@@ -1,0 +1,231 @@
+// quadface check FDT... : conformity of FDTs with the FACS AU rules of the paper's Fig. 3 (§V).
+// Exit codes: 0 every rule of every expression passes, 1 a rule fails, 2 bad input.
+#include "cli.hpp"
+
+#include "quadface/conformity.hpp"
+#include "quadface/error.hpp"
+#include "quadface/fdt.hpp"
+#include "quadface/fdt_to_fap.hpp"
+#include "quadface/mpeg4.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+namespace quadface::cli {
+
+namespace {
+
+struct Checked {
+    std::string file;
+    std::string fdt_expression; ///< as named in the file
+    ConformityReport report;
+};
+
+std::vector<std::string> fdt_files(const std::vector<std::string>& paths) {
+    namespace fs = std::filesystem;
+    std::vector<std::string> files;
+    for (const auto& path : paths) {
+        std::error_code ec;
+        if (fs::is_directory(path, ec)) {
+            std::vector<std::string> found;
+            for (const auto& entry : fs::directory_iterator(path, ec)) {
+                if (entry.is_regular_file() && entry.path().extension() == ".json") {
+                    found.push_back(entry.path().string());
+                }
+            }
+            if (ec) {
+                throw_input(path + ": cannot list directory (" + ec.message() + ")");
+            }
+            if (found.empty()) {
+                throw_input(path + ": no FDT files (*.json) in directory");
+            }
+            std::sort(found.begin(), found.end());
+            files.insert(files.end(), found.begin(), found.end());
+        } else {
+            files.push_back(path);
+        }
+    }
+    return files;
+}
+
+std::string format_displacement(double d) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%+.6f", d);
+    return buffer;
+}
+
+void print_table(const std::vector<Checked>& all, std::ostream& out) {
+    const std::vector<std::string> head{"expression", "AU", "rule", "displacement", "result"};
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& c : all) {
+        for (const auto& r : c.report.results) {
+            std::string result(rule_status_name(r.status));
+            if (r.waiver) {
+                result += " (AU" + std::to_string(r.waiver->by_au) + " holds; " +
+                          std::string(r.waiver->reason) + ")";
+            }
+            rows.push_back({c.report.expression, "AU" + std::to_string(r.rule.au),
+                            r.rule.text(), format_displacement(r.displacement), result});
+        }
+        for (int au : c.report.unchecked_aus) {
+            rows.push_back({c.report.expression, "AU" + std::to_string(au), "(no Fig. 3 rule)",
+                            "", "unchecked"});
+        }
+    }
+    std::array<std::size_t, 5> width{};
+    for (std::size_t i = 0; i < head.size(); ++i) {
+        width[i] = head[i].size();
+        for (const auto& row : rows) {
+            width[i] = std::max(width[i], row[i].size());
+        }
+    }
+    auto line = [&](const std::vector<std::string>& cells) {
+        std::string text;
+        for (std::size_t i = 0; i < cells.size(); ++i) {
+            const bool right = i == 3; // numbers line up on the right
+            const std::string pad(width[i] - cells[i].size(), ' ');
+            text += right ? pad + cells[i] : cells[i] + (i + 1 < cells.size() ? pad : "");
+            if (i + 1 < cells.size()) {
+                text += "  ";
+            }
+        }
+        out << text << "\n";
+    };
+    line(head);
+    std::size_t failed = 0, total = 0, waived = 0, unchecked = 0;
+    for (const auto& row : rows) {
+        line(row);
+    }
+    for (const auto& c : all) {
+        for (const auto& r : c.report.results) {
+            total += r.status != RuleStatus::Waived ? 1 : 0;
+            failed += r.status == RuleStatus::Fail ? 1 : 0;
+            waived += r.status == RuleStatus::Waived ? 1 : 0;
+        }
+        unchecked += c.report.unchecked_aus.size();
+    }
+    out << "\n" << (total - failed) << " of " << total << " rules pass";
+    if (waived + unchecked > 0) {
+        out << " (" << waived << " waived, " << unchecked << " AUs without a Fig. 3 rule)";
+    }
+    if (failed > 0) {
+        out << "; failing:";
+        for (const auto& c : all) {
+            for (const RuleResult* r : c.report.failures()) {
+                out << " " << c.report.expression << " AU" << r->rule.au << " [" << r->rule.text()
+                    << "]";
+            }
+        }
+    }
+    out << "\n";
+}
+
+nlohmann::json to_json(const std::vector<Checked>& all, const std::string& neutral,
+                       double tolerance) {
+    using nlohmann::json;
+    json doc;
+    doc["neutral"] = neutral;
+    doc["tolerance"] = tolerance;
+    doc["displacement_unit"] = "ES0 (face frame: x = face's left, y = up)";
+    bool passed = true;
+    json expressions = json::array();
+    for (const auto& c : all) {
+        json e;
+        e["file"] = c.file;
+        e["expression"] = c.report.expression;
+        e["fdt_expression"] = c.fdt_expression;
+        e["passed"] = c.report.passed();
+        e["unchecked_aus"] = c.report.unchecked_aus;
+        json rules = json::array();
+        for (const auto& r : c.report.results) {
+            json rule;
+            rule["au"] = r.rule.au;
+            rule["rule"] = r.rule.text();
+            rule["fdp"] = r.rule.fdp.to_string();
+            rule["axis"] = r.rule.axis == Axis::X ? "x" : "y";
+            rule["sign"] = r.rule.sign;
+            rule["displacement"] = r.displacement;
+            rule["status"] = std::string(rule_status_name(r.status));
+            if (r.waiver) {
+                rule["waived_by_au"] = r.waiver->by_au;
+                rule["waiver_reason"] = std::string(r.waiver->reason);
+            }
+            rules.push_back(rule);
+        }
+        e["rules"] = rules;
+        passed = passed && c.report.passed();
+        expressions.push_back(e);
+    }
+    doc["expressions"] = expressions;
+    doc["passed"] = passed;
+    return doc;
+}
+
+int run_check(const Args& args) {
+    if (args.positional().empty()) {
+        throw_usage("check needs at least one FDT file or directory");
+    }
+    const auto fdps_path = args.get("fdps");
+    if (!fdps_path) {
+        throw_usage("check needs the neutral feature points: --fdps FILE (quadface.fdps JSON)");
+    }
+    const double tolerance =
+        args.get_double("tolerance", default_conformity_tolerance, 0.0, 1.0);
+
+    const FdpPositions points = read_fdp_positions_file(*fdps_path);
+    const NeutralFace neutral = make_neutral_face(points, *fdps_path);
+
+    // Everything is read and checked before anything is printed, so bad input (exit 2) never
+    // leaves half a report on stdout.
+    std::vector<Checked> all;
+    for (const auto& file : fdt_files(args.positional())) {
+        for (const Fdt& fdt : read_fdt_file(file)) {
+            if (find_expression(fdt.expression) == nullptr) {
+                try {
+                    expression_aus(fdt.expression);
+                } catch (const Error& e) {
+                    throw_input(file + ": " + e.what());
+                }
+            }
+            try {
+                all.push_back({file, fdt.expression, check_conformity(fdt, neutral, tolerance)});
+            } catch (const Error& e) {
+                throw Error(e.kind(), *fdps_path + ": " + e.what());
+            }
+        }
+    }
+
+    const bool passed = std::all_of(all.begin(), all.end(),
+                                    [](const Checked& c) { return c.report.passed(); });
+    if (args.has("json")) {
+        std::cout << to_json(all, *fdps_path, tolerance).dump(2) << "\n";
+    } else {
+        print_table(all, std::cout);
+    }
+    return passed ? 0 : 1;
+}
+
+const Registrar check_command{Command{
+    "check",
+    "check FDTs against the FACS AU rules of the paper's Fig. 3",
+    "quadface check FDT... --fdps FILE [--tolerance T] [--json]\n\n"
+    "FDT... are FDT files or directories of them (*.json). Each expression's FDT is applied to\n"
+    "the neutral feature points and every Fig. 3 rule of the AUs of that expression is\n"
+    "evaluated (displacements in the face frame, unit ES0: x = the face's left, y = up).\n"
+    "Expressions: smile (joy), sad (sadness), fear, surprise, anger, disgust.\n"
+    "Exit codes: 0 all rules pass, 1 a rule fails, 2 bad input.",
+    {
+        {"fdps", true, "neutral feature points: quadface.fdps JSON, FDP -> [x,y,z] in model space"},
+        {"tolerance", true, "a rule passes when its signed displacement exceeds this (ES0; "
+                            "default 1e-6)"},
+    },
+    run_check,
+}};
+
+} // namespace
+
+} // namespace quadface::cli
