@@ -54,3 +54,24 @@ std::vector<Correspondence> ibug_correspondences(std::span<const glm::dvec2> neu
                                                  std::span<const glm::dvec2> expressive);
 
 } // namespace quadface
+
+namespace quadface {
+
+// ---- correspondence files (docs/formats.md "Correspondence files") ---------------------------
+
+struct CorrespondenceSet {
+    std::string expression;             ///< from the file ("" when it names none)
+    std::string source;                 ///< the file(s) it came from
+    std::vector<Correspondence> points; ///< in the face frame, labelled "file: points[i] (4.1)"
+};
+
+/// Reads a "quadface.correspondences" JSON file. Every field is validated; errors are
+/// Error(Input) naming the file (and line, for malformed JSON) and the field.
+CorrespondenceSet parse_correspondences(std::string_view text, std::string_view source);
+CorrespondenceSet read_correspondence_file(const std::string& path);
+
+/// A neutral and an expressive iBUG .pts file, each normalised to the face frame by its own eyes.
+CorrespondenceSet read_pts_correspondences(const std::string& neutral_path,
+                                           const std::string& expressive_path);
+
+} // namespace quadface

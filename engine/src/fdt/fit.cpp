@@ -158,7 +158,7 @@ QuadraticMap fit_region(const std::vector<Sample>& samples, double min_rcond,
             break;
         }
     } else {
-        note = "points coincide";
+        note = samples.size() == 1 ? "1 point(s): affine needs 3" : "all points coincide";
     }
     if (!fitted) {
         glm::dvec2 t{0.0};
