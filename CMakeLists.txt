@@ -18,6 +18,20 @@ if(QUADFACE_SANITIZE)
     add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
     add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer targets of every parser (tests/fuzz/). Clang only, in a build directory of its own:
+#   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DQUADFACE_FUZZ=ON
+# Everything is instrumented for coverage and built with ASan + UBSan. The test suites are built
+# too unless -DQUADFACE_BUILD_TESTS=OFF, so CI's sanitizer build (tools/run-tests.sh) is this one
+# build: the sanitized unit and CLI tests and the fuzz targets share one instrumented engine.
+option(QUADFACE_FUZZ "Build the libFuzzer targets in tests/fuzz (clang)" OFF)
+if(QUADFACE_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+        message(FATAL_ERROR "QUADFACE_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+    endif()
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+        -fno-sanitize-recover=all)
+    add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -43,4 +57,7 @@ add_subdirectory(tools)
 if(QUADFACE_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)
+endif()
+if(QUADFACE_FUZZ)
+    add_subdirectory(tests/fuzz)
 endif()

@@ -126,6 +126,8 @@ inline constexpr int fdt_schema_version = 1;
 std::string fdt_to_json(const Fdt& fdt);
 /// Parses one FDT from JSON text; `source` names the file in error messages.
 Fdt fdt_from_json(std::string_view text, std::string_view source);
+/// Parses the text of a single-expression or library file; `source` names the file.
+std::vector<Fdt> parse_fdt_file(std::string_view text, std::string_view source);
 /// Reads a single-expression or library file.
 std::vector<Fdt> read_fdt_file(const std::string& path);
 /// Reads every *.json in a directory (sorted by name) or one file, into a library.

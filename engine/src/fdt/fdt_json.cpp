@@ -141,9 +141,9 @@ Fdt fdt_from_json(std::string_view text, std::string_view source) {
     return fdt_from_object(parse_json(text, source), source, "");
 }
 
-std::vector<Fdt> read_fdt_file(const std::string& path) {
-    const std::string text = read_text_file(path);
-    const json doc = parse_json(text, path);
+std::vector<Fdt> parse_fdt_file(std::string_view text, std::string_view source) {
+    const std::string path(source);
+    const json doc = parse_json(text, source);
     if (doc.is_object() && doc.contains("schema") && doc["schema"] == "quadface.fdt-library") {
         if (!doc.contains("version") || doc["version"] != fdt_schema_version) {
             throw_input(path + ": version is missing or not supported");
@@ -160,6 +160,10 @@ std::vector<Fdt> read_fdt_file(const std::string& path) {
         return out;
     }
     return {fdt_from_object(doc, path, "")};
+}
+
+std::vector<Fdt> read_fdt_file(const std::string& path) {
+    return parse_fdt_file(read_text_file(path), path);
 }
 
 FdtLibrary load_fdt_library(const std::string& path) {
