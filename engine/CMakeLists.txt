@@ -13,3 +13,10 @@ target_link_libraries(quadface_engine
 target_compile_definitions(quadface_engine PRIVATE
     QUADFACE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/scenes")
 quadface_warnings(quadface_engine)
+
+# Vulkan: loader and build-time shader compiler (shaders/ -> embedded SPIR-V headers).
+find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
+include(Shaders)
+target_link_libraries(quadface_engine PRIVATE Vulkan::Vulkan)
+quadface_embed_shaders(quadface_engine
+    shaders/deform.comp shaders/normals.comp shaders/mesh.vert shaders/mesh.frag)

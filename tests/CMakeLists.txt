@@ -26,3 +26,14 @@ if(QUADFACE_CLI_TESTS)
     quadface_warnings(quadface_cli_tests)
     gtest_discover_tests(quadface_cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
 endif()
+
+# GPU tests: need a Vulkan device (lavapipe in CI). A missing device fails them unless
+# QUADFACE_ALLOW_NO_DEVICE=1. Validation layers are on and every test asserts zero messages.
+file(GLOB QUADFACE_GPU_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*_test.cpp)
+if(QUADFACE_GPU_TESTS)
+    add_executable(quadface_gpu_tests ${QUADFACE_GPU_TESTS})
+    target_link_libraries(quadface_gpu_tests PRIVATE quadface_engine GTest::gtest GTest::gtest_main)
+    target_include_directories(quadface_gpu_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    quadface_warnings(quadface_gpu_tests)
+    gtest_discover_tests(quadface_gpu_tests PROPERTIES LABELS vulkan DISCOVERY_TIMEOUT 60)
+endif()

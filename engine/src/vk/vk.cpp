@@ -66,8 +66,10 @@ std::optional<std::uint32_t> pick_queue_family(VkPhysicalDevice pd) {
 }
 
 DeviceInfo describe(VkPhysicalDevice pd, std::uint32_t index) {
-    VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
-    VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+    VkPhysicalDeviceDriverProperties driver{};
+    driver.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES;
+    VkPhysicalDeviceProperties2 props{};
+    props.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2;
     VkPhysicalDeviceProperties basic{};
     vkGetPhysicalDeviceProperties(pd, &basic);
     DeviceInfo info;
@@ -94,7 +96,8 @@ DeviceInfo describe(VkPhysicalDevice pd, std::uint32_t index) {
 }
 
 VkInstance create_instance(bool validation, VkDebugUtilsMessengerCreateInfoEXT* messenger_info) {
-    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+    VkApplicationInfo app{};
+    app.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO;
     app.pApplicationName = "quadface";
     app.pEngineName = "quadface";
     app.apiVersion = VK_API_VERSION_1_2;
@@ -114,7 +117,8 @@ VkInstance create_instance(bool validation, VkDebugUtilsMessengerCreateInfoEXT* 
         layers.push_back(validation_layer);
         extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
     }
-    VkInstanceCreateInfo ci{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+    VkInstanceCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO;
     ci.pApplicationInfo = &app;
     ci.enabledLayerCount = static_cast<std::uint32_t>(layers.size());
     ci.ppEnabledLayerNames = layers.data();
@@ -213,7 +217,8 @@ std::vector<DeviceInfo> enumerate_devices() {
 
 Context::Context(const ContextOptions& options) {
     validation_ = options.validation || env_flag("QUADFACE_VALIDATION");
-    VkDebugUtilsMessengerCreateInfoEXT mi{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+    VkDebugUtilsMessengerCreateInfoEXT mi{};
+    mi.sType = VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT;
     mi.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
                          VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
     mi.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
@@ -270,11 +275,13 @@ Context::Context(const ContextOptions& options) {
         vkGetPhysicalDeviceMemoryProperties(physical_, &memory_);
 
         const float priority = 1.0f;
-        VkDeviceQueueCreateInfo qi{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+        VkDeviceQueueCreateInfo qi{};
+        qi.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO;
         qi.queueFamilyIndex = queue_family_;
         qi.queueCount = 1;
         qi.pQueuePriorities = &priority;
-        VkDeviceCreateInfo di{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+        VkDeviceCreateInfo di{};
+        di.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
         di.queueCreateInfoCount = 1;
         di.pQueueCreateInfos = &qi;
         check(vkCreateDevice(physical_, &di, nullptr, &device_), "vkCreateDevice");
@@ -324,7 +331,8 @@ VkMemoryPropertyFlags Context::memory_flags(std::uint32_t type) const {
 
 BufferViewHandle Context::texel_view(const Buffer& buffer, VkFormat format, VkDeviceSize offset,
                                      VkDeviceSize range) const {
-    VkBufferViewCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+    VkBufferViewCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO;
     ci.buffer = buffer.get();
     ci.format = format;
     ci.offset = offset;
@@ -335,7 +343,8 @@ BufferViewHandle Context::texel_view(const Buffer& buffer, VkFormat format, VkDe
 }
 
 ShaderModule Context::shader(std::span<const std::uint32_t> spirv) const {
-    VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    VkShaderModuleCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
     ci.codeSize = spirv.size_bytes();
     ci.pCode = spirv.data();
     VkShaderModule m = VK_NULL_HANDLE;
@@ -350,7 +359,8 @@ Pipeline Context::compute_pipeline(VkPipelineLayout layout, const ShaderModule& 
         entries.push_back({i, i * 4u, 4u});
     VkSpecializationInfo spec{static_cast<std::uint32_t>(entries.size()), entries.data(),
                               specialization.size_bytes(), specialization.data()};
-    VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    VkComputePipelineCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
     ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
     ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
     ci.stage.module = module.get();
@@ -367,7 +377,8 @@ PipelineLayout Context::pipeline_layout(std::span<const VkDescriptorSetLayout> s
                                         std::uint32_t push_bytes,
                                         VkShaderStageFlags push_stages) const {
     VkPushConstantRange range{push_stages, 0, push_bytes};
-    VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    VkPipelineLayoutCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
     ci.setLayoutCount = static_cast<std::uint32_t>(sets.size());
     ci.pSetLayouts = sets.data();
     ci.pushConstantRangeCount = push_bytes ? 1 : 0;
@@ -379,7 +390,8 @@ PipelineLayout Context::pipeline_layout(std::span<const VkDescriptorSetLayout> s
 
 DescriptorSetLayout Context::set_layout(
     std::span<const VkDescriptorSetLayoutBinding> bindings) const {
-    VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    VkDescriptorSetLayoutCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
     ci.bindingCount = static_cast<std::uint32_t>(bindings.size());
     ci.pBindings = bindings.data();
     VkDescriptorSetLayout l = VK_NULL_HANDLE;
@@ -388,7 +400,8 @@ DescriptorSetLayout Context::set_layout(
 }
 
 CommandPool Context::command_pool() const {
-    VkCommandPoolCreateInfo ci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    VkCommandPoolCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
     ci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     ci.queueFamilyIndex = queue_family_;
     VkCommandPool pool = VK_NULL_HANDLE;
@@ -397,7 +410,8 @@ CommandPool Context::command_pool() const {
 }
 
 Fence Context::fence(bool signaled) const {
-    VkFenceCreateInfo ci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    VkFenceCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
     if (signaled) ci.flags = VK_FENCE_CREATE_SIGNALED_BIT;
     VkFence f = VK_NULL_HANDLE;
     check(vkCreateFence(device_, &ci, nullptr, &f), "vkCreateFence");
@@ -405,13 +419,15 @@ Fence Context::fence(bool signaled) const {
 }
 
 VkCommandBuffer Context::begin_one_shot() const {
-    VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    VkCommandBufferAllocateInfo ai{};
+    ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
     ai.commandPool = one_shot_pool_.get();
     ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     ai.commandBufferCount = 1;
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     check(vkAllocateCommandBuffers(device_, &ai, &cmd), "vkAllocateCommandBuffers");
-    VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    VkCommandBufferBeginInfo bi{};
+    bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
     bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     check(vkBeginCommandBuffer(cmd, &bi), "vkBeginCommandBuffer");
     return cmd;
@@ -426,7 +442,8 @@ void Context::end_one_shot(VkCommandBuffer cmd) const {
     } guard{device_, one_shot_pool_.get(), cmd};
     check(vkEndCommandBuffer(cmd), "vkEndCommandBuffer");
     Fence done = fence(false);
-    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    VkSubmitInfo si{};
+    si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
     si.commandBufferCount = 1;
     si.pCommandBuffers = &cmd;
     check(vkQueueSubmit(queue_, 1, &si, done.get()), "vkQueueSubmit");
@@ -454,9 +471,10 @@ void Context::upload(const Buffer& dst, const void* data, std::size_t bytes) con
 Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage,
                MemoryIntent intent)
     : device_(ctx.device()), size_(size) {
-    VkBufferCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    VkBufferCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
     ci.size = std::max<VkDeviceSize>(size, 16);
-    ci.usage = usage | (intent == MemoryIntent::Device ? VK_BUFFER_USAGE_TRANSFER_DST_BIT : 0u);
+    ci.usage = usage | (intent == MemoryIntent::Device ? static_cast<VkBufferUsageFlags>(VK_BUFFER_USAGE_TRANSFER_DST_BIT) : VkBufferUsageFlags{0});
     ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
     VkBuffer b = VK_NULL_HANDLE;
     check(vkCreateBuffer(device_, &ci, nullptr, &b), "vkCreateBuffer");
@@ -475,7 +493,8 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage,
         break;
     }
     const std::uint32_t type = ctx.memory_type(req.memoryTypeBits, required, preferred);
-    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    VkMemoryAllocateInfo ai{};
+    ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
     ai.allocationSize = req.size;
     ai.memoryTypeIndex = type;
     VkDeviceMemory m = VK_NULL_HANDLE;
@@ -509,7 +528,8 @@ void Buffer::flush() const {
 Image::Image(const Context& ctx, VkFormat format, VkExtent2D extent,
              VkSampleCountFlagBits samples, VkImageUsageFlags usage, VkImageAspectFlags aspect) {
     const VkDevice dev = ctx.device();
-    VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    VkImageCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO;
     ci.imageType = VK_IMAGE_TYPE_2D;
     ci.format = format;
     ci.extent = {extent.width, extent.height, 1};
@@ -524,7 +544,8 @@ Image::Image(const Context& ctx, VkFormat format, VkExtent2D extent,
     image_ = ImageHandle(dev, img);
     VkMemoryRequirements req{};
     vkGetImageMemoryRequirements(dev, img, &req);
-    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    VkMemoryAllocateInfo ai{};
+    ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
     ai.allocationSize = req.size;
     ai.memoryTypeIndex =
         ctx.memory_type(req.memoryTypeBits, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
@@ -532,7 +553,8 @@ Image::Image(const Context& ctx, VkFormat format, VkExtent2D extent,
     check(vkAllocateMemory(dev, &ai, nullptr, &m), "vkAllocateMemory");
     memory_ = MemoryHandle(dev, m);
     check(vkBindImageMemory(dev, img, m, 0), "vkBindImageMemory");
-    VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    VkImageViewCreateInfo vi{};
+    vi.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO;
     vi.image = img;
     vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
     vi.format = format;
@@ -545,7 +567,8 @@ Image::Image(const Context& ctx, VkFormat format, VkExtent2D extent,
 void buffer_barrier(VkCommandBuffer cmd, VkBuffer buffer, VkPipelineStageFlags src_stage,
                     VkAccessFlags src_access, VkPipelineStageFlags dst_stage,
                     VkAccessFlags dst_access) {
-    VkBufferMemoryBarrier b{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER};
+    VkBufferMemoryBarrier b{};
+    b.sType = VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER;
     b.srcAccessMask = src_access;
     b.dstAccessMask = dst_access;
     b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;

@@ -1,0 +1,130 @@
+// deform.comp and normals.comp against the CPU reference deformer.
+#include "gpu_support.hpp"
+
+#include "quadface/deform.hpp"
+
+#include <cmath>
+#include <random>
+
+namespace qf = quadface;
+using qf::testing::make_synthetic_head;
+
+namespace {
+
+constexpr double tolerance = 1e-5; // relative to the mesh size (its radius is ~1)
+
+void set_fap(qf::FapFrame& f, int number, double v) {
+    f.value[static_cast<std::size_t>(number - 1)] = v;
+    f.mask.set(static_cast<std::size_t>(number - 1));
+}
+
+std::vector<qf::HeadInstance> random_heads(std::size_t count, std::uint32_t seed, bool fdt,
+                                           bool faps) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<qf::HeadInstance> heads(count);
+    for (auto& h : heads) {
+        if (fdt) h.fdt = qf::testing::random_fdt(rng, 0.08);
+        if (faps) {
+            for (int i = 1; i <= 68; ++i) set_fap(h.faps, i, 300.0 * u(rng));
+            set_fap(h.faps, 3, 500.0 + 400.0 * u(rng));       // jaw
+            set_fap(h.faps, 23, 20000.0 * u(rng));            // eyes
+            set_fap(h.faps, 26, 15000.0 * u(rng));
+            set_fap(h.faps, 48, 1500.0 * u(rng));             // head
+            set_fap(h.faps, 49, 1500.0 * u(rng));
+            set_fap(h.faps, 50, 1500.0 * u(rng));
+        }
+    }
+    return heads;
+}
+
+std::vector<float> cpu_positions(const qf::HeadAsset& head,
+                                 const std::vector<qf::HeadInstance>& heads,
+                                 std::span<const qf::FapAxis> axes) {
+    const auto mesh = qf::make_deform_mesh(head);
+    std::vector<float> params(heads.size() * qf::head_param_floats);
+    for (std::size_t i = 0; i < heads.size(); ++i)
+        qf::pack_head_params(mesh, heads[i].fdt, heads[i].faps, axes,
+                             std::span(params).subspan(i * qf::head_param_floats,
+                                                       qf::head_param_floats));
+    std::vector<float> out(heads.size() * mesh.vertex_count * 4);
+    qf::deform_cpu(mesh, params, out);
+    return out;
+}
+
+// Max |gpu − cpu| over all components.
+double max_diff(const std::vector<float>& a, const std::vector<float>& b) {
+    EXPECT_EQ(a.size(), b.size());
+    double m = 0.0;
+    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+        m = std::max(m, std::abs(double(a[i]) - double(b[i])));
+    return m;
+}
+
+void expect_match(const qf::HeadAsset& head, const std::vector<qf::HeadInstance>& heads,
+                  const qf::DeformedHeads& gpu, std::span<const qf::FapAxis> axes) {
+    const auto cpu = cpu_positions(head, heads, axes);
+    EXPECT_LE(max_diff(gpu.positions, cpu), tolerance);
+    const auto adj = qf::build_adjacency(head.mesh.indices, head.mesh.vertex_count());
+    std::vector<float> normals(cpu.size());
+    qf::compute_normals_cpu(adj, head.mesh.vertex_count(), heads.size(), cpu, normals);
+    EXPECT_LE(max_diff(gpu.normals, normals), 1e-4); // unit vectors from slightly different inputs
+    // The deformation was not trivial: something moved well beyond the tolerance.
+    double moved = 0.0;
+    for (std::size_t h = 0; h < heads.size(); ++h)
+        for (std::size_t v = 0; v < head.mesh.vertex_count(); ++v)
+            moved = std::max(moved, double(std::abs(cpu[(h * head.mesh.vertex_count() + v) * 4 + 1] -
+                                                    head.mesh.positions[v].y)));
+    EXPECT_GT(moved, 0.01);
+}
+
+} // namespace
+
+TEST(DeformGpu, FdtPathMatchesCpuReference) {
+    const auto head = make_synthetic_head({.rings = 20, .segments = 28, .seed = 5, .jitter = 0.2f});
+    QF_RENDERER(r, head, qf::RendererOptions{});
+    const auto heads = random_heads(5, 17, true, false);
+    const auto gpu = r->deform(heads);
+    expect_match(head, heads, gpu, {});
+    EXPECT_EQ(r->validation_messages(), 0u);
+}
+
+TEST(DeformGpu, FapAndRigidPathsMatchCpuReference) {
+    const auto head = make_synthetic_head({.rings = 18, .segments = 30, .seed = 9, .jitter = 0.1f});
+    const auto axes = qf::testing::synthetic_fap_axes(head.fapu.es0 / 1024);
+    qf::RendererOptions o;
+    o.fap_axes = axes;
+    QF_RENDERER(r, head, o);
+    const auto heads = random_heads(11, 23, true, true);
+    const auto gpu = r->deform(heads);
+    expect_match(head, heads, gpu, axes);
+    EXPECT_EQ(r->validation_messages(), 0u);
+}
+
+TEST(DeformGpu, BatchesSplitUnderASmallLimitAndStillMatch) {
+    const auto head = make_synthetic_head({.rings = 12, .segments = 16, .seed = 2});
+    const auto axes = qf::testing::synthetic_fap_axes(head.fapu.es0 / 1024);
+    const std::uint64_t per_head = head.mesh.vertex_count() * 16;
+    qf::RendererOptions o;
+    o.fap_axes = axes;
+    o.max_batch_bytes = per_head * 3 + 5;
+    QF_RENDERER(r, head, o);
+    EXPECT_EQ(r->heads_per_batch(), 3u);
+    const auto heads = random_heads(10, 4, true, true);
+    qf::FrameStats stats;
+    const auto gpu = r->deform(heads, &stats);
+    EXPECT_EQ(stats.batches, 4u); // 3 + 3 + 3 + 1
+    expect_match(head, heads, gpu, axes);
+    EXPECT_EQ(r->validation_messages(), 0u);
+}
+
+TEST(DeformGpu, CpuBackendUploadsTheReferenceResult) {
+    const auto head = make_synthetic_head({.rings = 12, .segments = 16, .seed = 3});
+    qf::RendererOptions o;
+    o.backend = qf::DeformBackend::Cpu;
+    QF_RENDERER(r, head, o);
+    const auto heads = random_heads(4, 8, true, false);
+    const auto got = r->deform(heads);
+    EXPECT_EQ(got.positions, cpu_positions(head, heads, {}));
+    EXPECT_EQ(r->validation_messages(), 0u);
+}

@@ -1,0 +1,36 @@
+#pragma once
+// Shared by the GPU tests: a renderer with validation on, and the no-device policy (a missing
+// device fails the test unless QUADFACE_ALLOW_NO_DEVICE=1).
+#include "quadface/error.hpp"
+#include "quadface/renderer.hpp"
+#include "support/synthetic_head.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+
+namespace quadface::testing {
+
+inline bool allow_no_device() {
+    const char* v = std::getenv("QUADFACE_ALLOW_NO_DEVICE");
+    return v && std::strcmp(v, "1") == 0;
+}
+
+} // namespace quadface::testing
+
+/// Creates `var` (a unique_ptr<Renderer>) from a RendererOptions value, or skips/fails the test.
+#define QF_RENDERER(var, head, options)                                                               \
+    std::unique_ptr<quadface::Renderer> var;                                                    \
+    try {                                                                                         \
+        quadface::RendererOptions qf_options_ = (options);                                       \
+        qf_options_.validation = true;                                                            \
+        var = std::make_unique<quadface::Renderer>(head, qf_options_);                            \
+    } catch (const quadface::Error& qf_e_) {                                                      \
+        if (qf_e_.kind() != quadface::ErrorKind::Device) throw;                                   \
+        if (quadface::testing::allow_no_device()) GTEST_SKIP() << qf_e_.what();                   \
+        FAIL() << "no Vulkan device: " << qf_e_.what()                                           \
+               << " (set QUADFACE_ALLOW_NO_DEVICE=1 to skip)";                                   \
+    }                                                                                             \
+    ASSERT_TRUE(var->validation_enabled())
