@@ -22,9 +22,9 @@ inline void add_sphere(HeadMesh& mesh, glm::vec3 centre, float radius, int rings
         const float theta = pi * static_cast<float>(i) / static_cast<float>(rings); // from +y
         for (int j = 0; j <= segments; ++j) {
             const float phi = 2.0f * pi * static_cast<float>(j) / static_cast<float>(segments);
-            // phi = 0 points at +z (the face), increasing towards +x.
-            const glm::vec3 n(std::sin(theta) * std::sin(phi), std::cos(theta),
-                              std::sin(theta) * std::cos(phi));
+            // phi = 0 points at -z (the seam is at the back), pi at the face (+z).
+            const glm::vec3 n(-std::sin(theta) * std::sin(phi), std::cos(theta),
+                              -std::sin(theta) * std::cos(phi));
             mesh.positions.push_back(centre + radius * n);
             mesh.normals.push_back(n);
             mesh.parts.push_back(part);
