@@ -1,5 +1,6 @@
 #pragma once
-// FDT -> FAP values (paper §VI) and conformity with the FACS AU rules (paper §V, Fig. 3).
+// FDT -> FAP values (paper §VI). The conformity check with the AU rules of Fig. 3 (§V) is in
+// quadface/conformity.hpp.
 #include "quadface/fdt.hpp"
 #include "quadface/mpeg4.hpp"
 
