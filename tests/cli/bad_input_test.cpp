@@ -1,0 +1,483 @@
+// The bad-input catalogue (issue 7): every way a user can hand quadface something broken, one row
+// each. For every row the program must exit with the documented code, print exactly one line on
+// stderr that names the problem, print nothing on stdout, and leave the directory it ran in
+// exactly as it was (no output file, no temporary sibling, no partial sequence).
+//
+// To add a case: add a row to `catalogue()`. Files are written into a fresh scratch directory
+// (the current directory of the run); "{dir}" in args is that directory's path.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// ---- fixtures: small, valid inputs that the bad rows break one thing of ----------------------
+
+const std::vector<std::string> region_names{
+    "forehead_left",      "forehead_right",      "brow_left",         "brow_right",
+    "upper_eyelid_left",  "upper_eyelid_right",  "lower_eyelid_left", "lower_eyelid_right",
+    "cheek_left",         "cheek_right",         "mouth_corner_left", "mouth_corner_right",
+    "nose",               "upper_lip",           "lower_lip",         "chin"};
+
+/// A smile FDT (identity except the mouth corners move out and up) that passes `check`.
+json fdt_doc() {
+    json regions = json::object();
+    for (const auto& name : region_names) {
+        const bool corner = name.rfind("mouth_corner", 0) == 0;
+        regions[name] = {{"a1", 0}, {"a2", 0}, {"a3", 0}, {"a4", corner ? 1.06 : 1.0},
+                         {"a5", 0}, {"a6", 0}, {"b1", 0}, {"b2", 0},
+                         {"b3", 0}, {"b4", 0}, {"b5", 1}, {"b6", corner ? 0.04 : 0.0}};
+    }
+    return {{"schema", "quadface.fdt"},
+            {"version", 1},
+            {"expression", "smile"},
+            {"provenance", {{"method", "hand-made test FDT"}}},
+            {"regions", regions}};
+}
+
+/// Neutral FDPs of a plausible face (cm, y up, +z forward, +x = the face's left).
+json fdps_doc() {
+    json points = json::object();
+    auto add = [&](const std::string& id, double x, double y, double z) {
+        points[id] = {x, y, z};
+    };
+    auto pair = [&](const std::string& left, const std::string& right, double x, double y,
+                    double z) {
+        add(left, x, y, z);
+        add(right, -x, y, z);
+    };
+    pair("3.5", "3.6", 3.15, 0.0, 9.0);
+    pair("3.1", "3.2", 3.15, 0.55, 9.3);
+    pair("3.3", "3.4", 3.15, -0.55, 9.3);
+    pair("4.1", "4.2", 1.2, 1.6, 9.9);
+    pair("4.3", "4.4", 3.2, 2.0, 9.6);
+    pair("4.5", "4.6", 5.0, 1.6, 8.6);
+    pair("5.1", "5.2", 4.2, -4.0, 8.2);
+    pair("5.3", "5.4", 4.6, -1.8, 8.4);
+    pair("9.1", "9.2", 1.6, -4.1, 10.6);
+    add("9.3", 0, -3.7, 12.0);
+    add("9.15", 0, -4.4, 10.8);
+    add("2.1", 0, -9.5, 9.6);
+    add("2.2", 0, -6.1, 10.6);
+    add("2.3", 0, -6.2, 10.5);
+    pair("2.4", "2.5", 2.3, -6.15, 9.9);
+    pair("2.6", "2.7", 1.15, -6.05, 10.4);
+    pair("2.8", "2.9", 1.15, -6.25, 10.35);
+    add("2.10", 0, -8.3, 10.2);
+    add("8.1", 0, -5.5, 11.0);
+    add("8.2", 0, -6.9, 10.8);
+    pair("8.3", "8.4", 2.5, -6.15, 9.8);
+    return {{"schema", "quadface.fdps"}, {"version", 1}, {"points", points}};
+}
+
+/// Correspondences of a smile in the face frame.
+json correspondences_doc() {
+    json points = json::array();
+    auto add = [&](const std::string& fdp, double x, double y, double dx, double dy) {
+        points.push_back({{"fdp", fdp}, {"neutral", {x, y}}, {"expressive", {x + dx, y + dy}}});
+    };
+    add("8.3", 0.40, -0.98, 0.03, 0.04);
+    add("8.4", -0.40, -0.98, -0.03, 0.04);
+    add("2.4", 0.37, -0.98, 0.02, 0.03);
+    add("2.5", -0.37, -0.98, -0.02, 0.03);
+    add("5.1", 0.67, -0.63, 0.01, 0.02);
+    add("5.2", -0.67, -0.63, -0.01, 0.02);
+    add("2.2", 0.0, -0.97, 0.0, 0.0);
+    add("2.3", 0.0, -0.98, 0.0, -0.01);
+    return {{"schema", "quadface.correspondences"},
+            {"version", 1},
+            {"expression", "smile"},
+            {"points", points}};
+}
+
+/// An iBUG 68-point file of a frontal synthetic face (image pixels, y down); `smile` lifts the
+/// mouth corners by that many pixels.
+std::string pts_text(double smile = 0.0, std::size_t count = 68) {
+    std::vector<std::pair<double, double>> p;
+    const double pi = std::acos(-1.0);
+    for (int i = 0; i < 17; ++i) { // jaw
+        const double a = pi * i / 16.0;
+        p.emplace_back(200 - 110 * std::cos(a), 200 + 108 * std::sin(a));
+    }
+    for (int side = 0; side < 2; ++side) { // brows (subject's right first: image left)
+        for (int i = 0; i < 5; ++i) {
+            p.emplace_back(120 + 100 * side + 15 * i, 130 - 8 * std::sin(pi * i / 4.0));
+        }
+    }
+    for (int i = 0; i < 4; ++i) { // nose bridge
+        p.emplace_back(200, 150 + 15 * i);
+    }
+    for (int i = 0; i < 5; ++i) { // nostrils
+        p.emplace_back(180 + 10 * i, 215 + ((i == 0 || i == 4) ? 2 : 5));
+    }
+    for (double cx : {150.0, 250.0}) { // eyes
+        const double e[6][2] = {{-18, 160}, {-8, 153}, {8, 153}, {18, 160}, {8, 166}, {-8, 166}};
+        for (const auto& q : e) {
+            p.emplace_back(cx + q[0], q[1]);
+        }
+    }
+    const double mouth[20][2] = {{165, 255}, {178, 248}, {192, 245}, {200, 247}, {208, 245},
+                                 {222, 248}, {235, 255}, {222, 264}, {208, 268}, {200, 269},
+                                 {192, 268}, {178, 264}, {170, 255}, {192, 252}, {200, 253},
+                                 {208, 252}, {230, 255}, {208, 259}, {200, 260}, {192, 259}};
+    for (int j = 0; j < 20; ++j) {
+        const bool corner = j == 0 || j == 6 || j == 12 || j == 16;
+        p.emplace_back(mouth[j][0], mouth[j][1] - (corner ? smile : 0.0));
+    }
+    std::ostringstream out;
+    out << "version: 1\nn_points: " << count << "\n{\n";
+    for (std::size_t i = 0; i < count && i < p.size(); ++i) {
+        out << p[i].first << " " << p[i].second << "\n";
+    }
+    out << "}\n";
+    return out.str();
+}
+
+/// The same face mirrored left-right (the subject's left eye on the image's left).
+std::string mirrored_pts_text() {
+    std::istringstream in(pts_text());
+    std::ostringstream out;
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) {
+        double x = 0, y = 0;
+        if (++n > 3 && std::sscanf(line.c_str(), "%lf %lf", &x, &y) == 2) {
+            out << 400 - x << " " << y << "\n";
+        } else {
+            out << line << "\n";
+        }
+    }
+    return out.str();
+}
+
+std::string with(json doc, const std::string& pointer, json value) {
+    doc[json::json_pointer(pointer)] = std::move(value);
+    return doc.dump(2);
+}
+
+std::string without(json doc, const std::string& pointer) {
+    const json::json_pointer p(pointer);
+    doc[p.parent_pointer()].erase(p.back());
+    return doc.dump(2);
+}
+
+std::string first_half(const std::string& text) { return text.substr(0, text.size() / 2); }
+
+std::string replace_once(std::string text, const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+// ---- the catalogue ---------------------------------------------------------------------------
+
+struct Case {
+    std::string name;                          ///< test name suffix
+    std::map<std::string, std::string> files;  ///< written before the run (relative paths)
+    std::string args;                          ///< after "quadface"; "{dir}" = scratch dir
+    int exit_code;
+    std::vector<std::string> message;          ///< substrings of the one stderr line
+    std::string env = {};                      ///< "VAR=value ..." for the run
+};
+
+std::vector<Case> catalogue() {
+    const std::string fdt = fdt_doc().dump(2);
+    const std::string fdps = fdps_doc().dump(2);
+    const std::string corr = correspondences_doc().dump(2);
+    const std::map<std::string, std::string> check_inputs{{"smile.json", fdt},
+                                                          {"face.json", fdps}};
+    auto check_with_fdt = [&](const std::string& text) {
+        return std::map<std::string, std::string>{{"bad.json", text}, {"face.json", fdps}};
+    };
+    auto check_with_fdps = [&](const std::string& text) {
+        return std::map<std::string, std::string>{{"smile.json", fdt}, {"bad.json", text}};
+    };
+    const std::string job_start = "{\n  \"version\": 1,\n  \"command\": \"fit\",\n";
+    return {
+        // -- the dispatcher and option parsing --
+        {"UnknownCommand", {}, "frobnicate", 2, {"unknown command 'frobnicate'"}},
+        {"UnknownOption", {{"c.json", corr}}, "fit c.json --no-such-flag", 2,
+         {"unknown option '--no-such-flag'"}},
+        {"OptionWithoutValue", {{"c.json", corr}}, "fit c.json -o", 2,
+         {"'--output' needs a value"}},
+        {"RepeatedOption", {{"c.json", corr}}, "fit c.json -o a.json -o b.json", 2,
+         {"'--output' given more than once"}},
+
+        // -- check: FDT files --
+        {"CheckNoInputs", {}, "check", 2, {"at least one FDT"}},
+        {"CheckWithoutFdps", {{"smile.json", fdt}}, "check smile.json", 2, {"--fdps"}},
+        {"CheckMissingFdt", {{"face.json", fdps}}, "check nothere.json --fdps face.json", 2,
+         {"nothere.json"}},
+        {"CheckEmptyFdt", check_with_fdt(""), "check bad.json --fdps face.json", 2,
+         {"bad.json", "malformed JSON"}},
+        {"CheckTruncatedFdt", check_with_fdt(first_half(fdt)), "check bad.json --fdps face.json",
+         2, {"bad.json", "malformed JSON"}},
+        {"CheckFdtNotAnObject", check_with_fdt("[1, 2, 3]"), "check bad.json --fdps face.json", 2,
+         {"bad.json", "must be an object"}},
+        {"CheckFdtCoefficientWrongType",
+         check_with_fdt(with(fdt_doc(), "/regions/chin/a4", "one")),
+         "check bad.json --fdps face.json", 2, {"bad.json", "regions.chin.a4", "must be a number"}},
+        {"CheckFdtCoefficientInfinite",
+         check_with_fdt(replace_once(with(fdt_doc(), "/regions/chin/a4", 7.25), "7.25", "1e999")),
+         "check bad.json --fdps face.json", 2, {"bad.json", "regions.chin.a4"}},
+        {"CheckFdtUnknownRegion",
+         check_with_fdt(with(fdt_doc(), "/regions/forehead_middle", json::object())),
+         "check bad.json --fdps face.json", 2, {"bad.json", "forehead_middle", "unknown region"}},
+        {"CheckFdtMissingRegion", check_with_fdt(without(fdt_doc(), "/regions/nose")),
+         "check bad.json --fdps face.json", 2, {"bad.json", "regions.nose", "missing"}},
+        {"CheckFdtUnknownExpression", check_with_fdt(with(fdt_doc(), "/expression", "glee")),
+         "check bad.json --fdps face.json", 2, {"bad.json", "glee"}},
+        {"CheckFdtWrongSchemaVersion", check_with_fdt(with(fdt_doc(), "/version", 99)),
+         "check bad.json --fdps face.json", 2, {"bad.json", "version", "not supported"}},
+        {"CheckEmptyFdtDirectory", {{"face.json", fdps}, {"fdts/readme.txt", "no tables"}},
+         "check fdts --fdps face.json", 2, {"fdts", "no FDT files"}},
+        {"CheckToleranceNaN", check_inputs, "check smile.json --fdps face.json --tolerance nan",
+         2, {"--tolerance", "nan"}},
+        {"CheckToleranceHuge", check_inputs, "check smile.json --fdps face.json --tolerance 1e300",
+         2, {"--tolerance", "1e300"}},
+        {"CheckToleranceNegative", check_inputs,
+         "check smile.json --fdps face.json --tolerance -1", 2, {"--tolerance", "-1"}},
+
+        // -- check: FDP files (a head's feature points) --
+        {"CheckMissingFdps", {{"smile.json", fdt}}, "check smile.json --fdps nothere.json", 2,
+         {"nothere.json"}},
+        {"CheckEmptyFdps", check_with_fdps(""), "check smile.json --fdps bad.json", 2,
+         {"bad.json", "malformed JSON"}},
+        {"CheckFdpsNoPoints", check_with_fdps(with(fdps_doc(), "/points", json::object())),
+         "check smile.json --fdps bad.json", 2, {"bad.json", "points", "empty"}},
+        {"CheckHeadMissingAPupil", check_with_fdps(without(fdps_doc(), "/points/3.5")),
+         "check smile.json --fdps bad.json", 2, {"bad.json", "3.5"}},
+        {"CheckHeadMissingAMouthCorner", check_with_fdps(without(fdps_doc(), "/points/8.3")),
+         "check smile.json --fdps bad.json", 2, {"bad.json", "8.3"}},
+        {"CheckFdpsCoincidentPupils",
+         check_with_fdps(with(fdps_doc(), "/points/3.5", {-3.15, 0.0, 9.0})),
+         "check smile.json --fdps bad.json", 2, {"bad.json"}},
+        {"CheckFdpsCoordinateWrongType",
+         check_with_fdps(with(fdps_doc(), "/points/2.1", {0, "down", 9})),
+         "check smile.json --fdps bad.json", 2, {"bad.json", "points.2.1[1]", "must be a number"}},
+        {"CheckFdpsUnknownPoint", check_with_fdps(with(fdps_doc(), "/points/12.1", {0, 0, 0})),
+         "check smile.json --fdps bad.json", 2, {"bad.json", "12.1", "feature point"}},
+
+        // -- fit: correspondence files --
+        {"FitNoInputs", {}, "fit", 2, {"expected CORRESPONDENCES.json"}},
+        {"FitMissingFile", {}, "fit nothere.json -o out.json", 2, {"nothere.json"}},
+        {"FitEmptyFile", {{"c.json", ""}}, "fit c.json -o out.json", 2,
+         {"c.json", "malformed JSON"}},
+        {"FitTruncatedFile", {{"c.json", first_half(corr)}}, "fit c.json -o out.json", 2,
+         {"c.json", "malformed JSON"}},
+        {"FitUnknownFdp", {{"c.json", with(correspondences_doc(), "/points/0/fdp", "4.9")}},
+         "fit c.json -o out.json", 2, {"c.json", "points[0].fdp", "4.9"}},
+        {"FitUnknownRegion",
+         {{"c.json", with(correspondences_doc(), "/points/1",
+                          {{"region", "ear_lobe"}, {"neutral", {0, 0}}, {"expressive", {0, 0}}})}},
+         "fit c.json -o out.json", 2, {"c.json", "points[1]", "ear_lobe"}},
+        {"FitHugeCoordinate",
+         {{"c.json", with(correspondences_doc(), "/points/2/neutral/0", 1e8)}},
+         "fit c.json -o out.json", 2, {"c.json", "points[2].neutral[0]", "1e7"}},
+        {"FitCoordinateWrongType",
+         {{"c.json", with(correspondences_doc(), "/points/2/expressive", "up")}},
+         "fit c.json -o out.json", 2, {"c.json", "points[2].expressive"}},
+        {"FitNegativeWeight", {{"c.json", with(correspondences_doc(), "/points/3/weight", -1)}},
+         "fit c.json -o out.json", 2, {"c.json", "points[3].weight"}},
+        {"FitMinRcondNaN", {{"c.json", corr}}, "fit c.json -o out.json --min-rcond nan", 2,
+         {"--min-rcond", "nan"}},
+        {"FitMinRcondOutOfRange", {{"c.json", corr}}, "fit c.json -o out.json --min-rcond 2", 2,
+         {"--min-rcond", "2"}},
+        {"FitWrongInputType", {{"c.txt", "8.3 0.4 -0.98"}}, "fit c.txt -o out.json", 2,
+         {"c.txt", "malformed JSON"}},
+
+        // -- fit: .pts landmark files --
+        {"FitPtsWithoutPartner", {{"a.pts", pts_text()}}, "fit a.pts -o out.json", 2,
+         {"a.pts", "expressive partner"}},
+        {"FitPtsWithJson", {{"a.pts", pts_text()}, {"c.json", corr}}, "fit a.pts c.json", 2,
+         {"both be .pts"}},
+        {"FitPtsTruncated", {{"a.pts", pts_text()}, {"b.pts", first_half(pts_text(4))}},
+         "fit a.pts b.pts -o out.json", 2, {"b.pts"}},
+        {"FitPtsTooFewPoints", {{"a.pts", pts_text()}, {"b.pts", pts_text(4, 67)}},
+         "fit a.pts b.pts -o out.json", 2, {"b.pts", "68"}},
+        {"FitPtsMirrored", {{"a.pts", pts_text()}, {"b.pts", mirrored_pts_text()}},
+         "fit a.pts b.pts -o out.json", 2, {"b.pts", "mirrored"}},
+        {"FitPtsNaN",
+         {{"a.pts", pts_text()},
+          {"b.pts", replace_once(pts_text(4), "\n90 200\n", "\nnan 200\n")}},
+         "fit a.pts b.pts -o out.json", 2, {"b.pts:4"}},
+
+        // -- outputs --
+        {"OutputIsADirectory", {{"c.json", corr}, {"out/keep.txt", "x"}}, "fit c.json -o out", 2,
+         {"out", "is a directory"}},
+        {"OutputDirectoryMissing", {{"c.json", corr}}, "fit c.json -o nodir/out.json", 2,
+         {"nodir/out.json", "does not exist"}},
+        {"OutputParentIsAFile", {{"c.json", corr}}, "fit c.json -o c.json/out.json", 2,
+         {"c.json/out.json"}},
+        // Root may write anywhere on a normal file system, but not into /proc.
+        {"OutputDirectoryUnwritable", {{"c.json", corr}}, "fit c.json -o /proc/quadface.json", 2,
+         {"/proc/quadface.json"}},
+
+        // -- job files --
+        {"JobMissingFile", {}, "job nothere.json", 2, {"nothere.json"}},
+        {"JobEmptyFile", {{"j.json", ""}}, "job j.json", 2, {"j.json", "malformed JSON"}},
+        {"JobTruncated", {{"j.json", job_start}}, "job j.json", 2, {"j.json", "malformed JSON"}},
+        {"JobNotAnObject", {{"j.json", "[\"fit\"]"}}, "job j.json", 2, {"j.json"}},
+        {"JobUnknownCommand", {{"j.json", "{\"command\": \"movie\"}"}}, "job j.json", 2,
+         {"j.json:1", "unknown job type 'movie'"}},
+        {"JobUnknownKey", {{"j.json", job_start + "  \"colour\": \"red\"\n}\n"}}, "job j.json", 2,
+         {"j.json:4", "colour"}},
+        {"JobWrongValueType",
+         {{"c.json", corr}, {"j.json", job_start + "  \"inputs\": \"c.json\",\n"
+                                                   "  \"min-rcond\": {\"a\": 1}\n}\n"}},
+         "job j.json", 2, {"j.json:5", "min-rcond"}},
+        {"JobHugeNumber",
+         {{"c.json", corr}, {"j.json", job_start + "  \"inputs\": \"c.json\",\n"
+                                                   "  \"min-rcond\": 1e300\n}\n"}},
+         "job j.json", 2, {"j.json:5", "--min-rcond"}},
+        {"JobInputMissing", {{"j.json", job_start + "  \"inputs\": [\"gone.json\"]\n}\n"}},
+         "job j.json", 2, {"j.json:4", "gone.json"}},
+        {"JobOutputIsADirectory",
+         {{"c.json", corr},
+          {"out/keep.txt", "x"},
+          {"j.json", job_start + "  \"inputs\": \"c.json\",\n  \"output\": \"out\"\n}\n"}},
+         "job j.json", 2, {"j.json:5", "is a directory"}},
+        {"JobWithoutJsonExtension", {{"j.txt", "{}"}}, "job j.txt", 2, {"JOB.json"}},
+    };
+}
+
+// ---- the runner ------------------------------------------------------------------------------
+
+struct RunResult {
+    int code = -1;
+    std::string out, err;
+};
+
+std::string slurp(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+/// Every path under `dir` with its size and contents hash, so any new, removed or changed file
+/// shows.
+std::map<std::string, std::string> snapshot(const fs::path& dir) {
+    std::map<std::string, std::string> files;
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
+        const std::string name = fs::relative(e.path(), dir).string();
+        files[name] = e.is_regular_file() ? std::to_string(std::hash<std::string>{}(slurp(e)))
+                                          : std::string("dir");
+    }
+    return files;
+}
+
+class BadInput : public ::testing::TestWithParam<Case> {
+protected:
+    void SetUp() override {
+        std::random_device rd;
+        dir_ = fs::temp_directory_path() / ("quadface-bad-input-" + std::to_string(rd()));
+        fs::create_directories(dir_ / "run");
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    fs::path run_dir() const { return dir_ / "run"; }
+
+    RunResult run(const Case& c) const {
+        std::string args = c.args;
+        for (auto at = args.find("{dir}"); at != std::string::npos; at = args.find("{dir}")) {
+            args.replace(at, 5, run_dir().string());
+        }
+        // stdout and stderr go outside the run directory, so they are not "left behind".
+        const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
+        const std::string cmd = "cd '" + run_dir().string() + "' && " + c.env + " '" +
+                                QUADFACE_BINARY + "' " + args + " >'" + out.string() + "' 2>'" +
+                                err.string() + "' </dev/null";
+        const int status = std::system(cmd.c_str());
+        RunResult r;
+        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        r.out = slurp(out);
+        r.err = slurp(err);
+        return r;
+    }
+
+    fs::path dir_;
+};
+
+TEST_P(BadInput, FailsCleanlyWithOneLineNamingTheProblem) {
+    const Case& c = GetParam();
+    for (const auto& [name, text] : c.files) {
+        const fs::path path = run_dir() / name;
+        fs::create_directories(path.parent_path());
+        std::ofstream(path, std::ios::binary) << text;
+    }
+    const auto before = snapshot(run_dir());
+    const RunResult r = run(c);
+
+    EXPECT_EQ(r.code, c.exit_code) << "quadface " << c.args << "\n" << r.err;
+    EXPECT_EQ(r.out, "") << "nothing on stdout";
+    ASSERT_FALSE(r.err.empty()) << "a message on stderr";
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line:\n" << r.err;
+    EXPECT_EQ(r.err.back(), '\n');
+    EXPECT_EQ(r.err.rfind("quadface", 0), 0u) << r.err;
+    for (const auto& part : c.message) {
+        EXPECT_NE(r.err.find(part), std::string::npos) << "'" << part << "' in: " << r.err;
+    }
+    EXPECT_EQ(snapshot(run_dir()), before) << "files were left behind or changed";
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, ::testing::ValuesIn(catalogue()),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                             return info.param.name;
+                         });
+
+// The fixtures the rows break are themselves good, so each row fails for the reason it states.
+class BadInputFixtures : public BadInput {};
+
+TEST_F(BadInputFixtures, AreAcceptedAsTheyAre) {
+    const std::map<std::string, std::string> files{
+        {"smile.json", fdt_doc().dump(2)},
+        {"face.json", fdps_doc().dump(2)},
+        {"c.json", correspondences_doc().dump(2)},
+        {"a.pts", pts_text()},
+        {"b.pts", pts_text(4)},
+        {"j.json", "{\n  \"version\": 1,\n  \"command\": \"fit\",\n  \"inputs\": \"c.json\",\n"
+                   "  \"output\": \"job.json\"\n}\n"}};
+    for (const auto& [name, text] : files) {
+        std::ofstream(run_dir() / name, std::ios::binary) << text;
+    }
+    const RunResult check = run({"", {}, "check smile.json --fdps face.json", 0, {}});
+    EXPECT_EQ(check.code, 0) << check.out << check.err;
+    const RunResult fit = run({"", {}, "fit c.json -o out.json", 0, {}});
+    EXPECT_EQ(fit.code, 0) << fit.err;
+    EXPECT_TRUE(fs::is_regular_file(run_dir() / "out.json"));
+    const RunResult pts = run({"", {}, "fit a.pts b.pts -o pts.json", 0, {}});
+    EXPECT_EQ(pts.code, 0) << pts.err;
+    EXPECT_TRUE(fs::is_regular_file(run_dir() / "pts.json"));
+    const RunResult job = run({"", {}, "job j.json", 0, {}});
+    EXPECT_EQ(job.code, 0) << job.err;
+    EXPECT_TRUE(fs::is_regular_file(run_dir() / "job.json"));
+}
+
+TEST(BadInputCatalogue, HasAtLeastFortyDistinctCases) {
+    const auto cases = catalogue();
+    EXPECT_GE(cases.size(), 40u);
+    std::vector<std::string> names;
+    for (const auto& c : cases) {
+        names.push_back(c.name);
+    }
+    std::sort(names.begin(), names.end());
+    EXPECT_EQ(std::adjacent_find(names.begin(), names.end()), names.end()) << "duplicate names";
+}
+
+} // namespace
