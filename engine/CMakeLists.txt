@@ -6,9 +6,10 @@ add_library(quadface_engine STATIC ${QUADFACE_ENGINE_SOURCES})
 target_include_directories(quadface_engine
     PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+find_package(TinyGLTF REQUIRED)
 target_link_libraries(quadface_engine
     PUBLIC glm::glm
-    PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+    PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads TinyGLTF::TinyGLTF)
 target_compile_definitions(quadface_engine PRIVATE
     QUADFACE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/scenes")
 quadface_warnings(quadface_engine)

@@ -10,7 +10,11 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
+#include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace quadface {
@@ -75,6 +79,7 @@ struct HeadAsset {
     std::string name;            ///< "makehuman", "ict"
     HeadMesh mesh;
     std::map<FdpId, std::uint32_t> fdp_vertex; ///< FDP -> vertex index (neutral)
+    bool has_ears = false;       ///< the mesh has ears, so 10.1-10.10 are among the FDPs
     FdpPositions fdp_positions;  ///< derived: positions of the FDPs on the neutral mesh
     FaceFrame frame;             ///< derived from 3.5/3.6
     Fapu fapu;                   ///< derived from the FDPs
@@ -88,5 +93,36 @@ struct HeadAsset {
 HeadAsset load_head(const std::string& dir);
 /// Writes the asset atomically (both files).
 void save_head(const HeadAsset& head, const std::string& dir);
+
+// ---- Feature points and derived data (engine/src/head/) ------------------------------------
+
+/// The FDPs every head must carry: groups 2, 3, 4, 5, 8, 9 in full, 7.1 and 11.1-11.3 (the
+/// points the FAPs, FAPUs, regions and rigid parts are built from).
+std::span<const FdpId> required_fdps();
+/// The ear points 10.1-10.10: required only of heads that have ears (`"ears": true`).
+std::span<const FdpId> ear_fdps();
+
+/// The authored feature points of one head (scenes/heads/<name>/fdp.json):
+///   {"schema":"quadface.fdp","version":1,"head":"ict","ears":true,
+///    "fdp":{"2.1":1447,...},"notes":{...}}
+struct FdpFile {
+    std::string head;
+    bool ears = false;
+    std::map<FdpId, std::uint32_t> fdp_vertex;
+};
+/// Reads and validates an fdp.json against a mesh of `vertex_count` vertices: every required FDP
+/// (and the ear points when "ears" is true) must be present and in range; unknown ids are errors.
+/// Throws Error(Input) naming the file and the FDP.
+FdpFile read_fdp_file(const std::string& path, std::size_t vertex_count);
+/// Validates an FDP map (as read_fdp_file does) without a file; `source` names it in errors.
+void validate_fdps(const std::map<FdpId, std::uint32_t>& fdp_vertex, bool ears,
+                   std::size_t vertex_count, std::string_view source);
+
+/// Computes everything derived from the mesh and head.fdp_vertex: fdp_positions, frame, fapu,
+/// region weights, FAP influences and rigid parts. Throws Error(Input) naming `source`.
+void derive_head_data(HeadAsset& head, std::string_view source);
+
+/// True for vertices whose region weights sum to 1 (the face proper; the fringe fades out).
+bool is_face_vertex(const RegionWeights& weights);
 
 } // namespace quadface

@@ -1,0 +1,32 @@
+#pragma once
+// Head importers (DESIGN.md "Heads"): each turns a third-party mesh into a HeadAsset with parts,
+// normals and provenance, in the project's conventions (y up, face looks along +z, centimetres).
+// Feature points and the derived data are added afterwards (read_fdp_file, derive_head_data).
+#include "quadface/head.hpp"
+
+#include <filesystem>
+#include <string>
+
+namespace quadface::import {
+
+/// Where Debian's assimp-testmodels puts the MakeHuman body (reference/heads.md §2).
+inline constexpr const char* makehuman_default_source = "/usr/share/assimp/models/Collada/human.zae";
+
+/// The MakeHuman body cut at the neck: head, neck and eyeballs, neck cut capped.
+HeadAsset import_makehuman(const std::filesystem::path& source);
+
+/// ICT-FaceKit Light from its archive (ict-facekit-light.tar.xz, checked against the .sha256
+/// beside it and extracted under `cache_dir`) or from a FaceXModel/ folder (or its parent).
+HeadAsset import_ict(const std::filesystem::path& source, const std::filesystem::path& cache_dir);
+
+// ---- shared helpers (import_util.cpp) ------------------------------------------------------
+
+/// Area-weighted vertex normals; vertices at the same position share one normal so that seams
+/// (split for UVs or parts) do not show.
+void compute_normals(HeadMesh& mesh);
+/// Lowercase hex SHA-256 of a file. Throws Error(Input) naming the file.
+std::string sha256_file(const std::filesystem::path& path);
+/// Runs a program (no shell) and throws Error(Runtime) naming it when it fails.
+void run_program(const std::vector<std::string>& argv);
+
+} // namespace quadface::import

@@ -1,0 +1,89 @@
+// quadface import: writes a head asset (head.glb + head.json) from a third-party head.
+#include "cli.hpp"
+
+#include "import.hpp"
+#include "quadface/error.hpp"
+#include "quadface/head.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <iostream>
+
+namespace quadface::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string default_shared_dir() {
+    if (const char* env = std::getenv("QUADFACE_SHARED"); env != nullptr && *env != '\0') {
+        return env;
+    }
+    return QUADFACE_DEFAULT_SHARED_DIR;
+}
+
+int run_import(const Args& args) {
+    if (args.positional().size() != 1) {
+        throw_usage("expected one head kind: 'makehuman' or 'ict'");
+    }
+    const std::string kind = args.positional()[0];
+    const auto output = args.get("output");
+    if (!output) {
+        throw_usage("-o DIR is required (the head directory to write)");
+    }
+    HeadAsset head;
+    if (kind == "makehuman") {
+        head = import::import_makehuman(args.get_or("source", import::makehuman_default_source));
+    } else if (kind == "ict") {
+        const std::string source =
+            args.get_or("source", default_shared_dir() + "/heads/ict-facekit-light.tar.xz");
+        const std::string cache = args.get_or(
+            "cache", (fs::temp_directory_path() / "quadface-cache").string());
+        head = import::import_ict(source, cache);
+    } else {
+        throw_usage("unknown head kind '" + kind + "' (expected 'makehuman' or 'ict')");
+    }
+    head.provenance["importer"] = "quadface import " + kind;
+    if (!args.has("no-fdp")) {
+        const std::string fdp_path =
+            args.get_or("fdp", data_dir() + "/heads/" + head.name + "/fdp.json");
+        const FdpFile fdp = read_fdp_file(fdp_path, head.mesh.vertex_count());
+        head.fdp_vertex = fdp.fdp_vertex;
+        head.has_ears = fdp.ears;
+        head.provenance["fdp"] = fs::path(fdp_path).filename().string() + " (scenes/heads/" +
+                                 head.name + ")";
+        derive_head_data(head, fdp_path);
+    }
+    save_head(head, *output);
+    if (args.has("json")) {
+        nlohmann::json j{{"head", head.name},
+                         {"output", *output},
+                         {"vertices", head.mesh.vertex_count()},
+                         {"triangles", head.mesh.triangle_count()},
+                         {"fdps", head.fdp_vertex.size()}};
+        std::cout << j.dump(2) << "\n";
+    } else if (!args.has("quiet")) {
+        std::cerr << "imported " << head.name << ": " << head.mesh.vertex_count()
+                  << " vertices, " << head.mesh.triangle_count() << " triangles, "
+                  << head.fdp_vertex.size() << " feature points -> " << *output << "\n";
+    }
+    return 0;
+}
+
+const Registrar registrar{Command{
+    "import",
+    "write a head asset (head.glb + head.json) from MakeHuman or ICT-FaceKit",
+    "quadface import makehuman|ict -o DIR [--source PATH] [--fdp FILE] [--cache DIR]",
+    {
+        {"output", true, "head directory to write (head.glb, head.json)"},
+        {"source", true,
+         "makehuman: the .zae (default Debian assimp-testmodels); ict: the archive or a "
+         "FaceXModel folder (default ../shared/heads/ict-facekit-light.tar.xz)"},
+        {"fdp", true, "feature points (default scenes/heads/<name>/fdp.json)"},
+        {"no-fdp", false, "write the bare mesh without feature points or derived data"},
+        {"cache", true, "where the ICT archive is extracted (default a temp dir)"},
+    },
+    run_import}};
+
+} // namespace
+} // namespace quadface::cli
