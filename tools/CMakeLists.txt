@@ -1,6 +1,5 @@
 # Head importers (tools/import/): MakeHuman through assimp, ICT-FaceKit through our OBJ reader.
 find_package(assimp REQUIRED)
-find_package(OpenImageIO REQUIRED)
 file(GLOB QUADFACE_IMPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/import/*.cpp)
 add_library(quadface_import STATIC ${QUADFACE_IMPORT_SOURCES})
 target_include_directories(quadface_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/import)

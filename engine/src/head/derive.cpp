@@ -1,0 +1,496 @@
+// Everything a head derives from its mesh and FDPs at import (DESIGN.md "Heads", "FAP-driven
+// deformation"): FAPUs and the face frame, soft weights for the 16 regions, per-vertex FAP
+// influences, and the rigid parts (jaw, eyeballs, head).
+//
+// Distances are geodesic over the skin (head/geodesic.hpp), so the upper and lower lips, and the
+// upper and lower eyelids, are far apart although they touch in space. All lengths below are in
+// units of ES0 (the pupil distance), so the same numbers suit any head size.
+#include "quadface/error.hpp"
+#include "quadface/head.hpp"
+
+#include "head/geodesic.hpp"
+
+#include <Eigen/Dense>
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+
+namespace quadface {
+
+namespace {
+
+using head_detail::EdgeGraph;
+using head_detail::unreachable;
+
+// 1 at t <= 0, 0 at t >= 1, a raised cosine in between (C1 at both ends).
+double raised_cosine(double t) {
+    if (t <= 0.0) {
+        return 1.0;
+    }
+    if (t >= 1.0) {
+        return 0.0;
+    }
+    return 0.5 * (1.0 + std::cos(std::numbers::pi * t));
+}
+// 0 below `lo`, 1 above `hi`, smooth in between.
+double ramp(double x, double lo, double hi) { return 1.0 - raised_cosine((x - lo) / (hi - lo)); }
+
+// The ten anatomical zones of reference/expressions.md §1.3; the first six come in left/right
+// pairs (R1/R2 ... R11/R12), the last four are midline regions (R13-R16).
+enum Zone : std::size_t {
+    Forehead,
+    Brow,
+    UpperLid,
+    LowerLid,
+    Cheek,
+    JawSide,
+    NoseZone,
+    UpperLipZone,
+    LowerLipZone,
+    ChinZone,
+    zone_count
+};
+constexpr std::size_t bilateral_zones = 6;
+
+// Region of a zone on the face's left (+x) or right side (fdt.hpp order).
+Region zone_region(std::size_t zone, bool left) {
+    if (zone < bilateral_zones) {
+        return region_at(zone * 2 + (left ? 0 : 1));
+    }
+    return region_at(12 + (zone - bilateral_zones));
+}
+
+// Region weights (ES0 units): zones blend over `zone_band` past their geodesic Voronoi border;
+// the face proper is everything within `face_inner` of a zone seed and fades to nothing at
+// `face_outer`; left and right blend over ±`midline_half_width` about the face frame's x = 0.
+constexpr double zone_band = 0.15;
+constexpr double face_inner = 0.30;
+constexpr double face_outer = 0.60;
+constexpr double midline_half_width = 0.08;
+
+struct Context {
+    const HeadAsset& head;
+    std::string source;
+    double es0 = 1.0;
+    EdgeGraph graph;
+    std::vector<std::uint8_t> skin;
+
+    glm::dvec3 fdp(int group, int index) const {
+        return head.fdp_positions.at(FdpId{static_cast<std::uint8_t>(group),
+                                           static_cast<std::uint8_t>(index)});
+    }
+    std::uint32_t fdp_vertex(int group, int index) const {
+        return head.fdp_vertex.at(FdpId{static_cast<std::uint8_t>(group),
+                                        static_cast<std::uint8_t>(index)});
+    }
+    // The skin vertex nearest to a point (seeds between FDPs).
+    std::uint32_t nearest_skin(glm::dvec3 p) const {
+        double best = unreachable;
+        std::uint32_t best_v = 0;
+        const auto& pos = head.mesh.positions;
+        for (std::size_t v = 0; v < pos.size(); ++v) {
+            if (skin[v] == 0) {
+                continue;
+            }
+            const double d = glm::distance(glm::dvec3(pos[v]), p);
+            if (d < best) {
+                best = d;
+                best_v = static_cast<std::uint32_t>(v);
+            }
+        }
+        return best_v;
+    }
+    // A face-frame x coordinate in ES0 units (> 0 on the face's left).
+    double side_x(std::size_t v) const {
+        return head.frame.to_face(glm::dvec3(head.mesh.positions[v])).x;
+    }
+};
+
+glm::dvec3 mid(glm::dvec3 a, glm::dvec3 b) { return 0.5 * (a + b); }
+
+// Seeds of each zone: its FDPs (reference/expressions.md §1.3 table) plus a few points between
+// FDPs where the zone is much larger than its points (forehead, cheek, upper lip).
+std::array<std::vector<std::uint32_t>, zone_count> zone_seeds(const Context& c) {
+    std::array<std::vector<std::uint32_t>, zone_count> s;
+    auto v = [&](int g, int i) { return c.fdp_vertex(g, i); };
+    auto at = [&](glm::dvec3 p) { return c.nearest_skin(p); };
+    s[Forehead] = {v(11, 1), v(11, 2), v(11, 3), at(mid(c.fdp(4, 3), c.fdp(11, 3))),
+                   at(mid(c.fdp(4, 4), c.fdp(11, 2))),
+                   at(mid(mid(c.fdp(4, 1), c.fdp(4, 2)), c.fdp(11, 1)))};
+    s[Brow] = {v(4, 1), v(4, 2), v(4, 3), v(4, 4), v(4, 5), v(4, 6)};
+    s[UpperLid] = {v(3, 1), v(3, 2), v(3, 13), v(3, 14)};
+    s[LowerLid] = {v(3, 3), v(3, 4), v(3, 9), v(3, 10), v(5, 3), v(5, 4)};
+    s[Cheek] = {v(5, 1), v(5, 2), at(mid(c.fdp(5, 1), c.fdp(8, 3))),
+                at(mid(c.fdp(5, 2), c.fdp(8, 4)))};
+    s[JawSide] = {at(mid(c.fdp(8, 3), c.fdp(2, 11))), at(mid(c.fdp(8, 4), c.fdp(2, 12))),
+                  v(2, 13), v(2, 14)};
+    s[NoseZone] = {v(9, 1),  v(9, 2),  v(9, 3),  v(9, 4),  v(9, 5),
+                   v(9, 6),  v(9, 7),  v(9, 12), v(9, 13), v(9, 14),
+                   v(9, 15), at(mid(c.fdp(4, 1), c.fdp(4, 2)))};
+    s[UpperLipZone] = {v(8, 1), v(8, 5), v(8, 6), v(8, 9), v(8, 10), v(2, 2), v(2, 6), v(2, 7),
+                       at(mid(c.fdp(8, 1), c.fdp(9, 15)))};
+    s[LowerLipZone] = {v(8, 2), v(8, 7), v(8, 8), v(2, 3), v(2, 8), v(2, 9)};
+    s[ChinZone] = {v(2, 1), v(2, 10), v(2, 11), v(2, 12)};
+    for (std::size_t z = 0; z < zone_count; ++z) {
+        for (auto seed : s[z]) {
+            if (c.skin[seed] == 0) {
+                throw_input(c.source + ": a feature point of the " +
+                            std::string(region_name(zone_region(z, true))) +
+                            " region is not on the skin (vertex " + std::to_string(seed) + ")");
+            }
+        }
+    }
+    return s;
+}
+
+struct ZoneField {
+    std::vector<std::array<float, zone_count>> weight; ///< per vertex, sums to 1 on reached skin
+    std::vector<float> mask;                           ///< 1 on the face, fading to 0 outside
+};
+
+ZoneField zone_field(const Context& c) {
+    const std::size_t n = c.head.mesh.vertex_count();
+    const auto seeds = zone_seeds(c);
+    const double reach = (face_outer + zone_band) * c.es0 * 4.0;
+    std::array<std::vector<double>, zone_count> d;
+    for (std::size_t z = 0; z < zone_count; ++z) {
+        d[z] = head_detail::geodesic_distances(c.graph, seeds[z], c.skin, reach);
+    }
+    ZoneField f;
+    f.weight.assign(n, {});
+    f.mask.assign(n, 0.0f);
+    for (std::size_t v = 0; v < n; ++v) {
+        double d_min = unreachable;
+        for (std::size_t z = 0; z < zone_count; ++z) {
+            d_min = std::min(d_min, d[z][v]);
+        }
+        if (d_min == unreachable) {
+            continue;
+        }
+        std::array<double, zone_count> raw{};
+        double sum = 0.0;
+        for (std::size_t z = 0; z < zone_count; ++z) {
+            raw[z] = raised_cosine((d[z][v] - d_min) / (zone_band * c.es0));
+            sum += raw[z];
+        }
+        for (std::size_t z = 0; z < zone_count; ++z) {
+            f.weight[v][z] = static_cast<float>(raw[z] / sum);
+        }
+        f.mask[v] = static_cast<float>(
+            raised_cosine((d_min / c.es0 - face_inner) / (face_outer - face_inner)));
+    }
+    return f;
+}
+
+std::vector<RegionWeights> region_weights(const Context& c, const ZoneField& f) {
+    const std::size_t n = c.head.mesh.vertex_count();
+    std::vector<RegionWeights> out(n);
+    for (std::size_t v = 0; v < n; ++v) {
+        if (f.mask[v] <= 0.0f) {
+            continue;
+        }
+        const double left = ramp(c.side_x(v), -midline_half_width, midline_half_width);
+        std::array<std::pair<double, std::size_t>, region_count> w{};
+        for (std::size_t r = 0; r < region_count; ++r) {
+            w[r] = {0.0, r};
+        }
+        for (std::size_t z = 0; z < zone_count; ++z) {
+            const double wz = f.weight[v][z];
+            if (z < bilateral_zones) {
+                w[region_index(zone_region(z, true))].first += wz * left;
+                w[region_index(zone_region(z, false))].first += wz * (1.0 - left);
+            } else {
+                w[region_index(zone_region(z, true))].first += wz;
+            }
+        }
+        std::partial_sort(w.begin(), w.begin() + max_regions_per_vertex, w.end(),
+                          [](const auto& a, const auto& b) { return a.first > b.first; });
+        double kept = 0.0;
+        for (std::size_t k = 0; k < max_regions_per_vertex; ++k) {
+            kept += w[k].first;
+        }
+        std::size_t slot = 0;
+        for (std::size_t k = 0; k < max_regions_per_vertex; ++k) {
+            if (w[k].first <= 0.0) {
+                continue;
+            }
+            out[v].region[slot] = static_cast<std::uint8_t>(w[k].second);
+            out[v].weight[slot] = static_cast<float>(w[k].first / kept * f.mask[v]);
+            ++slot;
+        }
+        if (f.mask[v] >= 1.0f) {
+            // Make face vertices sum to exactly 1 in float (the largest weight absorbs rounding).
+            float sum = 0.0f;
+            for (std::size_t k = 1; k < slot; ++k) {
+                sum += out[v].weight[k];
+            }
+            out[v].weight[0] = 1.0f - sum;
+        }
+    }
+    return out;
+}
+
+// ---- FAP influences ------------------------------------------------------------------------
+
+enum class Side { Mid, Left, Right };
+
+struct FapArea {
+    int fap;                  ///< FAP number
+    double radius;            ///< ES0 units: the raised cosine reaches 0 here
+    std::vector<Zone> excluded; ///< zones the FAP must never move (weight > 0 there: no influence)
+    Side side;
+    int sibling_group;        ///< FAPs of one group share their weight (partition of unity); 0 none
+};
+
+// The FAP areas. Exclusions keep each FAP on its own side of the mouth and eye openings (an
+// upper-lip FAP never moves the lower lip, DESIGN.md); radii are a fraction of ES0 chosen so
+// neighbouring points on one contour overlap (lips ~MW0/4, eyelids ~ the eye's half width).
+std::vector<FapArea> fap_areas() {
+    const std::vector<Zone> upper_lip_only{LowerLipZone, ChinZone};
+    const std::vector<Zone> lower_lip_only{UpperLipZone, NoseZone};
+    const std::vector<Zone> mouth_corner{NoseZone, UpperLid, LowerLid, Brow, Forehead};
+    const std::vector<Zone> upper_lid{LowerLid, Cheek};
+    const std::vector<Zone> lower_lid{UpperLid, Brow, Forehead};
+    const std::vector<Zone> brow{LowerLid, Cheek, UpperLipZone, LowerLipZone};
+    const std::vector<Zone> cheek{Brow, Forehead, UpperLid, LowerLipZone, ChinZone};
+    const std::vector<Zone> nose{LowerLipZone, ChinZone, UpperLid, LowerLid, Forehead};
+    return {
+        {4, 0.30, upper_lip_only, Side::Mid, 1},     {5, 0.30, lower_lip_only, Side::Mid, 2},
+        {6, 0.35, mouth_corner, Side::Left, 0},      {7, 0.35, mouth_corner, Side::Right, 0},
+        {8, 0.25, upper_lip_only, Side::Mid, 1},     {9, 0.25, upper_lip_only, Side::Mid, 1},
+        {10, 0.25, lower_lip_only, Side::Mid, 2},    {11, 0.25, lower_lip_only, Side::Mid, 2},
+        {12, 0.35, mouth_corner, Side::Left, 0},     {13, 0.35, mouth_corner, Side::Right, 0},
+        {16, 0.30, lower_lip_only, Side::Mid, 0},    {17, 0.30, upper_lip_only, Side::Mid, 0},
+        {18, 0.35, lower_lip_only, Side::Mid, 0},    {19, 0.22, upper_lid, Side::Left, 0},
+        {20, 0.22, upper_lid, Side::Right, 0},       {21, 0.18, lower_lid, Side::Left, 0},
+        {22, 0.18, lower_lid, Side::Right, 0},       {31, 0.25, brow, Side::Left, 3},
+        {32, 0.25, brow, Side::Right, 4},            {33, 0.25, brow, Side::Left, 3},
+        {34, 0.25, brow, Side::Right, 4},            {35, 0.25, brow, Side::Left, 3},
+        {36, 0.25, brow, Side::Right, 4},            {37, 0.25, brow, Side::Left, 0},
+        {38, 0.25, brow, Side::Right, 0},            {39, 0.40, cheek, Side::Left, 0},
+        {40, 0.40, cheek, Side::Right, 0},           {41, 0.35, cheek, Side::Left, 0},
+        {42, 0.35, cheek, Side::Right, 0},           {51, 0.30, upper_lip_only, Side::Mid, 5},
+        {52, 0.30, lower_lip_only, Side::Mid, 6},    {53, 0.35, mouth_corner, Side::Left, 0},
+        {54, 0.35, mouth_corner, Side::Right, 0},    {55, 0.25, upper_lip_only, Side::Mid, 5},
+        {56, 0.25, upper_lip_only, Side::Mid, 5},    {57, 0.25, lower_lip_only, Side::Mid, 6},
+        {58, 0.25, lower_lip_only, Side::Mid, 6},    {59, 0.35, mouth_corner, Side::Left, 0},
+        {60, 0.35, mouth_corner, Side::Right, 0},    {61, 0.18, nose, Side::Left, 0},
+        {62, 0.18, nose, Side::Right, 0},            {63, 0.22, nose, Side::Mid, 0},
+        {64, 0.22, nose, Side::Mid, 0},
+    };
+}
+constexpr int ear_faps[] = {65, 66, 67, 68};
+constexpr double ear_radius = 0.35;
+
+std::vector<FapInfluences> fap_influences(const Context& c, const ZoneField& f) {
+    const std::size_t n = c.head.mesh.vertex_count();
+    auto areas = fap_areas();
+    if (c.head.has_ears) {
+        for (int fap : ear_faps) {
+            areas.push_back({fap, ear_radius, {}, fap % 2 == 1 ? Side::Left : Side::Right, 0});
+        }
+    }
+    // Per FAP: raw raised-cosine weights (sparse as a dense vector; n × ~44 floats is small).
+    std::vector<std::vector<float>> raw(areas.size());
+    for (std::size_t a = 0; a < areas.size(); ++a) {
+        const FapArea& area = areas[a];
+        const FapInfo& info = fap_info(area.fap);
+        if (!info.fdp) {
+            continue;
+        }
+        const auto fv = c.head.fdp_vertex.find(*info.fdp);
+        if (fv == c.head.fdp_vertex.end()) {
+            throw_input(c.source + ": FAP " + std::to_string(area.fap) + " needs feature point " +
+                        info.fdp->to_string());
+        }
+        std::vector<std::uint8_t> allowed = c.skin;
+        const bool ear = area.fap >= 65;
+        for (std::size_t v = 0; v < n; ++v) {
+            if (allowed[v] == 0) {
+                continue;
+            }
+            if (ear) {
+                // Ears move only off the face proper.
+                allowed[v] = f.mask[v] > 0.0f ? 0 : 1;
+                continue;
+            }
+            for (Zone z : area.excluded) {
+                if (f.weight[v][z] > 0.0f) {
+                    allowed[v] = 0;
+                }
+            }
+        }
+        allowed[fv->second] = c.skin[fv->second];
+        const double radius = area.radius * c.es0;
+        const std::uint32_t seed[] = {fv->second};
+        const auto d = head_detail::geodesic_distances(c.graph, seed, allowed, radius);
+        raw[a].assign(n, 0.0f);
+        for (std::size_t v = 0; v < n; ++v) {
+            if (d[v] == unreachable) {
+                continue;
+            }
+            double w = raised_cosine(d[v] / radius);
+            if (area.side != Side::Mid) {
+                const double left = ramp(c.side_x(v), -midline_half_width, midline_half_width);
+                w *= area.side == Side::Left ? left : 1.0 - left;
+            }
+            raw[a][v] = static_cast<float>(w);
+        }
+    }
+    std::vector<FapInfluences> out(n);
+    for (std::size_t v = 0; v < n; ++v) {
+        // Siblings along one contour share: their weights sum to at most 1, so moving all points
+        // of a contour by the same amount moves the skin between them by that amount, not more.
+        std::map<int, float> group_sum;
+        for (std::size_t a = 0; a < areas.size(); ++a) {
+            if (!raw[a].empty() && areas[a].sibling_group != 0) {
+                group_sum[areas[a].sibling_group] += raw[a][v];
+            }
+        }
+        std::vector<std::pair<float, int>> w;
+        for (std::size_t a = 0; a < areas.size(); ++a) {
+            if (raw[a].empty() || raw[a][v] <= 0.0f) {
+                continue;
+            }
+            float x = raw[a][v];
+            if (areas[a].sibling_group != 0) {
+                x /= std::max(1.0f, group_sum[areas[a].sibling_group]);
+            }
+            w.emplace_back(x, areas[a].fap);
+        }
+        std::sort(w.begin(), w.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+        for (std::size_t k = 0; k < std::min(w.size(), max_faps_per_vertex); ++k) {
+            out[v].fap[k] = static_cast<std::uint8_t>(w[k].second - 1);
+            out[v].weight[k] = std::min(1.0f, w[k].first);
+        }
+    }
+    return out;
+}
+
+// ---- rigid parts ---------------------------------------------------------------------------
+
+// Least-squares sphere through the eyeball's vertices (|p|² = 2 c·p + k); the vertex centroid
+// would sit in front of the centre, since the iris and cornea add vertices at the front.
+glm::vec3 sphere_centre(const HeadMesh& mesh, Part part, const std::string& source) {
+    std::vector<glm::dvec3> pts;
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+        if (mesh.parts[v] == part) {
+            pts.emplace_back(mesh.positions[v]);
+        }
+    }
+    if (pts.size() < 4) {
+        throw_input(source + ": the head has no " + std::string(part_name(part)) + " eyeball");
+    }
+    Eigen::MatrixXd a(static_cast<Eigen::Index>(pts.size()), 4);
+    Eigen::VectorXd b(static_cast<Eigen::Index>(pts.size()));
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        const auto r = static_cast<Eigen::Index>(i);
+        a(r, 0) = 2 * pts[i].x;
+        a(r, 1) = 2 * pts[i].y;
+        a(r, 2) = 2 * pts[i].z;
+        a(r, 3) = 1.0;
+        b(r) = glm::dot(pts[i], pts[i]);
+    }
+    const Eigen::Vector4d x = a.colPivHouseholderQr().solve(b);
+    return glm::vec3(glm::dvec3(x(0), x(1), x(2)));
+}
+
+void rigid_parts(const Context& c, const ZoneField& f, RigidParts& rigid) {
+    const HeadMesh& mesh = c.head.mesh;
+    const std::size_t n = mesh.vertex_count();
+    rigid.eye_centre[0] = sphere_centre(mesh, Part::EyeLeft, c.source);
+    rigid.eye_centre[1] = sphere_centre(mesh, Part::EyeRight, c.source);
+
+    // Jaw pivot: the temporomandibular joint sits just in front of the ear, at about the height
+    // of the ear's lower attachment. With ears: midway between the ears' attachment points
+    // (10.7-10.10) in height, 0.1 ES0 in front of them. Without: above the jaw corners 2.13/2.14.
+    glm::dvec3 pivot;
+    if (c.head.has_ears) {
+        const glm::dvec3 lo = mid(c.fdp(10, 7), c.fdp(10, 8));
+        const glm::dvec3 hi = mid(c.fdp(10, 9), c.fdp(10, 10));
+        pivot = glm::dvec3(0.0, 0.65 * lo.y + 0.35 * hi.y, 0.5 * (lo.z + hi.z) + 0.1 * c.es0);
+    } else {
+        const glm::dvec3 corner = mid(c.fdp(2, 13), c.fdp(2, 14));
+        pivot = glm::dvec3(0.0, corner.y + 0.5 * c.es0, corner.z);
+    }
+    pivot.x = c.head.frame.origin.x;
+    rigid.jaw_pivot = glm::vec3(pivot);
+
+    // Jaw weights: everything below the lip line, seen from the pivot in the sagittal plane,
+    // follows the jaw; the lip zones override (the whole lower lip follows, the upper lip never).
+    const glm::dvec3 lip_line = mid(c.fdp(2, 2), c.fdp(2, 3));
+    const double lip_angle = std::atan2(lip_line.y - pivot.y, lip_line.z - pivot.z);
+    constexpr double angle_band = 8.0 * std::numbers::pi / 180.0;
+    const double chin_y = c.fdp(2, 1).y;
+    rigid.jaw_weight.assign(n, 0.0f);
+    for (std::size_t v = 0; v < n; ++v) {
+        const Part part = mesh.parts[v];
+        const glm::dvec3 p(mesh.positions[v]);
+        if (part == Part::TeethLower) {
+            rigid.jaw_weight[v] = 1.0f;
+            continue;
+        }
+        if (part != Part::Skin && part != Part::Tongue && part != Part::MouthSocket) {
+            continue;
+        }
+        const double angle = std::atan2(p.y - pivot.y, p.z - pivot.z);
+        double w = ramp(lip_angle - angle, 0.0, angle_band);
+        w *= ramp(p.z - pivot.z, -0.1 * c.es0, 0.25 * c.es0); // nothing behind the joint
+        if (part == Part::Skin) {
+            w *= ramp(p.y - chin_y, -0.8 * c.es0, 0.0); // the throat follows less and less
+            const auto& z = f.weight[v];
+            const double mask = f.mask[v];
+            w *= std::clamp(1.0 - mask * (z[UpperLipZone] + z[NoseZone]), 0.0, 1.0);
+            w = std::max(w, mask * (z[LowerLipZone] + z[ChinZone]));
+        }
+        rigid.jaw_weight[v] = static_cast<float>(std::clamp(w, 0.0, 1.0));
+    }
+
+    // Head pivot: 7.1 in fdp.json is the skin vertex at the nape at skull-base height; the spine
+    // is inside the neck, a third of the way from the nape to the chin in depth.
+    const glm::dvec3 nape = c.fdp(7, 1);
+    rigid.head_pivot =
+        glm::vec3(glm::dvec3(c.head.frame.origin.x, nape.y, nape.z + (c.fdp(2, 1).z - nape.z) / 3));
+    float bottom = 1e30f;
+    for (const auto& p : mesh.positions) {
+        bottom = std::min(bottom, p.y);
+    }
+    const double drop = rigid.head_pivot.y - bottom;
+    rigid.head_weight.assign(n, 0.0f);
+    for (std::size_t v = 0; v < n; ++v) {
+        const double below = rigid.head_pivot.y - mesh.positions[v].y;
+        rigid.head_weight[v] = static_cast<float>(drop > 0 ? raised_cosine(below / (0.85 * drop))
+                                                           : 1.0);
+    }
+}
+
+} // namespace
+
+void derive_head_data(HeadAsset& head, std::string_view source) {
+    const std::string src(source);
+    validate_fdps(head.fdp_vertex, head.has_ears, head.mesh.vertex_count(), src);
+    head.fdp_positions.clear();
+    for (const auto& [id, v] : head.fdp_vertex) {
+        head.fdp_positions[id] = glm::dvec3(head.mesh.positions[v]);
+    }
+    head.fapu = compute_fapu(head.fdp_positions, src);
+    head.frame = face_frame_from_fdps(head.fdp_positions, src);
+
+    Context c{head, src};
+    c.es0 = head.fapu.es0;
+    c.graph = head_detail::build_edge_graph(head.mesh.positions, head.mesh.indices);
+    c.skin.resize(head.mesh.vertex_count());
+    for (std::size_t v = 0; v < head.mesh.vertex_count(); ++v) {
+        c.skin[v] = head.mesh.parts[v] == Part::Skin ? 1 : 0;
+    }
+    const ZoneField f = zone_field(c);
+    head.regions = region_weights(c, f);
+    head.influences = fap_influences(c, f);
+    rigid_parts(c, f, head.rigid);
+}
+
+} // namespace quadface
