@@ -4,7 +4,8 @@ include(GoogleTest)
 # Unit tests: no device needed. One executable for all of tests/unit/*_test.cpp.
 file(GLOB QUADFACE_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
 add_executable(quadface_unit_tests ${QUADFACE_UNIT_TESTS})
-target_link_libraries(quadface_unit_tests PRIVATE quadface_engine nlohmann_json::nlohmann_json
+target_link_libraries(quadface_unit_tests PRIVATE quadface_engine quadface_import
+    nlohmann_json::nlohmann_json
     Eigen3::Eigen GTest::gtest GTest::gtest_main)
 target_include_directories(quadface_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src
     ${PROJECT_SOURCE_DIR}/tests)

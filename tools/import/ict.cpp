@@ -100,11 +100,9 @@ fs::path extract_archive(const fs::path& archive, const fs::path& cache_dir,
 // (measured on the neutral mesh: four islands of 424, 451, 301 and 57 vertices; the gum arches
 // are wider and the floor of the mouth ends further forward).
 void split_tongue(const ObjMesh& obj, const fs::path& obj_path, HeadMesh& mesh) {
-    (void)obj_path;
     const std::uint32_t lo = 14062, hi = 17038;
     // Re-read face texcoord indices: islands need vt connectivity, which ObjMesh flattens.
     std::ifstream in(obj_path);
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> vv_vt; // (vertex, vt) per face corner
     std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> faces;
     std::string line;
     while (std::getline(in, line)) {

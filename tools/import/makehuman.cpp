@@ -23,9 +23,10 @@ namespace fs = std::filesystem;
 namespace {
 
 // The neck cut: a horizontal plane this far below the top of the head (metres, source units).
-// heads.md §2 measured the crop above y = 1.45 m of the 1.66 m body: ears and full neck, above
-// the shoulders' slope. The plane is snapped to the lowest kept ring, so the cap is flat.
-constexpr float neck_cut_below_top_m = 0.205f;
+// heads.md §2 measured crops above y = 1.45 m and 1.40 m of the 1.66 m body; 1.45 m leaves no
+// neck below the chin (seen on the overlay), so the cut is at about 1.42 m, above the shoulders'
+// slope. The plane is snapped to the lowest kept ring, so the cap is flat.
+constexpr float neck_cut_below_top_m = 0.24f;
 
 struct Welded {
     std::vector<glm::vec3> positions;
@@ -123,9 +124,6 @@ HeadAsset import_makehuman(const fs::path& source) {
     HeadAsset head;
     head.name = "makehuman";
     HeadMesh& mesh = head.mesh;
-    for (std::uint32_t v : kept_tris) {
-        (void)v;
-    }
     std::vector<bool> used(b.positions.size(), false);
     for (std::uint32_t v : kept_tris) {
         used[v] = true;

@@ -68,8 +68,8 @@ Region zone_region(std::size_t zone, bool left) {
 // the face proper is everything within `face_inner` of a zone seed and fades to nothing at
 // `face_outer`; left and right blend over ±`midline_half_width` about the face frame's x = 0.
 constexpr double zone_band = 0.15;
-constexpr double face_inner = 0.30;
-constexpr double face_outer = 0.60;
+constexpr double face_inner = 0.40;
+constexpr double face_outer = 0.75;
 constexpr double midline_half_width = 0.08;
 
 struct Context {
@@ -296,6 +296,7 @@ std::vector<FapInfluences> fap_influences(const Context& c, const ZoneField& f) 
     }
     // Per FAP: raw raised-cosine weights (sparse as a dense vector; n × ~44 floats is small).
     std::vector<std::vector<float>> raw(areas.size());
+    std::vector<std::vector<float>> dist(areas.size());
     for (std::size_t a = 0; a < areas.size(); ++a) {
         const FapArea& area = areas[a];
         const FapInfo& info = fap_info(area.fap);
@@ -329,10 +330,12 @@ std::vector<FapInfluences> fap_influences(const Context& c, const ZoneField& f) 
         const std::uint32_t seed[] = {fv->second};
         const auto d = head_detail::geodesic_distances(c.graph, seed, allowed, radius);
         raw[a].assign(n, 0.0f);
+        dist[a].assign(n, 0.0f);
         for (std::size_t v = 0; v < n; ++v) {
             if (d[v] == unreachable) {
                 continue;
             }
+            dist[a][v] = static_cast<float>(d[v] / c.es0);
             double w = raised_cosine(d[v] / radius);
             if (area.side != Side::Mid) {
                 const double left = ramp(c.side_x(v), -midline_half_width, midline_half_width);
@@ -343,12 +346,16 @@ std::vector<FapInfluences> fap_influences(const Context& c, const ZoneField& f) 
     }
     std::vector<FapInfluences> out(n);
     for (std::size_t v = 0; v < n; ++v) {
-        // Siblings along one contour share: their weights sum to at most 1, so moving all points
-        // of a contour by the same amount moves the skin between them by that amount, not more.
-        std::map<int, float> group_sum;
+        // Siblings along one contour share the skin between their points: inverse-square-distance
+        // shares (exactly 1 at a FAP's own point) times the largest raised cosine of the group, so
+        // moving every point of a contour by the same amount moves the skin between them by that
+        // amount, not by the sum of the overlapping falloffs.
+        std::map<int, std::pair<float, float>> group; // share sum, envelope
         for (std::size_t a = 0; a < areas.size(); ++a) {
-            if (!raw[a].empty() && areas[a].sibling_group != 0) {
-                group_sum[areas[a].sibling_group] += raw[a][v];
+            if (!raw[a].empty() && raw[a][v] > 0.0f && areas[a].sibling_group != 0) {
+                auto& g = group[areas[a].sibling_group];
+                g.first += 1.0f / (dist[a][v] * dist[a][v] + 1e-8f);
+                g.second = std::max(g.second, raw[a][v]);
             }
         }
         std::vector<std::pair<float, int>> w;
@@ -358,7 +365,8 @@ std::vector<FapInfluences> fap_influences(const Context& c, const ZoneField& f) 
             }
             float x = raw[a][v];
             if (areas[a].sibling_group != 0) {
-                x /= std::max(1.0f, group_sum[areas[a].sibling_group]);
+                const auto& g = group[areas[a].sibling_group];
+                x = g.second / (dist[a][v] * dist[a][v] + 1e-8f) / g.first;
             }
             w.emplace_back(x, areas[a].fap);
         }
@@ -480,7 +488,7 @@ void derive_head_data(HeadAsset& head, std::string_view source) {
     head.fapu = compute_fapu(head.fdp_positions, src);
     head.frame = face_frame_from_fdps(head.fdp_positions, src);
 
-    Context c{head, src};
+    Context c{head, src, 1.0, {}, {}};
     c.es0 = head.fapu.es0;
     c.graph = head_detail::build_edge_graph(head.mesh.positions, head.mesh.indices);
     c.skin.resize(head.mesh.vertex_count());

@@ -11,6 +11,7 @@
 
 #include <glm/common.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -75,16 +76,16 @@ struct GlbReader {
     const tinygltf::Model& model;
     const std::string& file;
 
-    // Copies accessor `index` into `out` after checking type, component, count and bounds.
+    // The accessor's `count` elements of `components` scalars each, after checking its type,
+    // component type, count and bounds. Data written by save_head is tightly packed.
     template <typename T>
-    void read(int index, int type, int components, std::size_t count, std::vector<T>& out,
-              const char* what) const {
+    std::vector<T> read(int index, int type, std::size_t components, std::size_t count,
+                        const char* what) const {
         if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size()) {
             throw_input(file + ": " + what + " accessor is missing");
         }
         const auto& a = model.accessors[static_cast<std::size_t>(index)];
-        if (a.type != type || a.componentType != Attr<typename T::value_type>::component ||
-            a.count != count / static_cast<std::size_t>(components) * 1 ||
+        if (a.type != type || a.componentType != Attr<T>::component || a.count != count ||
             a.bufferView < 0 || static_cast<std::size_t>(a.bufferView) >= model.bufferViews.size()) {
             throw_input(file + ": " + what + " accessor has the wrong type or count");
         }
@@ -93,28 +94,27 @@ struct GlbReader {
             throw_input(file + ": " + what + " names a missing buffer");
         }
         const auto& buffer = model.buffers[static_cast<std::size_t>(view.buffer)].data;
-        const std::size_t bytes = count * sizeof(typename T::value_type);
+        const std::size_t bytes = count * components * sizeof(T);
         const std::size_t begin = view.byteOffset + a.byteOffset;
-        const std::size_t stride = view.byteStride;
-        if (stride != 0 && stride != static_cast<std::size_t>(components) *
-                                          sizeof(typename T::value_type)) {
+        if (view.byteStride != 0 && view.byteStride != components * sizeof(T)) {
             throw_input(file + ": " + what + " is interleaved; quadface writes packed data");
         }
         if (begin + bytes > buffer.size() || a.byteOffset + bytes > view.byteLength) {
             throw_input(file + ": " + what + " runs past the end of its buffer");
         }
-        out.resize(count / static_cast<std::size_t>(components) == 0 ? 0 : out.size());
-        std::vector<typename T::value_type> flat(count);
+        std::vector<T> flat(count * components);
         std::memcpy(flat.data(), buffer.data() + begin, bytes);
-        out.clear();
-        out.reserve(count / static_cast<std::size_t>(components));
-        for (std::size_t i = 0; i + static_cast<std::size_t>(components) <= flat.size();
-             i += static_cast<std::size_t>(components)) {
-            T item{};
-            for (int k = 0; k < components; ++k) {
-                item[static_cast<std::size_t>(k)] = flat[i + static_cast<std::size_t>(k)];
+        return flat;
+    }
+    template <typename V> void read_vectors(int index, int type, std::size_t count,
+                                            std::vector<V>& out, const char* what) const {
+        constexpr auto c = static_cast<std::size_t>(V::length());
+        const auto flat = read<float>(index, type, c, count, what);
+        out.resize(count);
+        for (std::size_t i = 0; i < count; ++i) {
+            for (std::size_t k = 0; k < c; ++k) {
+                out[i][static_cast<glm::length_t>(k)] = flat[i * c + k];
             }
-            out.push_back(item);
         }
     }
 };
@@ -336,29 +336,26 @@ HeadAsset load_head(const std::string& dir) {
         auto it = prim.attributes.find(name);
         return it == prim.attributes.end() ? -1 : it->second;
     };
-    std::vector<glm::vec3> positions;
     HeadMesh& mesh = head.mesh;
-    r.read(attr("POSITION"), TINYGLTF_TYPE_VEC3, 3, n * 3, mesh.positions, "POSITION");
-    (void)positions;
-    r.read(attr("NORMAL"), TINYGLTF_TYPE_VEC3, 3, n * 3, mesh.normals, "NORMAL");
+    r.read_vectors(attr("POSITION"), TINYGLTF_TYPE_VEC3, n, mesh.positions, "POSITION");
+    r.read_vectors(attr("NORMAL"), TINYGLTF_TYPE_VEC3, n, mesh.normals, "NORMAL");
     if (attr("TEXCOORD_0") >= 0) {
-        r.read(attr("TEXCOORD_0"), TINYGLTF_TYPE_VEC2, 2, n * 2, mesh.uvs, "TEXCOORD_0");
+        r.read_vectors(attr("TEXCOORD_0"), TINYGLTF_TYPE_VEC2, n, mesh.uvs, "TEXCOORD_0");
     }
     if (attr("COLOR_0") >= 0) {
-        r.read(attr("COLOR_0"), TINYGLTF_TYPE_VEC3, 3, n * 3, mesh.albedo, "COLOR_0");
+        r.read_vectors(attr("COLOR_0"), TINYGLTF_TYPE_VEC3, n, mesh.albedo, "COLOR_0");
     }
     for (const auto& p : mesh.positions) {
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
             throw_input(glb_file + ": POSITION holds a non-finite value");
         }
     }
-    std::vector<glm::vec<1, std::uint8_t>> parts;
-    r.read(attr("_PART"), TINYGLTF_TYPE_SCALAR, 1, n, parts, "_PART");
-    for (const auto& p : parts) {
-        if (p[0] >= part_count) {
-            throw_input(glb_file + ": _PART holds an unknown part " + std::to_string(p[0]));
+    const auto parts = r.read<std::uint8_t>(attr("_PART"), TINYGLTF_TYPE_SCALAR, 1, n, "_PART");
+    for (const auto p : parts) {
+        if (p >= part_count) {
+            throw_input(glb_file + ": _PART holds an unknown part " + std::to_string(p));
         }
-        mesh.parts.push_back(static_cast<Part>(p[0]));
+        mesh.parts.push_back(static_cast<Part>(p));
     }
     if (prim.indices < 0 ||
         static_cast<std::size_t>(prim.indices) >= model.accessors.size()) {
@@ -463,17 +460,15 @@ HeadAsset load_head(const std::string& dir) {
     head.rigid.eye_centre[1] = glm::vec3(at(rg, "eye_centre_right", dw + ".rigid"));
     head.rigid.head_pivot = glm::vec3(at(rg, "head_pivot", dw + ".rigid"));
 
-    std::vector<glm::vec<4, std::uint8_t>> rid, fid0, fid1;
-    std::vector<glm::vec4> rw, fw0, fw1;
-    std::vector<glm::vec1> jw, hw;
-    r.read(attr("_REGION_IDS"), TINYGLTF_TYPE_VEC4, 4, n * 4, rid, "_REGION_IDS");
-    r.read(attr("_REGION_WEIGHTS"), TINYGLTF_TYPE_VEC4, 4, n * 4, rw, "_REGION_WEIGHTS");
-    r.read(attr("_FAP_IDS_0"), TINYGLTF_TYPE_VEC4, 4, n * 4, fid0, "_FAP_IDS_0");
-    r.read(attr("_FAP_IDS_1"), TINYGLTF_TYPE_VEC4, 4, n * 4, fid1, "_FAP_IDS_1");
-    r.read(attr("_FAP_WEIGHTS_0"), TINYGLTF_TYPE_VEC4, 4, n * 4, fw0, "_FAP_WEIGHTS_0");
-    r.read(attr("_FAP_WEIGHTS_1"), TINYGLTF_TYPE_VEC4, 4, n * 4, fw1, "_FAP_WEIGHTS_1");
-    r.read(attr("_JAW_WEIGHT"), TINYGLTF_TYPE_SCALAR, 1, n, jw, "_JAW_WEIGHT");
-    r.read(attr("_HEAD_WEIGHT"), TINYGLTF_TYPE_SCALAR, 1, n, hw, "_HEAD_WEIGHT");
+    const int v4 = TINYGLTF_TYPE_VEC4, sc = TINYGLTF_TYPE_SCALAR;
+    const auto rid = r.read<std::uint8_t>(attr("_REGION_IDS"), v4, 4, n, "_REGION_IDS");
+    const auto rw = r.read<float>(attr("_REGION_WEIGHTS"), v4, 4, n, "_REGION_WEIGHTS");
+    const auto fid0 = r.read<std::uint8_t>(attr("_FAP_IDS_0"), v4, 4, n, "_FAP_IDS_0");
+    const auto fid1 = r.read<std::uint8_t>(attr("_FAP_IDS_1"), v4, 4, n, "_FAP_IDS_1");
+    const auto fw0 = r.read<float>(attr("_FAP_WEIGHTS_0"), v4, 4, n, "_FAP_WEIGHTS_0");
+    const auto fw1 = r.read<float>(attr("_FAP_WEIGHTS_1"), v4, 4, n, "_FAP_WEIGHTS_1");
+    const auto jw = r.read<float>(attr("_JAW_WEIGHT"), sc, 1, n, "_JAW_WEIGHT");
+    const auto hw = r.read<float>(attr("_HEAD_WEIGHT"), sc, 1, n, "_HEAD_WEIGHT");
     head.regions.resize(n);
     head.influences.resize(n);
     head.rigid.jaw_weight.resize(n);
@@ -487,13 +482,13 @@ HeadAsset load_head(const std::string& dir) {
     for (std::size_t i = 0; i < n; ++i) {
         float sum = 0.0f;
         for (std::size_t k = 0; k < 4; ++k) {
-            const auto id = rid[i][static_cast<glm::length_t>(k)];
+            const auto id = rid[i * 4 + k];
             if (id != no_region && id >= region_count) {
                 throw_input(glb_file + ": _REGION_IDS holds an unknown region");
             }
             head.regions[i].region[k] = id;
             head.regions[i].weight[k] =
-                unit_weight(rw[i][static_cast<glm::length_t>(k)], "_REGION_WEIGHTS");
+                unit_weight(rw[i * 4 + k], "_REGION_WEIGHTS");
             sum += head.regions[i].weight[k];
         }
         if (sum > 1.0f + 1e-4f) {
@@ -501,18 +496,17 @@ HeadAsset load_head(const std::string& dir) {
                         " sum to more than 1");
         }
         for (std::size_t k = 0; k < 8; ++k) {
-            const auto& ids = k < 4 ? fid0[i] : fid1[i];
-            const auto& ws = k < 4 ? fw0[i] : fw1[i];
-            const auto id = ids[static_cast<glm::length_t>(k % 4)];
+            const auto id = (k < 4 ? fid0 : fid1)[i * 4 + k % 4];
+            const float weight = (k < 4 ? fw0 : fw1)[i * 4 + k % 4];
             if (id != no_fap && id >= fap_count) {
                 throw_input(glb_file + ": _FAP_IDS holds an unknown FAP");
             }
             head.influences[i].fap[k] = id;
             head.influences[i].weight[k] =
-                unit_weight(ws[static_cast<glm::length_t>(k % 4)], "_FAP_WEIGHTS");
+                unit_weight(weight, "_FAP_WEIGHTS");
         }
-        head.rigid.jaw_weight[i] = unit_weight(jw[i][0], "_JAW_WEIGHT");
-        head.rigid.head_weight[i] = unit_weight(hw[i][0], "_HEAD_WEIGHT");
+        head.rigid.jaw_weight[i] = unit_weight(jw[i], "_JAW_WEIGHT");
+        head.rigid.head_weight[i] = unit_weight(hw[i], "_HEAD_WEIGHT");
     }
     return head;
 }
