@@ -6,6 +6,8 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git xz-utils ca-certificates
+  # the sanitizer and fuzzing build (tools/run-tests.sh, tools/fuzz-smoke.sh): clang, libFuzzer
+  clang-14 libclang-rt-14-dev
   # Vulkan: loader, headers, lavapipe (CPU device), validation, tools, shader compiler
   libvulkan-dev libvulkan1 mesa-vulkan-drivers vulkan-tools vulkan-validationlayers
   glslang-tools spirv-tools

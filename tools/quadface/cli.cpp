@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 namespace quadface::cli {
@@ -151,8 +152,10 @@ double Args::get_double(std::string_view name, double fallback, double min, doub
     const std::string what = "--" + std::string(name);
     const double value = parse_double(*text, what);
     if (value < min || value > max) {
-        throw_usage(what + ": " + *text + " is out of range [" + std::to_string(min) + ", " +
-                    std::to_string(max) + "]");
+        // %g: std::to_string would print a bound of 1e-12 as 0.000000.
+        char bounds[64];
+        std::snprintf(bounds, sizeof bounds, "[%g, %g]", min, max);
+        throw_usage(what + ": " + *text + " is out of range " + bounds);
     }
     return value;
 }
