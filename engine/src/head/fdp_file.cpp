@@ -95,7 +95,8 @@ FdpFile read_fdp_file(const std::string& path, std::size_t vertex_count) {
     if (!doc.is_object()) {
         throw_input(path + ": expected a JSON object");
     }
-    if (doc.value("schema", std::string{}) != "quadface.fdp") {
+    // Not doc.value(): it throws nlohmann's type_error when "schema" is not a string.
+    if (!doc.contains("schema") || doc["schema"] != "quadface.fdp") {
         throw_input(path + ": \"schema\" must be \"quadface.fdp\"");
     }
     if (!doc.contains("version") || !doc["version"].is_number_integer() ||

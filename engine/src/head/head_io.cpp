@@ -94,6 +94,12 @@ struct GlbReader {
             throw_input(file + ": " + what + " names a missing buffer");
         }
         const auto& buffer = model.buffers[static_cast<std::size_t>(view.buffer)].data;
+        // Bound every term by the buffer size first, so the sums and products below cannot wrap
+        // (a huge vertex_count or byteOffset would otherwise pass the end check).
+        if (count > buffer.size() / (components * sizeof(T)) || view.byteOffset > buffer.size() ||
+            a.byteOffset > buffer.size()) {
+            throw_input(file + ": " + what + " runs past the end of its buffer");
+        }
         const std::size_t bytes = count * components * sizeof(T);
         const std::size_t begin = view.byteOffset + a.byteOffset;
         if (view.byteStride != 0 && view.byteStride != components * sizeof(T)) {
@@ -301,7 +307,8 @@ HeadAsset load_head(const std::string& dir) {
                     " a head directory made by 'quadface import'?)");
     }
     const nlohmann::json doc = read_json_file(json_file);
-    if (!doc.is_object() || doc.value("schema", std::string{}) != "quadface.head") {
+    // Not doc.value(): it throws nlohmann's type_error when "schema" is not a string.
+    if (!doc.is_object() || !doc.contains("schema") || doc["schema"] != "quadface.head") {
         throw_input(json_file + ": \"schema\" must be \"quadface.head\"");
     }
     if (!doc.contains("version") || !doc["version"].is_number_integer() ||
@@ -373,7 +380,14 @@ HeadAsset load_head(const std::string& dir) {
             throw_input(glb_file + ": indices must be 32-bit unsigned scalars");
         }
         const auto& view = model.bufferViews[static_cast<std::size_t>(a.bufferView)];
-        const auto& buffer = model.buffers.at(static_cast<std::size_t>(view.buffer)).data;
+        if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model.buffers.size()) {
+            throw_input(glb_file + ": indices name a missing buffer");
+        }
+        const auto& buffer = model.buffers[static_cast<std::size_t>(view.buffer)].data;
+        if (index_count > buffer.size() / 4 || view.byteOffset > buffer.size() ||
+            a.byteOffset > buffer.size()) {
+            throw_input(glb_file + ": indices run past the end of the buffer");
+        }
         const std::size_t begin = view.byteOffset + a.byteOffset;
         if (begin + index_count * 4 > buffer.size()) {
             throw_input(glb_file + ": indices run past the end of the buffer");
@@ -393,7 +407,10 @@ HeadAsset load_head(const std::string& dir) {
         throw_input(json_file + ": \"triangle_count\" does not match " + glb_file);
     }
 
-    head.has_ears = doc.value("ears", false);
+    if (doc.contains("ears") && !doc["ears"].is_boolean()) {
+        throw_input(json_file + ": \"ears\" must be true or false");
+    }
+    head.has_ears = doc.contains("ears") && doc["ears"].get<bool>();
     if (doc.contains("provenance")) {
         if (!doc["provenance"].is_object()) {
             throw_input(json_file + ": \"provenance\" must be an object of strings");
@@ -413,7 +430,7 @@ HeadAsset load_head(const std::string& dir) {
         if (!id) {
             throw_input(json_file + ": \"" + key + "\" is not an MPEG-4 feature point");
         }
-        if (!value.is_number_unsigned()) {
+        if (!value.is_number_unsigned() || value.get<std::uint64_t>() > 0xffffffffULL) {
             throw_input(json_file + ": feature point " + key + " must be a vertex index");
         }
         head.fdp_vertex[*id] = value.get<std::uint32_t>();

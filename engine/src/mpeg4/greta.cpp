@@ -41,7 +41,8 @@ const json& object_field(const json& doc, const char* key, const std::string& wh
 }
 
 void check_schema(const json& doc, const char* schema, const std::string& path) {
-    if (!doc.is_object() || doc.value("schema", "") != schema) {
+    // Not doc.value(): it throws nlohmann's type_error when "schema" is not a string.
+    if (!doc.is_object() || !doc.contains("schema") || doc["schema"] != schema) {
         throw_input(path + ": schema must be \"" + schema + "\"");
     }
     if (!doc.contains("version") || doc["version"] != 1) {
