@@ -193,7 +193,26 @@ struct Case {
     int exit_code;
     std::vector<std::string> message;          ///< substrings of the one stderr line
     std::string env = {};                      ///< "VAR=value ..." for the run
+    bool needs_head = false; ///< import the MakeHuman head into head/ first (part of "before")
 };
+
+/// The project's MakeHuman feature points with one entry removed (a head missing an FDP).
+std::string makehuman_fdps_without(const std::string& id) {
+    std::ifstream in(std::string(QUADFACE_SOURCE_DIR) + "/scenes/heads/makehuman/fdp.json");
+    json doc = json::parse(in);
+    doc["fdp"].erase(id);
+    return doc.dump(2);
+}
+
+/// A head.json for a mesh that is not there or not valid; `change` edits one field.
+std::string head_json(const std::string& pointer = "", json value = nullptr) {
+    json doc{{"schema", "quadface.head"}, {"version", 1},     {"name", "broken"},
+             {"mesh", "head.glb"},        {"vertex_count", 3}, {"fdp", json::object()}};
+    if (!pointer.empty()) {
+        doc[json::json_pointer(pointer)] = std::move(value);
+    }
+    return doc.dump(2);
+}
 
 std::vector<Case> catalogue() {
     const std::string fdt = fdt_doc().dump(2);
@@ -328,6 +347,46 @@ std::vector<Case> catalogue() {
         {"OutputDirectoryUnwritable", {{"c.json", corr}}, "fit c.json -o /proc/quadface.json", 2,
          {"/proc/quadface.json"}},
 
+        // -- import: head sources and feature points --
+        {"ImportNoKind", {}, "import -o out", 2, {"expected one head kind"}},
+        {"ImportUnknownKind", {}, "import gargoyle -o out", 2, {"unknown head kind 'gargoyle'"}},
+        {"ImportWithoutOutput", {}, "import makehuman", 2, {"-o DIR is required"}},
+        {"ImportMissingSource", {}, "import makehuman -o out --source nothere.zae", 2,
+         {"nothere.zae"}},
+        {"ImportMissingIctArchive", {}, "import ict -o out --source nothere.tar.xz --cache c",
+         2, {"nothere.tar.xz"}},
+        {"ImportHeadMissingAnFdp", {{"fdp.json", makehuman_fdps_without("2.1")}},
+         "import makehuman -o . --fdp fdp.json", 2, {"fdp.json", "2.1", "missing"}},
+        {"ImportFdpFileMalformed", {{"fdp.json", "{\"schema\": \"quadface.fdp\", "}},
+         "import makehuman -o . --fdp fdp.json", 2, {"fdp.json", "malformed JSON"}},
+        {"ImportOutputIsAFile", {{"out", "x"}}, "import makehuman -o out", 2,
+         {"out", "cannot create the head directory"}},
+        {"ImportHeadJsonIsADirectory", {{"out/head.json/keep", "x"}}, "import makehuman -o out",
+         2, {"out/head.json", "is a directory"}},
+
+        // -- info: head directories --
+        {"InfoNoHead", {}, "info", 2, {"expected one head directory"}},
+        {"InfoNotADirectory", {}, "info nothere", 2, {"nothere", "not a head directory"}},
+        {"InfoEmptyDirectory", {{"h/readme.txt", "x"}}, "info h", 2,
+         {"h/head.json", "not found"}},
+        {"InfoHeadJsonMalformed", {{"h/head.json", "{\"schema\": "}}, "info h", 2,
+         {"h/head.json", "malformed JSON"}},
+        {"InfoHeadSchemaWrongType", {{"h/head.json", head_json("/schema", 5)}}, "info h", 2,
+         {"h/head.json", "schema"}},
+        {"InfoHeadMeshMissing", {{"h/head.json", head_json()}}, "info h", 2,
+         {"h/head.glb", "not found"}},
+        {"InfoHeadMeshNotGltf", {{"h/head.json", head_json()}, {"h/head.glb", "glTF? no"}},
+         "info h", 2, {"h/head.glb", "malformed glTF"}},
+        {"InfoHeadVertexCountNegative", {{"h/head.json", head_json("/vertex_count", -3)}},
+         "info h", 2, {"h/head.json", "vertex_count"}},
+        {"InfoOverlayZeroSize", {}, "info head --overlay o.png --overlay-size 0", 2,
+         {"--overlay-size", "0"}, "", true},
+        {"InfoOverlayHugeSize", {}, "info head --overlay o.png --overlay-size 100000", 2,
+         {"--overlay-size", "100000"}, "", true},
+        {"InfoOverlayUnknownFormat", {}, "info head --overlay o.xyz", 2, {"o.xyz"}, "", true},
+        {"InfoOverlayIsADirectory", {{"o.png/keep", "x"}}, "info head --overlay o.png", 2,
+         {"o.png", "is a directory"}, "", true},
+
         // -- job files --
         {"JobMissingFile", {}, "job nothere.json", 2, {"nothere.json"}},
         {"JobEmptyFile", {{"j.json", ""}}, "job j.json", 2, {"j.json", "malformed JSON"}},
@@ -420,6 +479,10 @@ TEST_P(BadInput, FailsCleanlyWithOneLineNamingTheProblem) {
         const fs::path path = run_dir() / name;
         fs::create_directories(path.parent_path());
         std::ofstream(path, std::ios::binary) << text;
+    }
+    if (c.needs_head) {
+        const RunResult imported = run({"", {}, "import makehuman -o head --quiet", 0, {}});
+        ASSERT_EQ(imported.code, 0) << imported.err;
     }
     const auto before = snapshot(run_dir());
     const RunResult r = run(c);

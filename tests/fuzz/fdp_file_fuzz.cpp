@@ -1,5 +1,5 @@
 // Authored feature-point files (scenes/heads/<name>/fdp.json, read by `quadface import`): every
-// rejection is a one-line Error(Input) naming the file; an accepted file holds every required
+// rejection is an Error(Input) naming the file; an accepted file holds every required
 // point within the mesh.
 #include "fuzz_support.hpp"
 

@@ -1,4 +1,4 @@
-// FDT JSON (single expression and library files): rejections are one-line Error(Input) naming the
+// FDT JSON (single expression and library files): rejections are Error(Input) naming the
 // file; an accepted FDT writes back to JSON that reads to the same FDT.
 #include "fuzz_support.hpp"
 

@@ -1,4 +1,4 @@
-// Greta AU and face libraries (scenes/expressions/greta-*.json): rejections are one-line
+// Greta AU and face libraries (scenes/expressions/greta-*.json): rejections are
 // Error(Input) naming the file; an accepted library's expressions combine into finite FAP frames.
 //
 // Input: the AU library, the separator line "--quadface-facelibrary--", then the face library

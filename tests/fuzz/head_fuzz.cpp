@@ -1,5 +1,5 @@
 // Head assets (head.json + head.glb, as `quadface import` writes them and every renderer command
-// loads them): load_head never crashes, allocates without bound or throws anything but a one-line
+// loads them): load_head never crashes, allocates without bound or throws anything but an
 // Error(Input) naming the directory; an accepted head is internally consistent.
 //
 // Input: head.json text, the separator line "--quadface-glb--", then the .glb bytes (seeds:

@@ -1,4 +1,4 @@
-// JSON job files: every rejection is a one-line Error(Input) naming the file; an accepted job's
+// JSON job files: every rejection is an Error(Input) naming the file; an accepted job's
 // arguments all come from keys the command knows, and locate() names the file for any message.
 #include "fuzz_support.hpp"
 

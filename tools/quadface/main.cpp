@@ -10,6 +10,8 @@
 #include <exception>
 #include <iostream>
 #include <new>
+#include <string>
+#include <string_view>
 
 namespace {
 
@@ -33,6 +35,31 @@ void print_help(const quadface::cli::Command& command) {
     }
 }
 
+/// Error messages quote user text (JSON keys, file names) that may hold newlines or terminal
+/// control bytes; escape them so every message stays the one line the exit-code contract promises.
+std::string one_line(std::string_view message) {
+    std::string out;
+    out.reserve(message.size());
+    for (const char c : message) {
+        const auto u = static_cast<unsigned char>(c);
+        if (c == '\n') {
+            out += "\\n";
+        } else if (c == '\r') {
+            out += "\\r";
+        } else if (c == '\t') {
+            out += "\\t";
+        } else if (u < 0x20 || u == 0x7f) {
+            constexpr char hex[] = "0123456789abcdef";
+            out += "\\x";
+            out += hex[u >> 4];
+            out += hex[u & 0xf];
+        } else {
+            out += c;
+        }
+    }
+    return out;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -49,7 +76,7 @@ int main(int argc, char** argv) {
     const auto& all = quadface::cli::commands();
     auto it = all.find(name);
     if (it == all.end()) {
-        std::cerr << "quadface: error: unknown command '" << name
+        std::cerr << "quadface: error: unknown command '" << one_line(name)
                   << "' (run 'quadface --help' for the list)\n";
         return 2;
     }
@@ -66,13 +93,13 @@ int main(int argc, char** argv) {
         std::cerr << "quadface " << name << ": " << e.what() << "\n";
         return quadface::interrupted_exit_code;
     } catch (const quadface::Error& e) {
-        std::cerr << "quadface " << name << ": error: " << e.what() << "\n";
+        std::cerr << "quadface " << name << ": error: " << one_line(e.what()) << "\n";
         return quadface::exit_code_for(e.kind());
     } catch (const std::bad_alloc&) {
         std::cerr << "quadface " << name << ": error: out of memory\n";
         return 1;
     } catch (const std::exception& e) {
-        std::cerr << "quadface " << name << ": error: " << e.what() << "\n";
+        std::cerr << "quadface " << name << ": error: " << one_line(e.what()) << "\n";
         return 1;
     }
 }

@@ -295,6 +295,10 @@ void save_head(const HeadAsset& head, const std::string& dir) {
     }
     const fs::path glb_path = fs::path(dir) / "head.glb";
     const fs::path json_path = fs::path(dir) / "head.json";
+    // Both places are checked before either file is written, so an unwritable head.json does
+    // not leave a new head.glb beside an old or missing head.json.
+    check_output_path(glb_path);
+    check_output_path(json_path);
     write_file_atomically(glb_path, glb.str());
     write_file_atomically(json_path, doc.dump(2) + "\n");
 }

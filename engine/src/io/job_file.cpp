@@ -197,6 +197,8 @@ JobFile parse_job_file(std::string_view text, std::string_view source, const Job
             }
             continue;
         }
+        // A named copy: clang 14 cannot capture a structured binding in a lambda.
+        const std::string& key_text = raw_key;
         auto scalar = [&](const json& item) -> std::string {
             if (item.is_string()) {
                 return item.get<std::string>();
@@ -204,7 +206,7 @@ JobFile parse_job_file(std::string_view text, std::string_view source, const Job
             if (item.is_number()) {
                 return item.dump(); // shortest text that reads back to the same number
             }
-            fail(line, "'" + raw_key + "' needs a string or a number, not " +
+            fail(line, "'" + key_text + "' needs a string or a number, not " +
                            std::string(type_name(item)));
             return {};
         };
