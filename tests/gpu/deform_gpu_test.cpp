@@ -128,3 +128,12 @@ TEST(DeformGpu, CpuBackendUploadsTheReferenceResult) {
     EXPECT_EQ(got.positions, cpu_positions(head, heads, {}));
     EXPECT_EQ(r->validation_messages(), 0u);
 }
+
+TEST(DeformGpu, StandardFapTableIsTheDefault) {
+    const auto head = make_synthetic_head({.rings = 12, .segments = 16, .seed = 6});
+    QF_RENDERER(r, head, qf::RendererOptions{});
+    const auto heads = random_heads(3, 31, false, true);
+    const auto gpu = r->deform(heads);
+    expect_match(head, heads, gpu, qf::standard_fap_axes(head.fapu));
+    EXPECT_EQ(r->validation_messages(), 0u);
+}

@@ -45,6 +45,9 @@ struct FapAxis {
     double unit = 0.0;
 };
 
+/// The standard table: fap_table()'s directions with the head's FAPU (mpeg4.hpp); 68 entries.
+std::vector<FapAxis> standard_fap_axes(const Fapu& fapu);
+
 /// The FAPs moved as rotations rather than displacements: FAP 3 (jaw), 23-26 (eyeballs),
 /// 48-50 (head). Their entries of the displacement table are always zero.
 bool is_rigid_fap(int fap_number);

@@ -40,8 +40,8 @@ struct RendererOptions {
     std::string device;     ///< "" = best device; a number = index; else part of its name
     bool validation = false; ///< Khronos validation layer (also with QUADFACE_VALIDATION=1)
     DeformBackend backend = DeformBackend::Gpu;
-    /// FAP directions and units (68 entries) for the FAP path; empty = only the rigid FAPs
-    /// (jaw, eyes, head) may be used.
+    /// FAP directions and units (68 entries) for the FAP path; empty = the standard table
+    /// (standard_fap_axes with the head's FAPU).
     std::vector<FapAxis> fap_axes;
     /// Upper bound on one batch's deformed-vertex buffer in bytes (0 = the device's limits).
     /// Heads beyond it go to further batches of the same frame.

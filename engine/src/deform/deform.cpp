@@ -75,6 +75,13 @@ void write_identity_rows(float* rows) {
 
 } // namespace
 
+std::vector<FapAxis> standard_fap_axes(const Fapu& fapu) {
+    std::vector<FapAxis> axes;
+    axes.reserve(fap_count);
+    for (const FapInfo& info : fap_table()) axes.push_back({info.direction, fapu.unit(info.unit)});
+    return axes;
+}
+
 bool is_rigid_fap(int fap_number) {
     return fap_number == 3 || (fap_number >= 23 && fap_number <= 26) ||
            (fap_number >= 48 && fap_number <= 50);

@@ -181,7 +181,8 @@ struct Renderer::Impl {
     Impl(const HeadAsset& head, const RendererOptions& opts)
         : options(opts), ctx(vk::ContextOptions{opts.device, opts.validation}),
           mesh(make_deform_mesh(head)) {
-        if (!options.fap_axes.empty() && options.fap_axes.size() != fap_count)
+        if (options.fap_axes.empty()) options.fap_axes = standard_fap_axes(head.fapu);
+        if (options.fap_axes.size() != fap_count)
             throw_usage("the FAP axis table must have 68 entries");
         n = static_cast<std::uint32_t>(mesh.vertex_count);
         adjacency = build_adjacency(head.mesh.indices, mesh.vertex_count);
