@@ -1,0 +1,55 @@
+#pragma once
+// The user jobs over a Renderer (issue 5): expression sheets, turntable frames, crowds and FAP
+// stream playback. The CLI (tools/quadface/{sheet,turntable,crowd,play}.cpp) only loads the
+// head and the FDT library and writes the results.
+#include "quadface/compose.hpp"
+#include "quadface/fap_stream.hpp"
+#include "quadface/fdt.hpp"
+#include "quadface/head.hpp"
+#include "quadface/job_plan.hpp"
+#include "quadface/renderer.hpp"
+
+#include <string>
+#include <vector>
+
+namespace quadface {
+
+/// The FDT of `name`: "neutral" is always known, the rest come from `library` (Error(Usage)
+/// listing the known names).
+const Fdt& expression_fdt(const FdtLibrary& library, std::string_view name);
+
+/// FAP directions and units of a head, as the renderer's FAP path needs them.
+std::vector<FapAxis> fap_axes_for(const HeadAsset& head);
+
+struct SheetSpec {
+    std::vector<std::string> rows{"neutral", "joy", "sadness", "anger", "fear", "disgust",
+                                  "surprise"};
+    std::vector<double> intensities{0.25, 0.5, 0.75, 1.0, 1.25};
+    double yaw_deg = 0.0; ///< 0 = front, 30 = three-quarter
+    double pitch_deg = 0.0;
+    std::uint32_t tile = 256;
+    std::string title;
+    SheetLayout layout;
+};
+
+/// rows x intensities heads in one frame (one dispatch), cut into tiles and composed with the
+/// expression names at the left and "t = ..." above.
+ImageRGBA8 render_sheet(Renderer& renderer, const FdtLibrary& library, const SheetSpec& spec);
+
+/// One turntable frame: `expression` at the schedule's t, the camera at its yaw/pitch.
+ImageRGBA8 render_turntable_frame(Renderer& renderer, const Fdt& expression,
+                                  const TurntableSpec& spec, long long index,
+                                  std::uint32_t width, std::uint32_t height);
+
+/// All heads of the crowd in one frame, tiled crowd_columns(count) wide.
+ImageRGBA8 render_crowd(Renderer& renderer, const FdtLibrary& library, const CrowdSpec& spec,
+                        std::uint32_t tile);
+
+/// FAPs that the stream sets (in any frame) but the head cannot show: no vertex follows them
+/// and they are not one of the rigid motions the head supports (jaw only with a jaw).
+std::vector<int> unshowable_faps(const HeadAsset& head, const FapStream& stream);
+
+/// `frame` with the FAPs in `drop` masked out.
+FapFrame without_faps(const FapFrame& frame, const std::vector<int>& drop);
+
+} // namespace quadface

@@ -1,0 +1,166 @@
+#include "quadface/jobs.hpp"
+
+#include "quadface/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace quadface {
+
+const Fdt& expression_fdt(const FdtLibrary& library, std::string_view name) {
+    static const Fdt neutral = Fdt::neutral();
+    if (name == "neutral" && library.find(name) == nullptr) {
+        return neutral;
+    }
+    return library.at(name);
+}
+
+std::vector<FapAxis> fap_axes_for(const HeadAsset& head) {
+    std::vector<FapAxis> axes;
+    axes.reserve(fap_count);
+    for (const FapInfo& info : fap_table()) {
+        axes.push_back({info.direction, head.fapu.unit(info.unit)});
+    }
+    return axes;
+}
+
+namespace {
+
+ImageRGBA8 crop(const ImageRGBA8& image, int x, int y, int w, int h) {
+    ImageRGBA8 out(w, h);
+    for (int row = 0; row < h; ++row) {
+        std::copy_n(image.pixel(x, y + row), static_cast<std::size_t>(w) * 4, out.pixel(0, row));
+    }
+    return out;
+}
+
+} // namespace
+
+ImageRGBA8 render_sheet(Renderer& renderer, const FdtLibrary& library, const SheetSpec& spec) {
+    if (spec.rows.empty() || spec.intensities.empty()) {
+        throw_usage("a sheet needs at least one row and one column");
+    }
+    if (spec.tile < 16 || spec.tile > 4096) {
+        throw_usage("--tile: " + std::to_string(spec.tile) + " is out of range [16, 4096]");
+    }
+    for (double t : spec.intensities) {
+        if (!std::isfinite(t) || t < 0.0 || t > 10.0) {
+            throw_usage("intensity " + format_number(t) + " is out of range [0, 10]");
+        }
+    }
+    const auto cols = static_cast<std::uint32_t>(spec.intensities.size());
+    std::vector<HeadInstance> heads;
+    heads.reserve(spec.rows.size() * cols);
+    for (const auto& row : spec.rows) {
+        const Fdt& fdt = expression_fdt(library, row);
+        for (double t : spec.intensities) {
+            HeadInstance head;
+            head.fdt = interpolate(fdt, t);
+            head.yaw_deg = spec.yaw_deg;
+            head.pitch_deg = spec.pitch_deg;
+            heads.push_back(std::move(head));
+        }
+    }
+    const ImageRGBA8 grid = renderer.render(heads, {spec.tile, spec.tile, cols});
+    std::vector<ImageRGBA8> tiles;
+    tiles.reserve(heads.size());
+    const int tile = static_cast<int>(spec.tile);
+    for (std::size_t i = 0; i < heads.size(); ++i) {
+        const auto r = static_cast<int>(i / cols);
+        const auto c = static_cast<int>(i % cols);
+        tiles.push_back(crop(grid, c * tile, r * tile, tile, tile));
+    }
+    std::vector<std::string> column_labels;
+    for (double t : spec.intensities) {
+        column_labels.push_back("t = " + format_number(t));
+    }
+    SheetLayout layout = spec.layout;
+    layout.title = spec.title;
+    return compose_sheet(tiles, static_cast<int>(spec.rows.size()), static_cast<int>(cols),
+                         spec.rows, column_labels, layout);
+}
+
+ImageRGBA8 render_turntable_frame(Renderer& renderer, const Fdt& expression,
+                                  const TurntableSpec& spec, long long index, std::uint32_t width,
+                                  std::uint32_t height) {
+    const TurntableKey key = turntable_key(spec, index);
+    HeadInstance head;
+    head.fdt = interpolate(expression, key.t);
+    head.yaw_deg = key.yaw_deg;
+    head.pitch_deg = key.pitch_deg;
+    return renderer.render(std::span(&head, 1), {width, height, 1});
+}
+
+ImageRGBA8 render_crowd(Renderer& renderer, const FdtLibrary& library, const CrowdSpec& spec,
+                        std::uint32_t tile) {
+    if (tile < 16 || tile > 4096) {
+        throw_usage("--tile: " + std::to_string(tile) + " is out of range [16, 4096]");
+    }
+    const auto plan = plan_crowd(spec);
+    std::vector<HeadInstance> heads;
+    heads.reserve(plan.size());
+    for (const auto& member : plan) {
+        HeadInstance head;
+        head.fdt = interpolate(expression_fdt(library, member.expression), member.t);
+        head.yaw_deg = member.yaw_deg;
+        head.pitch_deg = member.pitch_deg;
+        heads.push_back(std::move(head));
+    }
+    return renderer.render(heads, {tile, tile, crowd_columns(spec.count)});
+}
+
+std::vector<int> unshowable_faps(const HeadAsset& head, const FapStream& stream) {
+    std::bitset<fap_count> used;
+    for (const auto& frame : stream.frames) {
+        used |= frame.mask;
+    }
+    std::bitset<fap_count> influenced;
+    for (const auto& vertex : head.influences) {
+        for (std::size_t k = 0; k < max_faps_per_vertex; ++k) {
+            if (vertex.fap[k] != no_fap && vertex.weight[k] > 0.0f && vertex.fap[k] < fap_count) {
+                influenced.set(vertex.fap[k]);
+            }
+        }
+    }
+    const bool has_jaw = std::any_of(head.rigid.jaw_weight.begin(), head.rigid.jaw_weight.end(),
+                                     [](float w) { return w > 0.0f; });
+    const bool has_eyes = std::any_of(head.mesh.parts.begin(), head.mesh.parts.end(), [](Part p) {
+        return p == Part::EyeLeft || p == Part::EyeRight;
+    });
+    const bool has_neck = std::any_of(head.rigid.head_weight.begin(),
+                                      head.rigid.head_weight.end(),
+                                      [](float w) { return w > 0.0f; });
+    std::vector<int> out;
+    for (int number = 1; number <= static_cast<int>(fap_count); ++number) {
+        const auto i = static_cast<std::size_t>(number - 1);
+        if (!used.test(i)) {
+            continue;
+        }
+        bool showable = influenced.test(i);
+        if (number == 3) {
+            showable = has_jaw;
+        } else if (number >= 23 && number <= 26) {
+            showable = has_eyes;
+        } else if (number >= 48 && number <= 50) {
+            showable = has_neck;
+        } else if (number <= 2) {
+            showable = true; // visemes and expressions: high-level, carried by the low-level FAPs
+        }
+        if (!showable) {
+            out.push_back(number);
+        }
+    }
+    return out;
+}
+
+FapFrame without_faps(const FapFrame& frame, const std::vector<int>& drop) {
+    FapFrame out = frame;
+    for (int number : drop) {
+        const auto i = static_cast<std::size_t>(number - 1);
+        out.mask.reset(i);
+        out.value[i] = 0.0;
+    }
+    return out;
+}
+
+} // namespace quadface
