@@ -47,9 +47,7 @@ TEST(JobsGpu, SheetHasTheGridSizeLabelsAndAHeadInEveryTile) {
     const auto head = qf::testing::make_synthetic_head();
     QF_RENDERER(renderer, head, qf::RendererOptions{});
     const auto library = test_library();
-    qf::SheetSpec spec;
-    spec.rows = {"neutral", "joy", "anger"};
-    spec.intensities = {0.5, 1.0};
+    qf::SheetSpec spec = qf::sheet_by_intensity({"neutral", "joy", "anger"}, {0.5, 1.0});
     spec.tile = 64;
     spec.layout.pad = 8;
     const qf::ImageRGBA8 sheet = qf::render_sheet(*renderer, library, spec);
@@ -74,13 +72,9 @@ TEST(JobsGpu, SheetHasTheGridSizeLabelsAndAHeadInEveryTile) {
     }
     EXPECT_GT(text, 50);
     dump(sheet, "jobs_sheet.png");
-    EXPECT_THROW(
-        {
-            qf::SheetSpec bad = spec;
-            bad.rows = {"nonsense"};
-            qf::render_sheet(*renderer, library, bad);
-        },
-        qf::Error);
+    qf::SheetSpec bad = spec;
+    bad.cells[0] = {{"nonsense", 1.0}};
+    EXPECT_THROW(qf::render_sheet(*renderer, library, bad), qf::Error);
 }
 
 TEST(JobsGpu, TurntableFramesFollowTheOrbit) {

@@ -2,6 +2,7 @@
 // The user jobs over a Renderer (issue 5): expression sheets, turntable frames, crowds and FAP
 // stream playback. The CLI (tools/quadface/{sheet,turntable,crowd,play}.cpp) only loads the
 // head and the FDT library and writes the results.
+#include "quadface/affect.hpp"
 #include "quadface/compose.hpp"
 #include "quadface/fap_stream.hpp"
 #include "quadface/fdt.hpp"
@@ -21,10 +22,11 @@ const Fdt& expression_fdt(const FdtLibrary& library, std::string_view name);
 /// FAP directions and units of a head, as the renderer's FAP path needs them.
 std::vector<FapAxis> fap_axes_for(const HeadAsset& head);
 
+/// A sheet: a grid of cells, each an expression blend (one part: one expression at its t).
 struct SheetSpec {
-    std::vector<std::string> rows{"neutral", "joy", "sadness", "anger", "fear", "disgust",
-                                  "surprise"};
-    std::vector<double> intensities{0.25, 0.5, 0.75, 1.0, 1.25};
+    std::vector<std::string> row_labels;
+    std::vector<std::string> column_labels;
+    std::vector<std::vector<BlendPart>> cells; ///< row-major, rows x columns
     double yaw_deg = 0.0; ///< 0 = front, 30 = three-quarter
     double pitch_deg = 0.0;
     std::uint32_t tile = 256;
@@ -32,8 +34,19 @@ struct SheetSpec {
     SheetLayout layout;
 };
 
-/// rows x intensities heads in one frame (one dispatch), cut into tiles and composed with the
-/// expression names at the left and "t = ..." above.
+/// The paper's six and neutral, in the order of its abstract.
+std::vector<std::string> default_sheet_rows();
+/// Rows = expressions, columns = intensities ("t = 0.25").
+SheetSpec sheet_by_intensity(const std::vector<std::string>& expressions,
+                             const std::vector<double>& intensities);
+/// One row: the Whissell words of one expression family, each at t = a_I / a_E (paper eq. 7),
+/// labelled "hostile t=0.83", in order of activation.
+SheetSpec sheet_by_words(const WhissellTable& table, const std::string& expression);
+/// One row: Plutchik dyads as two-expression blends at `intensity`.
+SheetSpec sheet_by_blends(const PlutchikTable& table, const std::vector<std::string>& dyads,
+                          double intensity);
+
+/// All cells in one frame (one dispatch), cut into tiles and composed with the labels.
 ImageRGBA8 render_sheet(Renderer& renderer, const FdtLibrary& library, const SheetSpec& spec);
 
 /// One turntable frame: `expression` at the schedule's t, the camera at its yaw/pitch.

@@ -36,32 +36,94 @@ ImageRGBA8 crop(const ImageRGBA8& image, int x, int y, int w, int h) {
 
 } // namespace
 
+std::vector<std::string> default_sheet_rows() {
+    std::vector<std::string> rows{"neutral"};
+    rows.insert(rows.end(), affect_expressions.begin(), affect_expressions.end());
+    return rows;
+}
+
+SheetSpec sheet_by_intensity(const std::vector<std::string>& expressions,
+                             const std::vector<double>& intensities) {
+    SheetSpec spec;
+    spec.row_labels = expressions;
+    for (double t : intensities) {
+        if (!std::isfinite(t) || t < 0.0 || t > 10.0) {
+            throw_usage("intensity " + format_number(t) + " is out of range [0, 10]");
+        }
+        spec.column_labels.push_back("t = " + format_number(t));
+    }
+    for (const auto& expression : expressions) {
+        for (double t : intensities) {
+            spec.cells.push_back({{expression, t}});
+        }
+    }
+    return spec;
+}
+
+SheetSpec sheet_by_words(const WhissellTable& table, const std::string& expression) {
+    std::vector<const WhissellWord*> words;
+    for (const auto& word : table.words()) {
+        if (word.expression == expression) {
+            words.push_back(&word);
+        }
+    }
+    if (words.empty()) {
+        throw_usage("no Whissell words for expression '" + expression + "'");
+    }
+    std::stable_sort(words.begin(), words.end(), [](const auto* a, const auto* b) {
+        return a->activation < b->activation;
+    });
+    SheetSpec spec;
+    spec.row_labels = {expression};
+    for (const auto* word : words) {
+        const double t = table.intensity(word->word);
+        spec.column_labels.push_back(word->word + " t=" + format_number(std::round(t * 100) / 100));
+        spec.cells.push_back({{expression, t}});
+    }
+    return spec;
+}
+
+SheetSpec sheet_by_blends(const PlutchikTable& table, const std::vector<std::string>& dyads,
+                          double intensity) {
+    if (dyads.empty()) {
+        throw_usage("no Plutchik blends given");
+    }
+    SheetSpec spec;
+    spec.row_labels = {"t = " + format_number(intensity)};
+    for (const auto& name : dyads) {
+        spec.cells.push_back(table.resolve(name, intensity));
+        const auto* dyad = table.find(name);
+        spec.column_labels.push_back(dyad != nullptr ? dyad->name : name);
+    }
+    return spec;
+}
+
 ImageRGBA8 render_sheet(Renderer& renderer, const FdtLibrary& library, const SheetSpec& spec) {
-    if (spec.rows.empty() || spec.intensities.empty()) {
-        throw_usage("a sheet needs at least one row and one column");
+    const std::size_t rows = spec.row_labels.size();
+    const std::size_t cols = spec.column_labels.size();
+    if (rows == 0 || cols == 0 || spec.cells.size() != rows * cols) {
+        throw_usage("a sheet needs at least one row and one column (" +
+                    std::to_string(spec.cells.size()) + " cells for " + std::to_string(rows) +
+                    "x" + std::to_string(cols) + ")");
     }
     if (spec.tile < 16 || spec.tile > 4096) {
         throw_usage("--tile: " + std::to_string(spec.tile) + " is out of range [16, 4096]");
     }
-    for (double t : spec.intensities) {
-        if (!std::isfinite(t) || t < 0.0 || t > 10.0) {
-            throw_usage("intensity " + format_number(t) + " is out of range [0, 10]");
-        }
-    }
-    const auto cols = static_cast<std::uint32_t>(spec.intensities.size());
     std::vector<HeadInstance> heads;
-    heads.reserve(spec.rows.size() * cols);
-    for (const auto& row : spec.rows) {
-        const Fdt& fdt = expression_fdt(library, row);
-        for (double t : spec.intensities) {
-            HeadInstance head;
-            head.fdt = interpolate(fdt, t);
-            head.yaw_deg = spec.yaw_deg;
-            head.pitch_deg = spec.pitch_deg;
-            heads.push_back(std::move(head));
+    heads.reserve(spec.cells.size());
+    for (const auto& cell : spec.cells) {
+        std::vector<WeightedFdt> parts;
+        for (const auto& part : cell) {
+            parts.push_back({&expression_fdt(library, part.expression), part.weight});
         }
+        HeadInstance head;
+        head.fdt = blend(parts);
+        head.yaw_deg = spec.yaw_deg;
+        head.pitch_deg = spec.pitch_deg;
+        heads.push_back(std::move(head));
     }
-    const ImageRGBA8 grid = renderer.render(heads, {spec.tile, spec.tile, cols});
+    const auto columns = static_cast<std::uint32_t>(cols);
+    const ImageRGBA8 grid = renderer.render(heads, {spec.tile, spec.tile, columns});
     std::vector<ImageRGBA8> tiles;
     tiles.reserve(heads.size());
     const int tile = static_cast<int>(spec.tile);
@@ -70,14 +132,10 @@ ImageRGBA8 render_sheet(Renderer& renderer, const FdtLibrary& library, const She
         const auto c = static_cast<int>(i % cols);
         tiles.push_back(crop(grid, c * tile, r * tile, tile, tile));
     }
-    std::vector<std::string> column_labels;
-    for (double t : spec.intensities) {
-        column_labels.push_back("t = " + format_number(t));
-    }
     SheetLayout layout = spec.layout;
     layout.title = spec.title;
-    return compose_sheet(tiles, static_cast<int>(spec.rows.size()), static_cast<int>(cols),
-                         spec.rows, column_labels, layout);
+    return compose_sheet(tiles, static_cast<int>(rows), static_cast<int>(cols), spec.row_labels,
+                         spec.column_labels, layout);
 }
 
 ImageRGBA8 render_turntable_frame(Renderer& renderer, const Fdt& expression,
