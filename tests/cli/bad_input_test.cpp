@@ -387,6 +387,10 @@ std::vector<Case> catalogue() {
         {"InfoOverlayIsADirectory", {{"o.png/keep", "x"}}, "info head --overlay o.png", 2,
          {"o.png", "is a directory"}, "", true},
 
+        // -- Vulkan --
+        {"DevicesNoVulkanDevice", {}, "devices", 3, {"no usable Vulkan device", "lavapipe"},
+         "VK_ICD_FILENAMES=/nonexistent VK_DRIVER_FILES=/nonexistent"},
+
         // -- job files --
         {"JobMissingFile", {}, "job nothere.json", 2, {"nothere.json"}},
         {"JobEmptyFile", {{"j.json", ""}}, "job j.json", 2, {"j.json", "malformed JSON"}},
