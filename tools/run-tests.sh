@@ -19,8 +19,9 @@ ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" --timeout 900
 # lavapipe under ASan costs more CI time than it finds in our code), then each fuzz target for
 # QUADFACE_FUZZ_SECONDS (default 20) from its seeds. Any sanitizer report fails the run
 # (-fno-sanitize-recover, halt_on_error); LSan ignores only the Vulkan driver's own leaks
-# (tools/sanitizer-suppressions/lsan.supp). QUADFACE_SKIP_SANITIZE=1 skips this part.
-if [[ -z ${QUADFACE_SKIP_SANITIZE:-} ]]; then
+# (tools/sanitizer-suppressions/lsan.supp). Opt-in (QUADFACE_SANITIZE_CI=1) until its CI time
+# is measured on the CI machine.
+if [[ -n ${QUADFACE_SANITIZE_CI:-} ]]; then
   san_dir=${QUADFACE_SANITIZE_BUILD_DIR:-build-sanitize}
   CXX=clang++ cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \

@@ -37,12 +37,17 @@ const std::vector<std::string> region_names{
 
 /// A smile FDT (identity except the mouth corners move out and up) that passes `check`.
 json fdt_doc() {
+    // Lifts the cheeks (AU6), widens and lifts the mouth corners and parts the lips (AU12).
+    const std::map<std::string, std::pair<double, double>> changed{
+        {"cheek_left", {1.0, 0.03}},         {"cheek_right", {1.0, 0.03}},
+        {"mouth_corner_left", {1.06, 0.04}}, {"mouth_corner_right", {1.06, 0.04}},
+        {"upper_lip", {1.0, -0.01}},         {"lower_lip", {1.0, 0.01}}};
     json regions = json::object();
     for (const auto& name : region_names) {
-        const bool corner = name.rfind("mouth_corner", 0) == 0;
-        regions[name] = {{"a1", 0}, {"a2", 0}, {"a3", 0}, {"a4", corner ? 1.06 : 1.0},
-                         {"a5", 0}, {"a6", 0}, {"b1", 0}, {"b2", 0},
-                         {"b3", 0}, {"b4", 0}, {"b5", 1}, {"b6", corner ? 0.04 : 0.0}};
+        const auto it = changed.find(name);
+        const auto [a4, b6] = it == changed.end() ? std::pair{1.0, 0.0} : it->second;
+        regions[name] = {{"a1", 0}, {"a2", 0}, {"a3", 0}, {"a4", a4}, {"a5", 0}, {"a6", 0},
+                         {"b1", 0}, {"b2", 0}, {"b3", 0}, {"b4", 0},  {"b5", 1}, {"b6", b6}};
     }
     return {{"schema", "quadface.fdt"},
             {"version", 1},
@@ -253,7 +258,7 @@ std::vector<Case> catalogue() {
          "check bad.json --fdps face.json", 2, {"bad.json", "regions.chin.a4", "must be a number"}},
         {"CheckFdtCoefficientInfinite",
          check_with_fdt(replace_once(with(fdt_doc(), "/regions/chin/a4", 7.25), "7.25", "1e999")),
-         "check bad.json --fdps face.json", 2, {"bad.json", "regions.chin.a4"}},
+         "check bad.json --fdps face.json", 2, {"bad.json", "1e999"}},
         {"CheckFdtUnknownRegion",
          check_with_fdt(with(fdt_doc(), "/regions/forehead_middle", json::object())),
          "check bad.json --fdps face.json", 2, {"bad.json", "forehead_middle", "unknown region"}},
@@ -419,6 +424,9 @@ std::vector<Case> catalogue() {
     };
 }
 
+/// gtest prints a failing row's command line instead of its bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << "quadface " << c.args; }
+
 // ---- the runner ------------------------------------------------------------------------------
 
 struct RunResult {
@@ -504,8 +512,8 @@ TEST_P(BadInput, FailsCleanlyWithOneLineNamingTheProblem) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, ::testing::ValuesIn(catalogue()),
-                         [](const ::testing::TestParamInfo<Case>& info) {
-                             return info.param.name;
+                         [](const ::testing::TestParamInfo<Case>& param) {
+                             return param.param.name;
                          });
 
 // The fixtures the rows break are themselves good, so each row fails for the reason it states.

@@ -69,6 +69,9 @@ TEST(JobFile, KeysBecomeArguments) {
               "jobs/x.json:6: option '--frame-count' needs a value");
     EXPECT_EQ(job.locate("a.fap: cannot open file"), "jobs/x.json:11: a.fap: cannot open file");
     EXPECT_EQ(job.locate("no device"), "jobs/x.json: no device");
+    // An error about the file an option names points at that option's key.
+    EXPECT_EQ(job.locate("out/t_####.png: output directory out does not exist"),
+              "jobs/x.json:5: out/t_####.png: output directory out does not exist");
 }
 
 TEST(JobFile, FalseSwitchIsOmitted) {

@@ -89,6 +89,20 @@ std::string JobFile::locate(const std::string& message) const {
         }
     }
     if (best_line == 0) {
+        // Errors about a file an option names start with that path ("out: output path is a
+        // directory"): map them to the option's line too.
+        for (std::size_t i = 0; i + 1 < argv.size() && argv[i] != "--"; ++i) {
+            const auto it = argv[i].size() > 2 ? option_lines.find(argv[i].substr(2))
+                                               : option_lines.end();
+            const std::string& value = argv[i + 1];
+            if (it != option_lines.end() && !value.empty() && value.rfind("--", 0) != 0 &&
+                message.rfind(value + ":", 0) == 0) {
+                best_line = it->second;
+                break;
+            }
+        }
+    }
+    if (best_line == 0) {
         for (const auto& input : inputs) {
             if (!input.empty() && message.find(input) != std::string::npos) {
                 best_line = inputs_line;
