@@ -1,0 +1,90 @@
+// `quadface crowd`: many heads with varied expressions and intensities, deformed in one
+// dispatch and tiled into one image.
+#include "cli.hpp"
+#include "scene.hpp"
+
+#include "quadface/atomic_file.hpp"
+#include "quadface/error.hpp"
+#include "quadface/image_io.hpp"
+#include "quadface/jobs.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+namespace quadface::cli {
+namespace {
+
+int run_crowd(const Args& args) {
+    if (!args.positional().empty()) {
+        throw_usage("unexpected argument '" + args.positional().front() + "'");
+    }
+    const std::string output = args.get_or("output", "");
+    if (output.empty()) {
+        throw_usage("-o FILE is required (png, exr, tif or jpg)");
+    }
+    CrowdSpec spec;
+    spec.count = static_cast<std::size_t>(args.get_int("count", 64, 1, 4096));
+    spec.seed = static_cast<std::uint64_t>(args.get_int("seed", 1, 0, 1LL << 62));
+    spec.expressions = args.has("expressions")
+                           ? parse_name_list(*args.get("expressions"), "--expressions")
+                           : default_sheet_rows();
+    spec.t_min = args.get_double("t-min", 0.3, 0.0, 10.0);
+    spec.t_max = args.get_double("t-max", 1.1, 0.0, 10.0);
+    spec.yaw_jitter = args.get_double("yaw-jitter", 20.0, 0.0, 90.0);
+    spec.pitch_jitter = args.get_double("pitch-jitter", 8.0, 0.0, 45.0);
+    validate(spec);
+    const auto tile = static_cast<std::uint32_t>(args.get_int("tile", 128, 16, 4096));
+    check_image_extension(output);
+    check_output_path(output);
+    ImageWriteOptions write_options;
+    write_options.png_compression = static_cast<int>(args.get_int("png-level", 1, 0, 9));
+
+    const auto start = std::chrono::steady_clock::now();
+    const HeadAsset head = load_scene_head(args);
+    const FdtLibrary library = load_scene_library(args);
+    for (const auto& name : spec.expressions) {
+        (void)expression_fdt(library, name);
+    }
+    auto renderer = make_scene_renderer(head, args);
+    const ImageRGBA8 image = render_crowd(*renderer, library, spec, tile);
+    write_image(output, image, write_options);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (args.has("json")) {
+        nlohmann::json j{{"command", "crowd"},   {"output", output},
+                         {"heads", spec.count},  {"columns", crowd_columns(spec.count)},
+                         {"width", image.width}, {"height", image.height},
+                         {"seed", spec.seed},    {"heads_per_batch", renderer->heads_per_batch()},
+                         {"seconds", seconds}};
+        std::cout << j.dump(2) << "\n";
+    } else if (!args.has("quiet")) {
+        std::fprintf(stderr, "crowd: %zu heads -> %s (%dx%d) in %.2f s\n", spec.count,
+                     output.c_str(), image.width, image.height, seconds);
+    }
+    return 0;
+}
+
+const Registrar registrar{Command{
+    "crowd",
+    "render many heads (64-1024) with varied expressions in one dispatch, tiled",
+    "quadface crowd -o crowd.png [--count 64] [--expressions smile,sad,...] [--seed 1]",
+    scene_options({
+        {"output", true, "the tiled image (png, exr, tif or jpg)"},
+        {"count", true, "number of heads (default 64)"},
+        {"expressions", true, "expressions to draw from (default neutral and the six)"},
+        {"t-min", true, "lowest intensity (default 0.3)"},
+        {"t-max", true, "highest intensity (default 1.1)"},
+        {"yaw-jitter", true, "random camera yaw per head, +- degrees (default 20)"},
+        {"pitch-jitter", true, "random camera pitch per head, +- degrees (default 8)"},
+        {"seed", true, "random seed (default 1); the same seed gives the same crowd"},
+        {"tile", true, "pixels per head (default 128)"},
+        {"png-level", true, "PNG zlib level 0-9 (default 1)"},
+    }),
+    run_crowd,
+}};
+
+} // namespace
+} // namespace quadface::cli

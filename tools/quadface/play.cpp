@@ -1,0 +1,89 @@
+// `quadface play IN.fap`: renders an MPEG-4 FAP stream at its own frame rate to an image
+// sequence and/or a video. FAPs the head cannot show are reported once and left out.
+#include "cli.hpp"
+#include "outputs.hpp"
+#include "scene.hpp"
+
+#include "quadface/atomic_file.hpp"
+#include "quadface/error.hpp"
+#include "quadface/fap_stream.hpp"
+#include "quadface/interrupt.hpp"
+#include "quadface/jobs.hpp"
+
+#include <cstdio>
+
+namespace quadface::cli {
+namespace {
+
+int run_play(const Args& args) {
+    if (args.positional().size() != 1) {
+        throw_usage("expected one FAP stream (IN.fap)");
+    }
+    const FapStream stream = read_fap_stream(args.positional().front());
+    if (stream.frames.empty()) {
+        throw_input(args.positional().front() + ": the stream has no frames");
+    }
+    const auto width = static_cast<std::uint32_t>(args.get_int("width", 512, 16, 8192));
+    const auto height = static_cast<std::uint32_t>(args.get_int("height", width, 16, 8192));
+    const double yaw = args.get_double("yaw", 0.0, -180.0, 180.0);
+    const double pitch = args.get_double("pitch", 0.0, -89.0, 89.0);
+    const auto count = static_cast<long long>(stream.frames.size());
+    const auto frames = selected_frames(args, 1, count);
+    const SequenceOutput output = sequence_output(args, stream.fps);
+    if (output.images) {
+        output.images->require_placeholder("-o");
+        check_image_extension(output.images->resolve(frames.front()));
+        check_output_path(output.images->resolve(frames.front()));
+    }
+    if (output.video) {
+        check_video_output(*output.video);
+    }
+
+    const HeadAsset head = load_scene_head(args);
+    const std::vector<int> dropped = unshowable_faps(head, stream);
+    if (!dropped.empty() && !args.has("quiet")) {
+        std::string names;
+        for (int number : dropped) {
+            names += (names.empty() ? "" : ", ") + std::to_string(number) + " " +
+                     std::string(fap_info(number).name);
+        }
+        std::fprintf(stderr, "play: head '%s' cannot show FAP%s %s; %s ignored\n",
+                     head.name.c_str(), dropped.size() > 1 ? "s" : "", names.c_str(),
+                     dropped.size() > 1 ? "they are" : "it is");
+    }
+    auto renderer = make_scene_renderer(head, args);
+    install_interrupt_handler();
+    Progress progress = make_progress(args, frames.size(), "play");
+    const auto report = write_sequence(
+        frames, output,
+        [&](long long frame, std::size_t) {
+            HeadInstance instance;
+            instance.faps = without_faps(stream.frames[static_cast<std::size_t>(frame - 1)],
+                                         dropped);
+            instance.yaw_deg = yaw;
+            instance.pitch_deg = pitch;
+            return renderer->render(std::span(&instance, 1), {width, height, 1});
+        },
+        &progress);
+    print_summary(args, "play", report,
+                  {{"input", args.positional().front()},
+                   {"stream_fps", stream.fps},
+                   {"ignored_faps", dropped}});
+    return 0;
+}
+
+const Registrar registrar{Command{
+    "play",
+    "render an MPEG-4 FAP stream (.fap) at its own frame rate to images or a video",
+    "quadface play IN.fap -o frame_####.png | --video out.mp4 [--frames 1-100]",
+    scene_options(sequence_options({
+        {"width", true, "frame width in pixels (default 512)"},
+        {"height", true, "frame height in pixels (default = width)"},
+        {"yaw", true, "camera yaw, degrees"},
+        {"pitch", true, "camera pitch, degrees"},
+    })),
+    run_play,
+}};
+
+} // namespace
+} // namespace quadface::cli

@@ -1,0 +1,25 @@
+#pragma once
+// What every rendering job loads: the head asset, the FDT library, and a Renderer on the chosen
+// device. Options are shared so that job files use the same keys for every job type.
+#include "cli.hpp"
+
+#include "quadface/fdt.hpp"
+#include "quadface/head.hpp"
+#include "quadface/renderer.hpp"
+
+#include <memory>
+
+namespace quadface::cli {
+
+/// --head DIR, --fdt PATH, --device N|NAME, --backend gpu|cpu.
+std::vector<OptionSpec> scene_options(std::vector<OptionSpec> options);
+
+/// --head, else $QUADFACE_HEAD, else scenes/heads/makehuman when it holds an imported head.
+/// Error(Input) telling how to make one when there is none.
+HeadAsset load_scene_head(const Args& args);
+/// --fdt (a file or a directory of FDT files), else scenes/fdt when it exists, else empty (only
+/// "neutral" is then known).
+FdtLibrary load_scene_library(const Args& args);
+std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args& args);
+
+} // namespace quadface::cli
