@@ -68,7 +68,10 @@ struct FrameLayout {
 
 struct FrameStats {
     double gpu_ms = 0.0;     ///< timestamp span of the whole frame on the device
-    double compute_ms = 0.0; ///< deform + normals dispatches (GPU backend), summed over batches
+    double compute_ms = 0.0; ///< deform + normals (GPU backend: dispatches; CPU: uploads)
+    double deform_ms = 0.0;  ///< deform.comp, summed over the batches (GPU backend)
+    double normals_ms = 0.0; ///< normals.comp (GPU backend) or the copy of CPU results
+    double raster_ms = 0.0;  ///< the render passes
     double cpu_deform_ms = 0.0; ///< host deformation (CPU backend)
     std::uint32_t batches = 0;
 };

@@ -29,7 +29,7 @@ namespace {
 constexpr std::uint32_t workgroup = 128;        // reference/lavapipe.md §3a: 64-512 are all fine
 constexpr std::uint32_t heads_per_invocation = 8; // per-vertex fetches amortised over 8 heads
 constexpr std::uint32_t timestamp_count = 128;
-constexpr std::uint32_t timed_batches = (timestamp_count - 2) / 3;
+constexpr std::uint32_t timed_batches = (timestamp_count - 2) / 4;
 
 struct DeformPush {
     float frame[16];
@@ -594,8 +594,9 @@ struct Renderer::Impl {
     }
 
     // Deform + normals of heads [first, first + count) into the deformed buffers.
+    // `mid_query` (when not ~0u) is written between the deform and normals dispatches.
     void record_deform(VkCommandBuffer cmd, const Slot& s, std::uint32_t first,
-                       std::uint32_t count, std::uint32_t total) {
+                       std::uint32_t count, std::uint32_t total, std::uint32_t mid_query = ~0u) {
         // The previous batch (or frame) may still read these buffers: write after read.
         memory_barrier(cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT |
                                 VK_PIPELINE_STAGE_TRANSFER_BIT,
@@ -625,6 +626,9 @@ struct Renderer::Impl {
         vkCmdDispatch(cmd, groups_x, (count + heads_per_invocation - 1) / heads_per_invocation, 1);
         memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
+        if (mid_query != ~0u)
+            vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, s.queries.get(),
+                                mid_query);
         NormalsPush np{n, count};
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, normals_pipe.get());
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, normals_pl.get(), 0, 1,
@@ -738,13 +742,18 @@ struct Renderer::Impl {
         for (std::uint32_t first = 0; first < total; first += batch_limit, ++batch) {
             const std::uint32_t count = std::min(batch_limit, total - first);
             const bool timed = batch < timed_batches;
-            if (timed)
-                vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, s.queries.get(),
-                                    2 + 3 * batch);
-            record_deform(cmd, s, first, count, total);
+            const std::uint32_t q = 2 + 4 * batch;
+            if (timed) {
+                // The CPU backend has no dispatches: its "mid" stamp is taken right away.
+                vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, s.queries.get(), q);
+                if (options.backend == DeformBackend::Cpu)
+                    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, s.queries.get(),
+                                        q + 1);
+            }
+            record_deform(cmd, s, first, count, total, timed ? q + 1 : ~0u);
             if (timed)
                 vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, s.queries.get(),
-                                    3 + 3 * batch);
+                                    q + 2);
             VkClearValue clears[3]{};
             clears[0].color = {{0.16f, 0.17f, 0.19f, 1.0f}};
             clears[1].depthStencil = {1.0f, 0};
@@ -784,7 +793,7 @@ struct Renderer::Impl {
             vkCmdEndRenderPass(cmd);
             if (timed)
                 vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, s.queries.get(),
-                                    4 + 3 * batch);
+                                    q + 3);
         }
         VkBufferImageCopy copy{};
         copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
@@ -828,7 +837,7 @@ struct Renderer::Impl {
         stats->batches = s.batches;
         stats->cpu_deform_ms = s.cpu_deform_ms;
         std::array<std::uint64_t, timestamp_count> t{};
-        const std::uint32_t used = 2 + 3 * std::min(s.batches, timed_batches);
+        const std::uint32_t used = 2 + 4 * std::min(s.batches, timed_batches);
         vk::check(vkGetQueryPoolResults(ctx.device(), s.queries.get(), 0, used,
                                         sizeof(std::uint64_t) * used, t.data(),
                                         sizeof(std::uint64_t),
@@ -836,8 +845,13 @@ struct Renderer::Impl {
                   "vkGetQueryPoolResults");
         const double ns = ctx.limits().timestampPeriod * 1e-6;
         stats->gpu_ms = static_cast<double>(t[1] - t[0]) * ns;
-        for (std::uint32_t b = 0; b < std::min(s.batches, timed_batches); ++b)
-            stats->compute_ms += static_cast<double>(t[3 + 3 * b] - t[2 + 3 * b]) * ns;
+        for (std::uint32_t b = 0; b < std::min(s.batches, timed_batches); ++b) {
+            const std::uint32_t q = 2 + 4 * b;
+            stats->deform_ms += static_cast<double>(t[q + 1] - t[q]) * ns;
+            stats->normals_ms += static_cast<double>(t[q + 2] - t[q + 1]) * ns;
+            stats->raster_ms += static_cast<double>(t[q + 3] - t[q + 2]) * ns;
+        }
+        stats->compute_ms = stats->deform_ms + stats->normals_ms;
     }
 
     ImageRGBA8 collect(std::uint64_t ticket, FrameStats* stats) {
