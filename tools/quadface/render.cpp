@@ -1,0 +1,115 @@
+// quadface render: one image of one head with one expression (FDT path), seen from --yaw/--pitch.
+#include "cli.hpp"
+
+#include "quadface/atomic_file.hpp"
+#include "quadface/error.hpp"
+#include "quadface/fdt.hpp"
+#include "quadface/head.hpp"
+#include "quadface/image_io.hpp"
+#include "quadface/renderer.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+namespace quadface::cli {
+namespace {
+
+std::pair<std::uint32_t, std::uint32_t> parse_size(const std::string& text) {
+    const auto x = text.find('x');
+    if (x == std::string::npos) throw_usage("--size must be WIDTHxHEIGHT, e.g. 512x512, not '" + text + "'");
+    const long long w = parse_int(text.substr(0, x), "--size width");
+    const long long h = parse_int(text.substr(x + 1), "--size height");
+    if (w < 8 || h < 8 || w > 16384 || h > 16384)
+        throw_usage("--size " + text + " is out of range (8..16384 per side)");
+    return {static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(h)};
+}
+
+DeformBackend parse_backend(const std::string& text) {
+    if (text == "gpu") return DeformBackend::Gpu;
+    if (text == "cpu") return DeformBackend::Cpu;
+    throw_usage("--backend must be gpu or cpu, not '" + text + "'");
+}
+
+int run_render(const Args& args) {
+    const auto head_dir = args.get("head");
+    if (!head_dir) throw_usage("--head DIR is required");
+    const auto output = args.get("output");
+    if (!output) throw_usage("-o/--output FILE is required");
+    check_image_extension(*output);
+    check_output_path(*output);
+    const std::string expression = args.get_or("expression", "neutral");
+    const double t = args.get_double("t", 1.0, 0.0, 10.0);
+    const auto [width, height] = parse_size(args.get_or("size", "512x512"));
+    const double yaw = args.get_double("yaw", 0.0, -360.0, 360.0);
+    const double pitch = args.get_double("pitch", 0.0, -89.0, 89.0);
+    const DeformBackend backend = parse_backend(args.get_or("backend", "gpu"));
+
+    Fdt fdt = Fdt::neutral();
+    if (expression != "neutral") {
+        const std::string library = args.get_or("fdt", data_dir() + "/fdt");
+        fdt = interpolate(load_fdt_library(library).at(expression), t);
+    }
+    const HeadAsset head = load_head(*head_dir);
+
+    RendererOptions options;
+    options.device = args.get_or("device", "");
+    options.backend = backend;
+    const auto t0 = std::chrono::steady_clock::now();
+    Renderer renderer(head, options);
+    const bool quiet = args.has("quiet");
+    if (!quiet) std::cerr << "device: " << renderer.device_description() << "\n";
+    HeadInstance instance;
+    instance.fdt = std::move(fdt);
+    instance.yaw_deg = yaw;
+    instance.pitch_deg = pitch;
+    FrameStats stats;
+    const ImageRGBA8 image = renderer.render({&instance, 1}, {width, height, 1}, &stats);
+    write_image(*output, image);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (args.has("json")) {
+        std::cout << nlohmann::json{{"command", "render"},
+                                    {"output", *output},
+                                    {"width", width},
+                                    {"height", height},
+                                    {"expression", expression},
+                                    {"t", t},
+                                    {"backend", backend == DeformBackend::Gpu ? "gpu" : "cpu"},
+                                    {"device", renderer.device_description()},
+                                    {"gpu_ms", stats.gpu_ms},
+                                    {"seconds", seconds}}
+                         .dump(2)
+                  << "\n";
+    } else if (!quiet) {
+        std::cerr << "wrote " << *output << " (" << width << "x" << height << ", " << seconds
+                  << " s)\n";
+    }
+    return 0;
+}
+
+const Registrar render_command({
+    "render",
+    "render one head with one expression into an image",
+    "quadface render --head DIR [--expression NAME --t 0.8] -o out.png [--yaw DEG --pitch DEG "
+    "--size WxH --device N|NAME --backend gpu|cpu --fdt PATH]",
+    {
+        {"head", true, "head asset folder (head.glb + head.json)"},
+        {"expression", true, "FDT expression name (default neutral)"},
+        {"t", true, "intensity: 0 neutral, 1 the expression, >1 exaggerates (default 1)"},
+        {"fdt", true, "FDT library file or folder (default scenes/fdt)"},
+        {"output", true, "output image: .png, .exr, .tif or .jpg"},
+        {"yaw", true, "camera yaw in degrees; positive looks from the face's left (default 0)"},
+        {"pitch", true, "camera pitch in degrees; positive looks from above (default 0)"},
+        {"size", true, "image size WIDTHxHEIGHT (default 512x512)"},
+        {"device", true, "Vulkan device index or part of its name (see quadface devices)"},
+        {"backend", true, "deformation on the gpu (compute shaders) or cpu (reference); the GPU "
+                          "rasterises in both cases (default gpu)"},
+    },
+    run_render,
+});
+
+} // namespace
+} // namespace quadface::cli
