@@ -1,7 +1,7 @@
 // The small value grammars of the command line and job files: frame ranges ("1-120x2,200"),
 // frame patterns ("turn_####.png", "%04d") and number lists ("0.25,0.5,1"). Rejections are
-// Error(Usage); accepted ranges are strictly increasing, within bounds and not larger than the
-// documented limit; resolved patterns hold the frame number.
+// Error(Usage); accepted ranges hold no frame twice, stay within bounds and the documented
+// limit; resolved patterns hold the frame number.
 #include "fuzz_support.hpp"
 
 #include "quadface/frames.hpp"
@@ -22,8 +22,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         fuzz::require(frames.size() <= max_frames_in_range, "range longer than the limit");
         for (std::size_t i = 0; i < frames.size(); ++i) {
             fuzz::require(frames[i] >= 0 && frames[i] <= max_frame_number, "frame out of bounds");
-            fuzz::require(i == 0 || frames[i] > frames[i - 1], "frames not strictly increasing");
         }
+        // Lists may go backwards ("12,1-3" is a valid order); a frame may not repeat.
+        std::vector<long long> sorted = frames;
+        std::sort(sorted.begin(), sorted.end());
+        fuzz::require(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end(),
+                      "a frame appears twice");
     }
     fuzz::accepted(
         "",

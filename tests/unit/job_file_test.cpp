@@ -117,3 +117,13 @@ TEST(JobFile, KeyLinesIgnoreNestedKeysAndStrings) {
     EXPECT_EQ(keys[1], (std::pair<std::string, std::size_t>{"d\"q", 4}));
     EXPECT_EQ(keys[2], (std::pair<std::string, std::size_t>{"g", 5}));
 }
+
+// Found by job_file_fuzz: the JSON parser stops at a NUL byte, so whatever follows it is not part
+// of the document and must not be scanned (it held a key with a raw control character).
+TEST(JobFile, TextAfterANulByteIsNotScannedForKeys) {
+    const std::string text = std::string("{\"command\": \"sheet\"}") + '\0' + "{\"a\x0f\": 1}";
+    const auto keys = quadface::top_level_key_lines(text);
+    ASSERT_EQ(keys.size(), 1u);
+    EXPECT_EQ(keys[0].first, "command");
+    EXPECT_EQ(parse(text).command, "sheet");
+}

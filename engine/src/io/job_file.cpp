@@ -44,7 +44,11 @@ std::vector<std::pair<std::string, std::size_t>> top_level_key_lines(std::string
             }
             ++depth;
         } else if (c == '}' || c == ']') {
-            --depth;
+            if (--depth == 0) {
+                // The document ends here. nlohmann's parser stops at a NUL byte, so text after
+                // it (never parsed, maybe not JSON) must not be scanned for keys either.
+                break;
+            }
         } else if (c == '"') {
             const std::size_t start = i;
             const std::size_t start_line = line;
