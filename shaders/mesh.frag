@@ -1,13 +1,24 @@
 #version 450
-// Blinn-Phong with per-part materials and a three-point light rig fixed to the camera (key from
-// the upper left, fill from the right, rim from behind). Output is linear; the sRGB attachment
-// encodes it.
+// Blinn-Phong with per-part materials and a light rig of three directional lights fixed to the
+// camera (RendererOptions::light; by default a soft key from the front and above plus a low
+// fill). The painted look takes the head's per-vertex albedo for every part; the grey look is
+// clay for judging shape. Output is linear; the sRGB attachment encodes it.
 layout(location = 0) in vec3 v_pos;
 layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec3 v_albedo;
 layout(location = 3) flat in uint v_part;
 layout(location = 4) in vec2 v_eye;
 layout(location = 0) out vec4 o_color;
+
+layout(set = 0, binding = 5) uniform Asset {
+    vec4 eye_centre[2];
+    vec4 face_z;
+    vec4 eye_radius;
+    vec4 light_dir[3];  // view space, towards the light; w: wrap (0 = Lambert)
+    vec4 light_colour[3];
+    vec4 ambient;       // w: specular scale
+    uvec4 look;         // x: 1 painted, 0 grey
+} asset;
 
 struct Material {
     vec3 albedo;
@@ -28,30 +39,32 @@ const Material materials[9] = Material[9](
     Material(vec3(1.0, 0.0, 1.0), 0.0, 1.0));
 const vec3 iris_colour = vec3(0.20, 0.12, 0.06);
 const vec3 pupil_colour = vec3(0.01, 0.01, 0.01);
-
-const vec3 light_dir[3] = vec3[3](vec3(-0.55, 0.55, 0.63), vec3(0.75, 0.10, 0.65),
-                                  vec3(0.20, 0.60, -0.77));
-const vec3 light_colour[3] = vec3[3](vec3(1.00, 0.96, 0.90), vec3(0.30, 0.33, 0.38),
-                                     vec3(0.55, 0.55, 0.60));
-const vec3 ambient = vec3(0.07, 0.07, 0.08);
+const vec3 clay = vec3(0.50, 0.50, 0.50);
 
 void main() {
     Material m = materials[min(v_part, 8u)];
-    vec3 albedo = v_albedo.r >= 0.0 && v_part == 0u ? v_albedo : m.albedo;
-    if (v_part == 1u || v_part == 2u) {
+    bool painted = asset.look.x != 0u;
+    bool eye = v_part == 1u || v_part == 2u;
+    vec3 albedo = m.albedo;
+    if (!painted) {
+        if (v_part == 0u) albedo = clay;
+    } else if (v_albedo.r >= 0.0) {
+        albedo = v_albedo; // painted from the feature points at import (appearance.cpp)
+    } else if (eye) {
         albedo = mix(albedo, iris_colour, v_eye.x);
         albedo = mix(albedo, pupil_colour, v_eye.y);
     }
     vec3 n = normalize(v_normal);
     vec3 view_dir = normalize(-v_pos);
     if (dot(n, view_dir) < 0.0) n = normalize(n - 1.01 * dot(n, view_dir) * view_dir);
-    vec3 colour = ambient * albedo;
+    vec3 colour = asset.ambient.rgb * albedo;
     for (int i = 0; i < 3; ++i) {
-        vec3 l = normalize(light_dir[i]);
-        float ndl = max(dot(n, l), 0.0);
+        vec3 l = asset.light_dir[i].xyz;
+        float wrap = asset.light_dir[i].w;
+        float ndl = max((dot(n, l) + wrap) / (1.0 + wrap), 0.0);
         vec3 h = normalize(l + view_dir);
-        float spec = ndl > 0.0 ? pow(max(dot(n, h), 0.0), m.shininess) : 0.0;
-        colour += light_colour[i] * (albedo * ndl + m.specular * spec);
+        float spec = dot(n, l) > 0.0 ? pow(max(dot(n, h), 0.0), m.shininess) : 0.0;
+        colour += asset.light_colour[i].rgb * (albedo * ndl + asset.ambient.w * m.specular * spec);
     }
     o_color = vec4(colour, 1.0);
 }

@@ -10,6 +10,10 @@ layout(set = 0, binding = 5) uniform Asset {
     vec4 eye_centre[2]; // rest-pose eyeball centres (model space)
     vec4 face_z;        // the face's forward axis
     vec4 eye_radius;    // x: iris edge cosine, y: pupil edge cosine
+    vec4 light_dir[3];  // (mesh.frag) view space, towards the light; w: wrap
+    vec4 light_colour[3];
+    vec4 ambient;       // w: specular scale
+    uvec4 look;         // x: 1 painted, 0 grey
 } asset;
 
 layout(push_constant) uniform Push {

@@ -35,6 +35,10 @@ if(QUADFACE_GPU_TESTS)
     add_executable(quadface_gpu_tests ${QUADFACE_GPU_TESTS})
     target_link_libraries(quadface_gpu_tests PRIVATE quadface_engine GTest::gtest GTest::gtest_main)
     target_include_directories(quadface_gpu_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    target_compile_definitions(quadface_gpu_tests PRIVATE
+        QUADFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        QUADFACE_MAKEHUMAN_HEAD="${PROJECT_BINARY_DIR}/heads/makehuman")
+    add_dependencies(quadface_gpu_tests quadface_default_head)
     quadface_warnings(quadface_gpu_tests)
     gtest_discover_tests(quadface_gpu_tests PROPERTIES LABELS vulkan DISCOVERY_TIMEOUT 60)
 endif()

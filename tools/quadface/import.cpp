@@ -2,6 +2,7 @@
 #include "cli.hpp"
 
 #include "import.hpp"
+#include "quadface/appearance.hpp"
 #include "quadface/error.hpp"
 #include "quadface/head.hpp"
 
@@ -53,6 +54,14 @@ int run_import(const Args& args) {
         head.provenance["fdp"] = fs::path(fdp_path).filename().string() + " (scenes/heads/" +
                                  head.name + ")";
         derive_head_data(head, fdp_path);
+        AppearanceOptions look;
+        look.skin = args.get_or("skin", look.skin);
+        look.iris = args.get_or("iris", look.iris);
+        paint_albedo(head, look, fdp_path);
+        head.provenance["albedo"] = "painted from the FDPs (skin " + look.skin + ", iris " +
+                                    look.iris + ")";
+    } else if (args.has("skin") || args.has("iris")) {
+        throw_usage("--skin and --iris paint from the feature points; they need the FDPs");
     }
     save_head(head, *output);
     if (args.has("json")) {
@@ -73,7 +82,8 @@ int run_import(const Args& args) {
 const Registrar registrar{Command{
     "import",
     "write a head asset (head.glb + head.json) from MakeHuman or ICT-FaceKit",
-    "quadface import makehuman|ict -o DIR [--source PATH] [--fdp FILE] [--cache DIR]",
+    "quadface import makehuman|ict -o DIR [--source PATH] [--fdp FILE] [--cache DIR] "
+    "[--skin light|medium|tan|dark] [--iris brown|hazel|blue|grey]",
     {
         {"output", true, "head directory to write (head.glb, head.json)"},
         {"source", true,
@@ -82,6 +92,8 @@ const Registrar registrar{Command{
         {"fdp", true, "feature points (default scenes/heads/<name>/fdp.json)"},
         {"no-fdp", false, "write the bare mesh without feature points or derived data"},
         {"cache", true, "where the ICT archive is extracted (default a temp dir)"},
+        {"skin", true, "skin tone of the painted albedo: light, medium, tan, dark (default medium)"},
+        {"iris", true, "iris colour: brown, hazel, blue, grey (default brown)"},
     },
     run_import}};
 

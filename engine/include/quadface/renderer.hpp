@@ -9,8 +9,13 @@
 #include "quadface/image_io.hpp"
 #include "quadface/mpeg4.hpp"
 
+#include <glm/vec3.hpp>
+
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string_view>
 #include <span>
 #include <string>
 #include <vector>
@@ -36,6 +41,35 @@ enum class DeformBackend {
     Cpu, ///< deform_cpu + compute_normals_cpu, uploaded; the GPU still rasterises
 };
 
+/// How surfaces are coloured: the head's painted albedo (quadface/appearance.hpp; heads without
+/// one fall back to per-part colours), or plain grey clay for looking at the shape alone.
+enum class Look { Painted, Grey };
+std::optional<Look> look_from_name(std::string_view name); ///< "painted", "grey"
+std::string_view look_name(Look look);
+
+/// One directional light fixed to the camera. `direction` points towards the light in view space
+/// (+z towards the viewer, +y up); `wrap` softens the terminator (0 = Lambert, 0.5 = very soft).
+struct Light {
+    glm::vec3 direction{0.0f, 0.0f, 1.0f};
+    glm::vec3 colour{0.0f};
+    float wrap = 0.0f;
+};
+/// The light rig and background of a frame (linear RGB).
+struct LightRig {
+    std::array<Light, 3> lights{};
+    glm::vec3 ambient{0.2f};
+    glm::vec3 background{0.214f}; ///< mid grey: sRGB 128
+    float specular = 1.0f;        ///< scales the materials' specular highlights
+
+    /// The default, for legible sheets: one soft key from the front and a little above, a low
+    /// fill from the other side, ambient 0.2, mid-grey background.
+    static LightRig soft_front();
+    /// The earlier dramatic rig: key upper left, fill right, rim from behind; dark background.
+    static LightRig three_point();
+};
+/// "soft" or "three-point"; nullopt for anything else.
+std::optional<LightRig> light_rig_from_name(std::string_view name);
+
 struct RendererOptions {
     std::string device;     ///< "" = best device; a number = index; else part of its name
     bool validation = false; ///< Khronos validation layer (also with QUADFACE_VALIDATION=1)
@@ -47,6 +81,11 @@ struct RendererOptions {
     /// Heads beyond it go to further batches of the same frame.
     std::uint64_t max_batch_bytes = 0;
     unsigned cpu_threads = 0;
+    Look look = Look::Painted;
+    LightRig light = LightRig::soft_front();
+    /// Framing: the face (its width at the eyes) spans this fraction of the tile width, the
+    /// camera orbiting the head's centre at the face's height. 0 = fit the whole mesh instead.
+    double face_fraction = 0.6;
 };
 
 /// One head of a frame: its expression (an interpolated/blended FDT), FAP values, and the camera
@@ -102,6 +141,10 @@ public:
     ImageRGBA8 render(std::span<const HeadInstance> heads, const FrameLayout& layout,
                       FrameStats* stats = nullptr);
     static constexpr std::uint32_t ring_size() { return 3; }
+
+    /// Where a model-space point (e.g. a deformed FDP) lands in a head's tile under that head's
+    /// camera: pixel coordinates within the tile (x right, y down) and the view depth in z.
+    glm::vec3 project(const HeadInstance& head, const FrameLayout& layout, glm::vec3 point) const;
 
     /// Only the deformation and normals of `heads` with the selected backend, read back (tests,
     /// benchmarks). Batches split exactly as in submit().

@@ -49,6 +49,11 @@ struct AssetUniforms {
     glm::vec4 eye_centre[2];
     glm::vec4 face_z;
     glm::vec4 eye_radius;
+    // The look and light rig (RendererOptions::look, ::light); mesh.frag reads these.
+    glm::vec4 light_dir[3]; // w: wrap
+    glm::vec4 light_colour[3];
+    glm::vec4 ambient;      // w: specular scale
+    std::uint32_t look[4];  // x: 1 = painted albedo for every part, 0 = grey clay
 };
 
 std::string version_string(std::uint32_t v) {
@@ -154,6 +159,11 @@ struct Renderer::Impl {
     bool has_albedo = false;
     glm::vec3 centre{0.0f};
     float radius = 1.0f;
+    // Face framing (RendererOptions::face_fraction): the orbit centre at the face's height, the
+    // face's width at the eyes and how far its front lies before the orbit centre.
+    bool has_face = false;
+    glm::vec3 face_orbit{0.0f};
+    float face_width = 0.0f, face_front = 0.0f;
     VertexAdjacency adjacency;
     std::uint32_t batch_limit = 1;
     std::uint64_t next_ticket = 1;
@@ -184,6 +194,9 @@ struct Renderer::Impl {
         if (options.fap_axes.empty()) options.fap_axes = standard_fap_axes(head.fapu);
         if (options.fap_axes.size() != fap_count)
             throw_usage("the FAP axis table must have 68 entries");
+        if (!std::isfinite(options.face_fraction) || options.face_fraction < 0.0 ||
+            options.face_fraction > 1.5)
+            throw_usage("face_fraction must lie in 0..1.5 (0 fits the whole head)");
         n = static_cast<std::uint32_t>(mesh.vertex_count);
         adjacency = build_adjacency(head.mesh.indices, mesh.vertex_count);
         has_albedo = head.mesh.albedo.size() == mesh.vertex_count;
@@ -283,12 +296,24 @@ struct Renderer::Impl {
         centre = 0.5f * (lo + hi);
         radius = 0.0f;
         for (auto v : draw) radius = std::max(radius, glm::length(head.mesh.positions[v] - centre));
+        measure_face(head);
 
         AssetUniforms u{};
         u.eye_centre[0] = glm::vec4(glm::vec3(mesh.eye_centre[0]), 0.0f);
         u.eye_centre[1] = glm::vec4(glm::vec3(mesh.eye_centre[1]), 0.0f);
         u.face_z = glm::vec4(glm::vec3(mesh.face_frame.z_axis), 0.0f);
         u.eye_radius = glm::vec4(0.82f, 0.965f, 0.0f, 0.0f); // iris ~35°, pupil ~15° half-angle
+        for (std::size_t i = 0; i < 3; ++i) {
+            const Light& l = options.light.lights[i];
+            const float len = glm::length(l.direction);
+            if (!(len > 0.0f) || !std::isfinite(len) || !std::isfinite(l.wrap) || l.wrap < 0.0f)
+                throw_usage("light " + std::to_string(i) +
+                            " needs a finite non-zero direction and a wrap >= 0");
+            u.light_dir[i] = glm::vec4(l.direction / len, l.wrap);
+            u.light_colour[i] = glm::vec4(l.colour, 0.0f);
+        }
+        u.ambient = glm::vec4(options.light.ambient, options.light.specular);
+        u.look[0] = options.look == Look::Painted ? 1u : 0u;
         asset_ubo = vk::Buffer(ctx, sizeof(u), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                vk::MemoryIntent::Device);
         ctx.upload(asset_ubo, &u, sizeof(u));
@@ -313,7 +338,8 @@ struct Renderer::Impl {
                                    binding(2, texel, cs), binding(3, storage, cs)};
         const std::array mesh_b{binding(0, texel, vs), binding(1, texel, vs), binding(2, texel, vs),
                                 binding(3, texel, vs), binding(4, texel, vs),
-                                binding(5, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, vs)};
+                                binding(5, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+                                        vs | VK_SHADER_STAGE_FRAGMENT_BIT)};
         deform_layout = ctx.set_layout(deform_b);
         normals_layout = ctx.set_layout(normals_b);
         mesh_layout = ctx.set_layout(mesh_b);
@@ -662,19 +688,52 @@ struct Renderer::Impl {
         extent = e;
     }
 
+    // The face's width at the eyes (skin in front of the ears within a band about the pupils),
+    // its height from chin to hairline and the depth of the eyes, all from the neutral mesh.
+    void measure_face(const HeadAsset& head) {
+        const FaceFrame& f = head.frame;
+        const auto chin = head.fdp_positions.find({2, 1});
+        const auto hair = head.fdp_positions.find({11, 1});
+        if (chin == head.fdp_positions.end() || hair == head.fdp_positions.end() ||
+            head.mesh.parts.size() != head.mesh.vertex_count() || !(f.scale > 0.0))
+            return;
+        double lo = 0.0, hi = 0.0;
+        for (std::size_t v = 0; v < head.mesh.vertex_count(); ++v) {
+            if (head.mesh.parts[v] != Part::Skin) continue;
+            const glm::dvec3 p = f.to_face(glm::dvec3(head.mesh.positions[v]));
+            if (std::abs(p.y) > 0.15 || p.z < -1.0) continue;
+            lo = std::min(lo, p.x);
+            hi = std::max(hi, p.x);
+        }
+        const double width = hi - lo > 1.0 ? hi - lo : 2.2; // ES0; a typical face when unmeasured
+        const double mid = 0.5 * (f.to_face(chin->second).y + f.to_face(hair->second).y);
+        const glm::vec3 face_centre(f.to_model({0.0, mid, 0.0}));
+        face_orbit = glm::vec3(centre.x, face_centre.y, centre.z);
+        face_width = static_cast<float>(width * f.scale);
+        face_front = static_cast<float>(glm::dot(glm::dvec3(f.origin) - glm::dvec3(face_orbit),
+                                                 f.z_axis));
+        has_face = true;
+    }
+
     MeshPush camera(const HeadInstance& head, float aspect) const {
         const float fov_y = glm::radians(28.0f);
         const float fov_x = 2.0f * std::atan(std::tan(fov_y / 2.0f) * aspect);
-        const float dist = radius / std::sin(std::min(fov_x, fov_y) / 2.0f) * 1.02f;
+        const bool by_face = has_face && options.face_fraction > 0.0;
+        const glm::vec3 target = by_face ? face_orbit : centre;
+        const float dist =
+            by_face ? face_front + 0.5f * face_width /
+                                       static_cast<float>(options.face_fraction) /
+                                       std::tan(fov_x / 2.0f)
+                    : radius / std::sin(std::min(fov_x, fov_y) / 2.0f) * 1.02f;
         const float yaw = glm::radians(static_cast<float>(head.yaw_deg));
         const float pitch = glm::radians(static_cast<float>(head.pitch_deg));
-        const glm::vec3 eye = centre + dist * glm::vec3(std::sin(yaw) * std::cos(pitch),
+        const glm::vec3 eye = target + dist * glm::vec3(std::sin(yaw) * std::cos(pitch),
                                                         std::sin(pitch),
                                                         std::cos(yaw) * std::cos(pitch));
         const glm::vec3 up = std::abs(std::cos(pitch)) < 1e-3f ? glm::vec3(0, 0, -1)
                                                                : glm::vec3(0, 1, 0);
         MeshPush p{};
-        p.view = glm::lookAt(eye, centre, up);
+        p.view = glm::lookAt(eye, target, up);
         const float near_z = std::max(dist - 1.6f * radius, 0.01f * dist);
         const float far_z = dist + 1.6f * radius;
         const float fy = 1.0f / std::tan(fov_y / 2.0f);
@@ -746,7 +805,8 @@ struct Renderer::Impl {
                 vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, s.queries.get(),
                                     3 + 3 * batch);
             VkClearValue clears[3]{};
-            clears[0].color = {{0.16f, 0.17f, 0.19f, 1.0f}};
+            const glm::vec3 bg = options.light.background;
+            clears[0].color = {{bg.r, bg.g, bg.b, 1.0f}};
             clears[1].depthStencil = {1.0f, 0};
             VkRenderPassBeginInfo rp{};
             rp.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO;
@@ -919,6 +979,15 @@ ImageRGBA8 Renderer::collect(std::uint64_t ticket, FrameStats* stats) {
 ImageRGBA8 Renderer::render(std::span<const HeadInstance> heads, const FrameLayout& layout,
                             FrameStats* stats) {
     return collect(submit(heads, layout), stats);
+}
+glm::vec3 Renderer::project(const HeadInstance& head, const FrameLayout& layout,
+                            glm::vec3 point) const {
+    const float w = static_cast<float>(layout.tile_width), h = static_cast<float>(layout.tile_height);
+    const MeshPush p = impl_->camera(head, w / h);
+    const glm::vec4 v = p.view * glm::vec4(point, 1.0f);
+    const float clip_w = -v.z;
+    return {(p.proj.x * v.x / clip_w * 0.5f + 0.5f) * w, (p.proj.y * v.y / clip_w * 0.5f + 0.5f) * h,
+            clip_w};
 }
 DeformedHeads Renderer::deform(std::span<const HeadInstance> heads, FrameStats* stats) {
     return impl_->deform(heads, stats);
