@@ -20,7 +20,8 @@ float lum_at(const qf::ImageRGBA8& img, glm::vec3 px, int r = 1) {
     for (int dy = -r; dy <= r; ++dy)
         for (int dx = -r; dx <= r; ++dx) {
             const int x = static_cast<int>(px.x) + dx, y = static_cast<int>(px.y) + dy;
-            if (x < 0 || y < 0 || x >= img.width || y >= img.height) continue;
+            if (x < 0 || y < 0 || x >= img.width || y >= img.height)
+                continue;
             const auto* p = img.pixel(x, y);
             sum += 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2];
             ++count;
@@ -49,7 +50,8 @@ int darkest_row(const qf::ImageRGBA8& img, int x, int y0, int y1) {
 qf::Fdt brow_raise() {
     qf::Fdt fdt = qf::Fdt::neutral();
     fdt.expression = "brow raise";
-    for (auto r : {qf::Region::BrowLeft, qf::Region::BrowRight}) fdt.map(r).b[5] = 0.10;
+    for (auto r : {qf::Region::BrowLeft, qf::Region::BrowRight})
+        fdt.map(r).b[5] = 0.10;
     return fdt;
 }
 
@@ -68,14 +70,15 @@ TEST(Appearance, NeutralFrontRenderShowsBrowsAndIrisWhereTheFdpsAre) {
         const auto img = r->render({&neutral, 1}, layout);
         EXPECT_EQ(r->validation_messages(), 0u);
         for (const qf::FdpId top : {qf::FdpId{4, 3}, qf::FdpId{4, 4}}) {
-            const float brow =
-                lum_at(img, r->project(neutral, layout, model_point(head, top, {0, -band.drop, 0})));
+            const float brow = lum_at(
+                img, r->project(neutral, layout, model_point(head, top, {0, -band.drop, 0})));
             const float forehead =
                 lum_at(img, r->project(neutral, layout, model_point(head, top, {0, 0.40, 0})));
-            if (look == qf::Look::Painted)
+            if (look == qf::Look::Painted) {
                 EXPECT_LT(brow, 0.6f * forehead) << top.to_string();
-            else
+            } else {
                 EXPECT_GT(brow, 0.8f * forehead) << "grey look: " << top.to_string();
+            }
         }
         // Iris at the pupil point against the sclera 60% of the way to the outer eye corner.
         for (const auto& [pupil, corner] : {std::pair{qf::FdpId{3, 5}, qf::FdpId{3, 7}},
@@ -84,10 +87,11 @@ TEST(Appearance, NeutralFrontRenderShowsBrowsAndIrisWhereTheFdpsAre) {
             const glm::vec3 s = glm::mix(p, model_point(head, corner), 0.6f);
             const float iris = lum_at(img, r->project(neutral, layout, p));
             const float sclera = lum_at(img, r->project(neutral, layout, s));
-            if (look == qf::Look::Painted)
+            if (look == qf::Look::Painted) {
                 EXPECT_LT(iris, 0.4f * sclera) << pupil.to_string();
-            else
+            } else {
                 EXPECT_GT(iris, 0.7f * sclera) << "grey look: " << pupil.to_string();
+            }
         }
     }
 }
@@ -121,14 +125,17 @@ TEST(Appearance, AnEyebrowRaiseCarriesThePaintedBrowUp) {
     heads[2].fdt = qf::interpolate(raise, 1.5);
     const auto deformed = r->deform(heads);
     const std::size_t n = head.mesh.vertex_count();
-    const float es0_px = glm::length(glm::vec2(r->project(heads[0], layout, model_point(head, {3, 5})) -
-                                               r->project(heads[0], layout, model_point(head, {3, 6}))));
+    const float es0_px =
+        glm::length(glm::vec2(r->project(heads[0], layout, model_point(head, {3, 5})) -
+                              r->project(heads[0], layout, model_point(head, {3, 6}))));
     for (const qf::FdpId top : {qf::FdpId{4, 3}, qf::FdpId{4, 4}}) {
-        const glm::vec3 rest = r->project(heads[0], layout, model_point(head, top, {0, -band.drop, 0}));
+        const glm::vec3 rest =
+            r->project(heads[0], layout, model_point(head, top, {0, -band.drop, 0}));
         const int x = static_cast<int>(rest.x);
         const qf::FdpId fold = top.index == 3 ? qf::FdpId{3, 13} : qf::FdpId{3, 14};
         // Search from well above the raised brow down to the lid fold (above the lash line).
-        const int y0 = static_cast<int>(r->project(heads[0], layout, model_point(head, top, {0, 0.45, 0})).y);
+        const int y0 =
+            static_cast<int>(r->project(heads[0], layout, model_point(head, top, {0, 0.45, 0})).y);
         const int y1 = static_cast<int>(r->project(heads[0], layout, model_point(head, fold)).y);
         int previous = 0;
         for (std::size_t i = 0; i < heads.size(); ++i) {
@@ -142,7 +149,9 @@ TEST(Appearance, AnEyebrowRaiseCarriesThePaintedBrowUp) {
             // Within 0.08 ES0: about half the MakeHuman mesh's spacing at the brow.
             EXPECT_NEAR(static_cast<float>(row), fdp_y + drop_px, 0.08f * es0_px)
                 << top.to_string() << " t index " << i;
-            if (i > 0) EXPECT_LT(row, previous - 2) << top.to_string() << " t index " << i;
+            if (i > 0) {
+                EXPECT_LT(row, previous - 2) << top.to_string() << " t index " << i;
+            }
             previous = row;
         }
     }

@@ -42,7 +42,8 @@ const HeadAsset& makehuman() {
 
 const HeadAsset* ict() {
     static const std::unique_ptr<HeadAsset> head = []() -> std::unique_ptr<HeadAsset> {
-        if (!fs::exists(ict_archive)) return nullptr;
+        if (!fs::exists(ict_archive))
+            return nullptr;
         const fs::path cache =
             fs::temp_directory_path() / ("quadface-look-test-" + std::to_string(::getpid()));
         auto h = std::make_unique<HeadAsset>(annotated(import::import_ict(ict_archive, cache)));
@@ -55,22 +56,29 @@ const HeadAsset* ict() {
 
 std::vector<const HeadAsset*> heads() {
     std::vector<const HeadAsset*> all{&makehuman()};
-    if (ict() != nullptr) all.push_back(ict());
+    if (ict() != nullptr)
+        all.push_back(ict());
     return all;
 }
 
-float luminance(glm::vec3 c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+float luminance(glm::vec3 c) {
+    return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
 
-glm::dvec3 face(const HeadAsset& h, FdpId id) { return h.frame.to_face(h.fdp_positions.at(id)); }
+glm::dvec3 face(const HeadAsset& h, FdpId id) {
+    return h.frame.to_face(h.fdp_positions.at(id));
+}
 
 // The skin vertex nearest to a face-frame point (x/y only, on the front surface near `z`).
 std::uint32_t skin_vertex_near(const HeadAsset& h, glm::dvec3 target) {
     double best = std::numeric_limits<double>::max();
     std::uint32_t found = 0;
     for (std::uint32_t v = 0; v < h.mesh.vertex_count(); ++v) {
-        if (h.mesh.parts[v] != Part::Skin) continue;
+        if (h.mesh.parts[v] != Part::Skin)
+            continue;
         const glm::dvec3 p = h.frame.to_face(glm::dvec3(h.mesh.positions[v]));
-        if (std::abs(p.z - target.z) > 0.2) continue;
+        if (std::abs(p.z - target.z) > 0.2)
+            continue;
         const double d = glm::length(glm::dvec2(p - target));
         if (d < best) {
             best = d;
@@ -98,10 +106,12 @@ TEST(Appearance, BrowsAreDarkUnderTheBrowPointsAndTheForeheadIsSkin) {
     for (const HeadAsset* h : heads()) {
         for (const FdpId top : {FdpId{4, 3}, FdpId{4, 4}}) {
             const glm::dvec3 p = face(*h, top);
-            const glm::vec3 brow = h->mesh.albedo[skin_vertex_near(*h, p - glm::dvec3(0, band.drop, 0))];
+            const glm::vec3 brow =
+                h->mesh.albedo[skin_vertex_near(*h, p - glm::dvec3(0, band.drop, 0))];
             const glm::vec3 forehead =
                 h->mesh.albedo[skin_vertex_near(*h, p + glm::dvec3(0, 0.45, 0))];
-            EXPECT_LT(luminance(brow), 0.45f * luminance(skin)) << h->name << " " << top.to_string();
+            EXPECT_LT(luminance(brow), 0.45f * luminance(skin))
+                << h->name << " " << top.to_string();
             EXPECT_NEAR(luminance(forehead), luminance(skin), 1e-4f) << h->name;
         }
         // Between the brows (the glabella) stays skin.
@@ -114,11 +124,12 @@ TEST(Appearance, BrowsAreDarkUnderTheBrowPointsAndTheForeheadIsSkin) {
 TEST(Appearance, LipsAreTintedAndTheChinIsNot) {
     const glm::vec3 skin = skin_preset("medium");
     for (const HeadAsset* h : heads()) {
-        for (const auto& [outer, inner] : {std::pair{FdpId{8, 1}, FdpId{2, 2}},
-                                           std::pair{FdpId{8, 2}, FdpId{2, 3}}}) {
+        for (const auto& [outer, inner] :
+             {std::pair{FdpId{8, 1}, FdpId{2, 2}}, std::pair{FdpId{8, 2}, FdpId{2, 3}}}) {
             const glm::vec3 lip =
                 h->mesh.albedo[skin_vertex_near(*h, 0.5 * (face(*h, outer) + face(*h, inner)))];
-            EXPECT_GT(lip.r / lip.g, 1.15f * skin.r / skin.g) << h->name << " " << outer.to_string();
+            EXPECT_GT(lip.r / lip.g, 1.15f * skin.r / skin.g)
+                << h->name << " " << outer.to_string();
         }
         const glm::vec3 chin = h->mesh.albedo[skin_vertex_near(*h, face(*h, {2, 10}))];
         EXPECT_NEAR(chin.r / chin.g, skin.r / skin.g, 1e-3f) << h->name;
@@ -135,10 +146,20 @@ TEST(Appearance, LashLineOnlyWhereTheMeshHasNoLashes) {
     if (const HeadAsset* h = ict()) {
         for (const FdpId lid : {FdpId{3, 1}, FdpId{3, 2}})
             EXPECT_NEAR(luminance(h->mesh.albedo[h->fdp_vertex.at(lid)]), luminance(skin), 1e-4f);
-        for (std::size_t v = 0; v < h->mesh.vertex_count(); ++v)
-            if (h->mesh.parts[v] == Part::Eyelashes) {
+        // Upper lash strips (above the pupils) are dark, lower ones lighter than the upper.
+        int upper = 0;
+        for (std::size_t v = 0; v < h->mesh.vertex_count(); ++v) {
+            if (h->mesh.parts[v] != Part::Eyelashes)
+                continue;
+            const glm::dvec3 p = h->frame.to_face(glm::dvec3(h->mesh.positions[v]));
+            if (p.y > 0.05) {
                 EXPECT_LT(luminance(h->mesh.albedo[v]), 0.05f);
+                ++upper;
+            } else if (p.y < -0.08) {
+                EXPECT_GT(luminance(h->mesh.albedo[v]), 0.1f);
             }
+        }
+        EXPECT_GT(upper, 100);
     }
 }
 
@@ -151,14 +172,16 @@ TEST(Appearance, IrisAndPupilAreDarkerThanTheSclera) {
             float front_lum = 1.0f, side_lum = 0.0f;
             int pupils = 0;
             for (std::size_t v = 0; v < h->mesh.vertex_count(); ++v) {
-                if (h->mesh.parts[v] != part) continue;
+                if (h->mesh.parts[v] != part)
+                    continue;
                 const float cosine = glm::dot(glm::normalize(h->mesh.positions[v] - c), fwd);
                 const float lum = luminance(h->mesh.albedo[v]);
                 if (cosine > pupil_edge_cosine) {
                     front_lum = std::min(front_lum, lum);
                     ++pupils;
                 }
-                if (cosine > 0.3f && cosine < 0.6f) side_lum = std::max(side_lum, lum);
+                if (cosine > 0.3f && cosine < 0.6f)
+                    side_lum = std::max(side_lum, lum);
             }
             EXPECT_GT(pupils, 0) << h->name;
             EXPECT_LT(front_lum, 0.05f) << h->name;

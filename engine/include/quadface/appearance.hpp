@@ -30,15 +30,15 @@ struct AppearanceOptions {
     std::string iris = "brown";  ///< an iris preset name
     /// Darkest brow colour, mixed into the skin with the band's density (≤ brow_density).
     glm::vec3 brow{0.035f, 0.024f, 0.018f};
-    float brow_density = 0.88f;
-    float lip_tint = 0.45f;       ///< 0 = lips the colour of the skin, 1 = full lip colour
-    float lash_line = 0.80f;      ///< darkening of the upper lid margin (heads without lashes)
+    float brow_density = 0.92f;
+    float lip_tint = 0.45f;  ///< 0 = lips the colour of the skin, 1 = full lip colour
+    float lash_line = 0.80f; ///< darkening of the upper lid margin (heads without lashes)
 };
 
 /// Where the paint goes, in the face frame (ES0 units, origin between the pupils); exposed so
 /// tests and overlays can name the same places the painter used.
 struct BrowBand {
-    float half_width_inner = 0.070f; ///< at 4.1/4.2
+    float half_width_inner = 0.078f; ///< at 4.1/4.2
     float half_width_outer = 0.036f; ///< at 4.5/4.6 (the tail thins out)
     float drop = 0.040f;             ///< band centre below the 4.x curve (4.3 is the top edge)
 };

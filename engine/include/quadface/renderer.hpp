@@ -84,7 +84,9 @@ struct RendererOptions {
     Look look = Look::Painted;
     LightRig light = LightRig::soft_front();
     /// Framing: the face (its width at the eyes) spans this fraction of the tile width, the
-    /// camera orbiting the head's centre at the face's height. 0 = fit the whole mesh instead.
+    /// camera orbiting a point just behind the pupils (so three-quarter views stay centred; the
+    /// back of the head may leave the tile in profile). 0 = orbit and fit the whole mesh, as
+    /// turntables want.
     double face_fraction = 0.6;
 };
 

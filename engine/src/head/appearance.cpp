@@ -46,7 +46,8 @@ glm::vec3 find_preset(std::span<const ColourPreset> presets, std::string_view na
                       std::string_view what) {
     std::string known;
     for (const auto& p : presets) {
-        if (p.name == name) return p.linear;
+        if (p.name == name)
+            return p.linear;
         known += (known.empty() ? "" : ", ") + std::string(p.name);
     }
     throw_usage("unknown " + std::string(what) + " '" + std::string(name) + "' (known: " + known +
@@ -70,7 +71,8 @@ Curve sample_curve(const std::vector<glm::vec3>& ctrl, bool closed, int per_segm
     Curve c;
     const int n = static_cast<int>(ctrl.size());
     auto at = [&](int i) {
-        if (closed) return ctrl[static_cast<std::size_t>(((i % n) + n) % n)];
+        if (closed)
+            return ctrl[static_cast<std::size_t>(((i % n) + n) % n)];
         return ctrl[static_cast<std::size_t>(std::clamp(i, 0, n - 1))];
     };
     const int segments = closed ? n : n - 1;
@@ -89,15 +91,25 @@ Curve sample_curve(const std::vector<glm::vec3>& ctrl, bool closed, int per_segm
     for (std::size_t i = 1; i < c.p.size(); ++i)
         c.s[i] = c.s[i - 1] + glm::length(glm::vec2(c.p[i] - c.p[i - 1]));
     const float total = std::max(c.s.back(), 1e-6f);
-    for (auto& s : c.s) s /= total;
+    for (auto& s : c.s)
+        s /= total;
     return c;
 }
 
 struct Nearest {
     float distance = std::numeric_limits<float>::max(); // in x/y
-    float s = 0.0f;                                      // along the curve, 0..1
-    float z = 0.0f;                                      // the curve's depth there
+    float s = 0.0f;                                     // along the curve, 0..1
+    float z = 0.0f;                                     // the curve's depth there
 };
+
+// How far q lies beyond the curve's first point, along the curve's direction there (> 0 past
+// the end): brows end squarely at 4.1/4.2 instead of in round caps that meet over the nose.
+float beyond_start(const Curve& c, glm::vec2 q) {
+    const glm::vec2 a(c.p[0]), b(c.p[1]);
+    const glm::vec2 d = a - b;
+    const float len = glm::length(d);
+    return len > 0.0f ? glm::dot(q - a, d / len) : 0.0f;
+}
 
 Nearest nearest_on(const Curve& c, glm::vec2 q) {
     Nearest best;
@@ -141,17 +153,26 @@ float polygon_area(const Curve& c) {
 
 } // namespace
 
-std::span<const ColourPreset> skin_presets() { return skins; }
-std::span<const ColourPreset> iris_presets() { return irises; }
-glm::vec3 skin_preset(std::string_view name) { return find_preset(skins, name, "skin tone"); }
-glm::vec3 iris_preset(std::string_view name) { return find_preset(irises, name, "iris colour"); }
+std::span<const ColourPreset> skin_presets() {
+    return skins;
+}
+std::span<const ColourPreset> iris_presets() {
+    return irises;
+}
+glm::vec3 skin_preset(std::string_view name) {
+    return find_preset(skins, name, "skin tone");
+}
+glm::vec3 iris_preset(std::string_view name) {
+    return find_preset(irises, name, "iris colour");
+}
 
 void paint_albedo(HeadAsset& head, const AppearanceOptions& options, std::string_view source) {
     const glm::vec3 skin = skin_preset(options.skin);
     const glm::vec3 iris = iris_preset(options.iris);
     HeadMesh& mesh = head.mesh;
     const std::size_t n = mesh.vertex_count();
-    if (mesh.parts.size() != n) throw_input(std::string(source) + ": the mesh has no part labels");
+    if (mesh.parts.size() != n)
+        throw_input(std::string(source) + ": the mesh has no part labels");
 
     auto point = [&](const char* name) {
         const FdpId id = *FdpId::parse(name);
@@ -162,7 +183,8 @@ void paint_albedo(HeadAsset& head, const AppearanceOptions& options, std::string
     };
     auto curve = [&](std::initializer_list<const char*> names, bool closed, glm::vec3 offset) {
         std::vector<glm::vec3> ctrl;
-        for (const char* name : names) ctrl.push_back(point(name) + offset);
+        for (const char* name : names)
+            ctrl.push_back(point(name) + offset);
         return sample_curve(ctrl, closed);
     };
 
@@ -194,10 +216,13 @@ void paint_albedo(HeadAsset& head, const AppearanceOptions& options, std::string
                                     curve({"3.8", "3.2", "3.12"}, false, lift)};
     const Curve lip_outer =
         curve({"8.3", "8.5", "8.10", "8.1", "8.9", "8.6", "8.4", "8.8", "8.2", "8.7"}, true, {});
-    const Curve lip_inner = curve({"2.4", "2.6", "2.2", "2.7", "2.5", "2.9", "2.3", "2.8"}, true, {});
+    const Curve lip_inner =
+        curve({"2.4", "2.6", "2.2", "2.7", "2.5", "2.9", "2.3", "2.8"}, true, {});
     const bool mouth_open = polygon_area(lip_inner) > 1e-3f;
     const float lip_back = std::min(point("8.3").z, point("8.4").z) - 0.12f;
 
+    const std::array<std::array<float, 2>, 2> corner_y{
+        {{point("3.7").y, point("3.11").y}, {point("3.8").y, point("3.12").y}}};
     const glm::vec3 forward = glm::normalize(glm::vec3(head.frame.z_axis));
     const std::array<glm::vec3, 2> eye_centre{head.rigid.eye_centre[0], head.rigid.eye_centre[1]};
 
@@ -224,22 +249,48 @@ void paint_albedo(HeadAsset& head, const AppearanceOptions& options, std::string
             continue;
         }
         case Part::Teeth:
-        case Part::TeethLower: out = teeth; continue;
-        case Part::Tongue: out = tongue; continue;
-        case Part::MouthSocket: out = mouth; continue;
-        case Part::Eyelashes: out = lashes; continue;
-        case Part::Hidden: continue;
-        case Part::Skin: break;
+        case Part::TeethLower:
+            out = teeth;
+            continue;
+        case Part::Tongue:
+            out = tongue;
+            continue;
+        case Part::MouthSocket:
+            out = mouth;
+            continue;
+        case Part::Eyelashes: {
+            // Lash strips are hair cards drawn opaque: the upper ones read as a lash line, the
+            // lower ones would be a heavy dark crescent under the eye, so they mostly take the
+            // skin's colour.
+            const glm::vec3 f(head.frame.to_face(glm::dvec3(mesh.positions[v])));
+            const std::size_t side = f.x > 0.0f ? 0 : 1;
+            const float lid_y = 0.5f * (corner_y[side][0] + corner_y[side][1]);
+            out = f.y >= lid_y ? lashes : glm::mix(skin, lashes, 0.35f);
+            continue;
+        }
+        case Part::Hidden:
+            continue;
+        case Part::Skin:
+            break;
         }
         const glm::vec3 f(head.frame.to_face(glm::dvec3(mesh.positions[v])));
         const glm::vec2 q(f);
         const float spacing =
             edge_count[v] > 0 ? edge_sum[v] / static_cast<float>(edge_count[v]) : 0.0f;
 
+        // Heads whose mouth cavity is skin (MakeHuman): behind the lips it is the inner mouth.
+        if (f.z <= lip_back && f.z > lip_back - 0.6f) {
+            const float cavity = 1.0f - smoothstep(0.0f, 0.03f, signed_distance(lip_outer, q));
+            if (cavity > 0.0f) {
+                out = glm::mix(out, mouth, cavity);
+                continue;
+            }
+        }
         // Lips: inside the outer contour and outside the inner one, on the front of the mouth.
         if (f.z > lip_back) {
             float lip = 1.0f - smoothstep(-0.012f, 0.012f, signed_distance(lip_outer, q));
-            if (mouth_open) lip *= smoothstep(-0.008f, 0.008f, signed_distance(lip_inner, q));
+            if (mouth_open)
+                lip *= smoothstep(-0.008f, 0.008f, signed_distance(lip_inner, q));
             out = glm::mix(out, skin * lip_factor, options.lip_tint * lip);
         }
 
@@ -247,14 +298,17 @@ void paint_albedo(HeadAsset& head, const AppearanceOptions& options, std::string
         float brow_amount = 0.0f;
         for (const Curve& b : brows) {
             const Nearest near = nearest_on(b, q);
-            if (std::abs(f.z - near.z) > 0.25f) continue;
+            if (std::abs(f.z - near.z) > 0.25f)
+                continue;
             const float half = std::max(
                 brow.half_width_inner + (brow.half_width_outer - brow.half_width_inner) * near.s,
                 0.6f * spacing);
             const float density = (0.75f + 0.25f * smoothstep(0.0f, 0.25f, near.s)) *
                                   (1.0f - 0.3f * smoothstep(0.6f, 1.0f, near.s));
-            brow_amount = std::max(
-                brow_amount, density * (1.0f - smoothstep(0.5f * half, half, near.distance)));
+            const float inner_end = 1.0f - smoothstep(-0.01f, 0.03f, beyond_start(b, q));
+            brow_amount =
+                std::max(brow_amount, density * inner_end *
+                                          (1.0f - smoothstep(0.5f * half, half, near.distance)));
         }
         out = glm::mix(out, options.brow, options.brow_density * brow_amount);
 
@@ -263,7 +317,8 @@ void paint_albedo(HeadAsset& head, const AppearanceOptions& options, std::string
             float lash = 0.0f;
             for (const Curve& l : lids) {
                 const Nearest near = nearest_on(l, q);
-                if (std::abs(f.z - near.z) > 0.12f) continue;
+                if (std::abs(f.z - near.z) > 0.12f)
+                    continue;
                 // It thickens towards the outer corner (s = 1), as real lashes do.
                 const float half = std::max(0.014f + 0.016f * near.s, 0.6f * spacing);
                 lash = std::max(lash, (0.5f + 0.5f * smoothstep(0.0f, 0.4f, near.s)) *

@@ -160,7 +160,7 @@ struct Renderer::Impl {
     glm::vec3 centre{0.0f};
     float radius = 1.0f;
     // Face framing (RendererOptions::face_fraction): the orbit centre at the face's height, the
-    // face's width at the eyes and how far its front lies before the orbit centre.
+    // face's width at the eyes and how far the pupils lie before the orbit centre.
     bool has_face = false;
     glm::vec3 face_orbit{0.0f};
     float face_width = 0.0f, face_front = 0.0f;
@@ -707,11 +707,12 @@ struct Renderer::Impl {
         }
         const double width = hi - lo > 1.0 ? hi - lo : 2.2; // ES0; a typical face when unmeasured
         const double mid = 0.5 * (f.to_face(chin->second).y + f.to_face(hair->second).y);
-        const glm::vec3 face_centre(f.to_model({0.0, mid, 0.0}));
-        face_orbit = glm::vec3(centre.x, face_centre.y, centre.z);
+        // The orbit centre lies a little behind the pupils: a three-quarter view then keeps the
+        // face in the middle of the tile (orbiting the whole head's centre swings it aside).
+        constexpr double pivot_depth = 0.3; // ES0
+        face_orbit = glm::vec3(f.to_model({0.0, mid, -pivot_depth}));
         face_width = static_cast<float>(width * f.scale);
-        face_front = static_cast<float>(glm::dot(glm::dvec3(f.origin) - glm::dvec3(face_orbit),
-                                                 f.z_axis));
+        face_front = static_cast<float>(pivot_depth * f.scale);
         has_face = true;
     }
 
@@ -982,12 +983,13 @@ ImageRGBA8 Renderer::render(std::span<const HeadInstance> heads, const FrameLayo
 }
 glm::vec3 Renderer::project(const HeadInstance& head, const FrameLayout& layout,
                             glm::vec3 point) const {
-    const float w = static_cast<float>(layout.tile_width), h = static_cast<float>(layout.tile_height);
+    const float w = static_cast<float>(layout.tile_width);
+    const float h = static_cast<float>(layout.tile_height);
     const MeshPush p = impl_->camera(head, w / h);
     const glm::vec4 v = p.view * glm::vec4(point, 1.0f);
     const float clip_w = -v.z;
-    return {(p.proj.x * v.x / clip_w * 0.5f + 0.5f) * w, (p.proj.y * v.y / clip_w * 0.5f + 0.5f) * h,
-            clip_w};
+    return {(p.proj.x * v.x / clip_w * 0.5f + 0.5f) * w,
+            (p.proj.y * v.y / clip_w * 0.5f + 0.5f) * h, clip_w};
 }
 DeformedHeads Renderer::deform(std::span<const HeadInstance> heads, FrameStats* stats) {
     return impl_->deform(heads, stats);
