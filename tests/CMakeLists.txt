@@ -22,8 +22,9 @@ if(QUADFACE_CLI_TESTS)
         GTest::gtest GTest::gtest_main)
     target_compile_definitions(quadface_cli_tests PRIVATE
         QUADFACE_BINARY="$<TARGET_FILE:quadface>"
-        QUADFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    add_dependencies(quadface_cli_tests quadface)
+        QUADFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        QUADFACE_MAKEHUMAN_HEAD="${PROJECT_BINARY_DIR}/heads/makehuman")
+    add_dependencies(quadface_cli_tests quadface quadface_default_head)
     quadface_warnings(quadface_cli_tests)
     gtest_discover_tests(quadface_cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
 endif()
