@@ -1,5 +1,6 @@
 // quadface render: one image of one head with one expression (FDT path), seen from --yaw/--pitch.
 #include "cli.hpp"
+#include "scene.hpp"
 
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
@@ -57,6 +58,7 @@ int run_render(const Args& args) {
     RendererOptions options;
     options.device = args.get_or("device", "");
     options.backend = backend;
+    apply_look_options(args, options);
     const auto t0 = std::chrono::steady_clock::now();
     Renderer renderer(head, options);
     const bool quiet = args.has("quiet");
@@ -94,8 +96,9 @@ const Registrar render_command({
     "render",
     "render one head with one expression into an image",
     "quadface render --head DIR [--expression NAME --t 0.8] -o out.png [--yaw DEG --pitch DEG "
-    "--size WxH --device N|NAME --backend gpu|cpu --fdt PATH]",
-    {
+    "--size WxH --device N|NAME --backend gpu|cpu --fdt PATH --look painted|grey --light "
+    "soft|three-point --framing face|head]",
+    look_options({
         {"head", true, "head asset folder (head.glb + head.json)"},
         {"expression", true, "FDT expression name (default neutral)"},
         {"t", true, "intensity: 0 neutral, 1 the expression, >1 exaggerates (default 1)"},
@@ -107,7 +110,7 @@ const Registrar render_command({
         {"device", true, "Vulkan device index or part of its name (see quadface devices)"},
         {"backend", true, "deformation on the gpu (compute shaders) or cpu (reference); the GPU "
                           "rasterises in both cases (default gpu)"},
-    },
+    }),
     run_render,
 });
 

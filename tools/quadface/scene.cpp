@@ -16,7 +16,37 @@ std::vector<OptionSpec> scene_options(std::vector<OptionSpec> options) {
     options.push_back({"fdt", true, "FDT file or directory of FDT files (default scenes/fdt)"});
     options.push_back({"device", true, "Vulkan device: index or part of its name"});
     options.push_back({"backend", true, "deformation on the gpu (default) or the cpu"});
+    return look_options(std::move(options));
+}
+
+std::vector<OptionSpec> look_options(std::vector<OptionSpec> options) {
+    options.push_back({"look", true,
+                       "painted (default: the head's skin, brows, lips and eyes) or grey (clay, "
+                       "for judging shape)"});
+    options.push_back({"light", true,
+                       "soft (default: soft key from the front and above, low fill, mid-grey "
+                       "background) or three-point (key, fill and rim on a dark background)"});
+    options.push_back({"framing", true,
+                       "face (default: the face ~60% of the tile width) or head (the whole mesh, "
+                       "orbiting its centre, as turntables in profile want)"});
     return options;
+}
+
+void apply_look_options(const Args& args, RendererOptions& options) {
+    const std::string look = args.get_or("look", "painted");
+    const auto parsed = look_from_name(look);
+    if (!parsed)
+        throw_usage("--look: '" + look + "' is not painted or grey");
+    options.look = *parsed;
+    const std::string light = args.get_or("light", "soft");
+    const auto rig = light_rig_from_name(light);
+    if (!rig)
+        throw_usage("--light: '" + light + "' is not soft or three-point");
+    options.light = *rig;
+    const std::string framing = args.get_or("framing", "face");
+    if (framing != "face" && framing != "head")
+        throw_usage("--framing: '" + framing + "' is not face or head");
+    options.face_fraction = framing == "face" ? 0.6 : 0.0;
 }
 
 HeadAsset load_scene_head(const Args& args) {
@@ -61,6 +91,7 @@ std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args&
         throw_usage("--backend: '" + backend + "' is not gpu or cpu");
     }
     options.fap_axes = fap_axes_for(head);
+    apply_look_options(args, options);
     auto renderer = std::make_unique<Renderer>(head, options);
     if (!args.has("quiet") && !args.has("json")) {
         std::fprintf(stderr, "device: %s\n", renderer->device_description().c_str());

@@ -14,6 +14,11 @@ namespace quadface::cli {
 /// --head DIR, --fdt PATH, --device N|NAME, --backend gpu|cpu.
 std::vector<OptionSpec> scene_options(std::vector<OptionSpec> options);
 
+/// --look painted|grey, --light soft|three-point, --framing face|head (issue 9).
+std::vector<OptionSpec> look_options(std::vector<OptionSpec> options);
+/// Reads the look_options into `options`; Error(Usage) for values that are none of those.
+void apply_look_options(const Args& args, RendererOptions& options);
+
 /// --head, else $QUADFACE_HEAD, else scenes/heads/makehuman when it holds an imported head.
 /// Error(Input) telling how to make one when there is none.
 HeadAsset load_scene_head(const Args& args);

@@ -1,0 +1,78 @@
+// --look / --light / --framing on `quadface render` (issue 9): each value renders, the looks
+// differ, and a bad value is exit 2 naming the flag, with no file left behind.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+    int code = -1;
+    std::string out;
+};
+
+Result render(const std::string& args) {
+    Result r;
+    const std::string command = std::string(QUADFACE_BINARY) + " render --quiet --head " +
+                                QUADFACE_MAKEHUMAN_HEAD + " --size 96x96 " + args + " 2>&1";
+    FILE* pipe = ::popen(command.c_str(), "r");
+    if (pipe == nullptr)
+        return r;
+    std::array<char, 512> buffer{};
+    while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr)
+        r.out += buffer.data();
+    const int status = ::pclose(pipe);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+std::string bytes(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+} // namespace
+
+TEST(LookCli, LooksLightsAndFramingsRenderAndDiffer) {
+    const fs::path dir =
+        fs::temp_directory_path() / ("quadface_cli_look_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const std::array<std::string, 4> variants{"--look painted", "--look grey",
+                                              "--light three-point", "--framing head"};
+    std::vector<std::string> images;
+    for (std::size_t i = 0; i < variants.size(); ++i) {
+        const fs::path out = dir / ("v" + std::to_string(i) + ".png");
+        const Result r = render(variants[i] + " -o " + out.string());
+        if (r.code == 3)
+            GTEST_SKIP() << "no Vulkan device: " << r.out;
+        ASSERT_EQ(r.code, 0) << variants[i] << ": " << r.out;
+        images.push_back(bytes(out));
+        ASSERT_FALSE(images.back().empty());
+    }
+    for (std::size_t i = 1; i < images.size(); ++i)
+        EXPECT_NE(images[0], images[i]) << variants[i] << " looks the same as the default";
+    fs::remove_all(dir);
+}
+
+TEST(LookCli, BadValuesAreExitTwoNamingTheFlag) {
+    const fs::path dir =
+        fs::temp_directory_path() / ("quadface_cli_look_bad_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const fs::path out = dir / "x.png";
+    for (const std::string flag : {"--look", "--light", "--framing"}) {
+        const Result r = render(flag + " chrome -o " + out.string());
+        EXPECT_EQ(r.code, 2) << flag << ": " << r.out;
+        EXPECT_NE(r.out.find(flag), std::string::npos) << r.out;
+        EXPECT_FALSE(fs::exists(out)) << flag;
+    }
+    fs::remove_all(dir);
+}
