@@ -89,6 +89,20 @@ std::string JobFile::locate(const std::string& message) const {
         }
     }
     if (best_line == 0) {
+        // Errors about a file an option names start with that path ("out: output path is a
+        // directory"): map them to the option's line too.
+        for (std::size_t i = 0; i + 1 < argv.size() && argv[i] != "--"; ++i) {
+            const auto it = argv[i].size() > 2 ? option_lines.find(argv[i].substr(2))
+                                               : option_lines.end();
+            const std::string& value = argv[i + 1];
+            if (it != option_lines.end() && !value.empty() && value.rfind("--", 0) != 0 &&
+                message.rfind(value + ":", 0) == 0) {
+                best_line = it->second;
+                break;
+            }
+        }
+    }
+    if (best_line == 0) {
         for (const auto& input : inputs) {
             if (!input.empty() && message.find(input) != std::string::npos) {
                 best_line = inputs_line;
@@ -197,6 +211,8 @@ JobFile parse_job_file(std::string_view text, std::string_view source, const Job
             }
             continue;
         }
+        // A named copy: clang 14 cannot capture a structured binding in a lambda.
+        const std::string& key_text = raw_key;
         auto scalar = [&](const json& item) -> std::string {
             if (item.is_string()) {
                 return item.get<std::string>();
@@ -204,7 +220,7 @@ JobFile parse_job_file(std::string_view text, std::string_view source, const Job
             if (item.is_number()) {
                 return item.dump(); // shortest text that reads back to the same number
             }
-            fail(line, "'" + raw_key + "' needs a string or a number, not " +
+            fail(line, "'" + key_text + "' needs a string or a number, not " +
                            std::string(type_name(item)));
             return {};
         };
