@@ -38,3 +38,27 @@ if(QUADFACE_GPU_TESTS)
     quadface_warnings(quadface_gpu_tests)
     gtest_discover_tests(quadface_gpu_tests PROPERTIES LABELS vulkan DISCOVERY_TIMEOUT 60)
 endif()
+
+# quadface serve (issue 8): the HTTP API against a server on 127.0.0.1 (an ephemeral port), with
+# the MakeHuman head of the build tree and a Vulkan device (lavapipe in CI).
+file(GLOB QUADFACE_SERVE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/serve/*_test.cpp)
+if(QUADFACE_SERVE_TESTS)
+    add_executable(quadface_serve_tests ${QUADFACE_SERVE_TESTS})
+    target_link_libraries(quadface_serve_tests PRIVATE quadface_serve GTest::gtest
+        GTest::gtest_main)
+    target_compile_definitions(quadface_serve_tests PRIVATE
+        QUADFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        QUADFACE_MAKEHUMAN_HEAD_DIR="${PROJECT_BINARY_DIR}/heads/makehuman")
+    add_dependencies(quadface_serve_tests quadface_default_head)
+    quadface_warnings(quadface_serve_tests)
+    gtest_discover_tests(quadface_serve_tests PROPERTIES LABELS "vulkan;serve"
+        DISCOVERY_TIMEOUT 60)
+endif()
+
+# The page in headless Chromium (Debian's chromium driven by playwright-core from npm, installed
+# by the script into the build tree from tests/e2e/package-lock.json).
+add_test(NAME serve_e2e_chromium
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/run.sh $<TARGET_FILE:quadface>
+        ${PROJECT_BINARY_DIR}/e2e)
+set_tests_properties(serve_e2e_chromium PROPERTIES LABELS "e2e;vulkan" TIMEOUT 300
+    RUN_SERIAL TRUE)

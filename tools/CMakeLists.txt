@@ -6,15 +6,36 @@ target_include_directories(quadface_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/im
 target_link_libraries(quadface_import PUBLIC quadface_engine PRIVATE assimp::assimp)
 quadface_warnings(quadface_import)
 
+# quadface serve (tools/serve/): request handling, render worker and the cpp-httplib front end.
+# Debian's cpp-httplib is a compiled library whose header must see the same feature macros
+# (OpenSSL, zlib, brotli) as the library was built with: pkg-config supplies them.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+file(GLOB QUADFACE_SERVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/serve/*.cpp)
+add_library(quadface_serve STATIC ${QUADFACE_SERVE_SOURCES})
+target_include_directories(quadface_serve PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/serve)
+target_link_libraries(quadface_serve PUBLIC quadface_engine nlohmann_json::nlohmann_json
+    PkgConfig::HTTPLIB PRIVATE OpenImageIO::OpenImageIO)
+quadface_warnings(quadface_serve)
+
 # One file per subcommand in tools/quadface/; each registers itself with the dispatcher.
 file(GLOB QUADFACE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/quadface/*.cpp)
 add_executable(quadface ${QUADFACE_CLI_SOURCES})
-target_link_libraries(quadface PRIVATE quadface_engine quadface_import nlohmann_json::nlohmann_json
-    OpenImageIO::OpenImageIO)
+target_link_libraries(quadface PRIVATE quadface_engine quadface_import quadface_serve
+    nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
+# libtinygltf must be loaded before libdraco (which assimp pulls in): draco carries a tinygltf of
+# its own with another layout, and the first library in load order wins the symbols at run time;
+# with draco's, load_head fails ("FS callback not set") or crashes. Link options come before the
+# libraries on the command line, and --no-as-needed keeps the early entry.
+find_package(TinyGLTF REQUIRED)
+target_link_options(quadface PRIVATE "LINKER:--push-state,--no-as-needed"
+    "$<TARGET_LINKER_FILE:TinyGLTF::TinyGLTF>" "LINKER:--pop-state")
 set_target_properties(quadface PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(quadface PRIVATE
     QUADFACE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/scenes"
-    QUADFACE_DEFAULT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+    QUADFACE_DEFAULT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    QUADFACE_DEFAULT_HEADS_DIR="${PROJECT_BINARY_DIR}/heads"
+    QUADFACE_SERVE_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/serve/web")
 quadface_warnings(quadface)
 
 # The embedded default head is generated into the build tree at build time, never committed

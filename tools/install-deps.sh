@@ -16,6 +16,9 @@ packages=(
   assimp-testmodels libassimp-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
+  # quadface serve: the HTTP library, and the browser of its end-to-end test (driven by
+  # playwright-core from npm with the machine's Node.js; tests/e2e/run.sh installs it)
+  libcpp-httplib-dev chromium
 )
 
 missing=()

@@ -1,0 +1,271 @@
+// quadface serve: the page. No build step, no outside downloads. It keeps at most one request
+// set in flight: slider moves while a frame renders only mark the parameters dirty, and the
+// newest parameters are sent when the frame arrives, so a drag never queues a backlog (the
+// server also lets a session's newer render replace its waiting one: docs/serve.md).
+"use strict";
+
+const $ = (id) => document.getElementById(id);
+const session = "page-" + Math.random().toString(36).slice(2, 10);
+let expressions = null;
+let inFlight = false;
+let dirty = false;
+let frameUrl = null;
+let frames = 0;
+
+function showError(message) {
+  const box = $("error");
+  if (message) {
+    box.textContent = message;
+    box.hidden = false;
+  } else {
+    box.textContent = "";
+    box.hidden = true;
+  }
+}
+
+async function getJson(url) {
+  const res = await fetch(url);
+  if (!res.ok) {
+    throw new Error((await res.text()).trim() || res.status + " " + res.statusText);
+  }
+  return res.json();
+}
+
+function option(value, label, enabled) {
+  const o = document.createElement("option");
+  o.value = value;
+  o.textContent = enabled ? label : label + " (no FDT)";
+  o.disabled = !enabled;
+  return o;
+}
+
+function fillExpressionPicker(select, withNone) {
+  select.replaceChildren();
+  if (withNone) {
+    select.append(option("", "(none)", true));
+  }
+  const groups = [
+    ["Expressions", expressions.expressions.map((e) => [e.name, e.name, e.available])],
+    ["Whissell words (t = a_I / a_E)", expressions.words.map((w) =>
+      [w.word, `${w.word} (${w.expression}, t×${w.t.toFixed(2)})`, w.available])],
+    ["Plutchik blends", expressions.blends.map((b) =>
+      [b.name, `${b.name} (${b.emotions.join(" + ")})`, b.available])],
+  ];
+  for (const [label, entries] of groups) {
+    const group = document.createElement("optgroup");
+    group.label = label;
+    for (const [value, text, enabled] of entries) {
+      group.append(option(value, text, enabled));
+    }
+    select.append(group);
+  }
+}
+
+function describe(name) {
+  if (!name) return "";
+  const w = expressions.words.find((x) => x.word === name);
+  if (w) return `Whissell: ${w.expression} at t × ${w.t.toFixed(3)} (activation ${w.activation})`;
+  const b = expressions.blends.find((x) => x.name === name);
+  if (b) return "Plutchik " + b.kind + " dyad: " +
+    b.parts.map((p) => `${p.expression} at t × ${p.weight}`).join(" + ");
+  return "";
+}
+
+// A slider and its text box show one value; typing lets any text through, so the server's
+// answer to a bad value is what the user sees.
+function linkRange(id) {
+  const range = $(id);
+  const text = $(id + "-value");
+  range.addEventListener("input", () => { text.value = range.value; changed(); });
+  text.addEventListener("input", () => {
+    const v = Number(text.value);
+    if (text.value.trim() !== "" && Number.isFinite(v)) range.value = String(v);
+    changed();
+  });
+}
+
+function query() {
+  const q = new URLSearchParams();
+  q.set("head", $("head").value);
+  q.set("expr", $("expr").value);
+  q.set("t", $("t-value").value.trim());
+  if ($("expr2").value) {
+    q.set("expr2", $("expr2").value);
+    q.set("t2", $("t2-value").value.trim());
+  }
+  q.set("yaw", $("yaw-value").value.trim());
+  q.set("path", document.querySelector("input[name=path]:checked").value);
+  return q;
+}
+
+function label() {
+  let s = `${$("expr").value}-t${Number($("t-value").value).toFixed(2)}`;
+  if ($("expr2").value) s += `+${$("expr2").value}-t${Number($("t2-value").value).toFixed(2)}`;
+  return s;
+}
+
+function changed() {
+  $("expr-hint").textContent = describe($("expr").value);
+  dirty = true;
+  pump();
+}
+
+async function pump() {
+  if (inFlight || !dirty) return;
+  dirty = false;
+  inFlight = true;
+  const q = query();
+  try {
+    await update(q);
+  } finally {
+    inFlight = false;
+    if (dirty) pump();
+  }
+}
+
+async function update(q) {
+  const render = new URLSearchParams(q);
+  render.set("size", "512");
+  render.set("session", session);
+  const started = performance.now();
+  try {
+    const [res, faps, check] = await Promise.all([
+      fetch("/api/render?" + render),
+      fetch("/api/faps?" + q),
+      fetch("/api/check?" + q),
+    ]);
+    if (res.status === 409) return; // a newer frame of this page is on its way
+    for (const r of [res, faps, check]) {
+      if (!r.ok) throw new Error((await r.text()).trim() || `${r.status} ${r.statusText}`);
+    }
+    const blob = await res.blob();
+    const url = URL.createObjectURL(blob);
+    await new Promise((resolve, reject) => {
+      const img = $("frame");
+      img.onload = resolve;
+      img.onerror = () => reject(new Error("the frame could not be decoded"));
+      img.src = url;
+    });
+    if (frameUrl) URL.revokeObjectURL(frameUrl);
+    frameUrl = url;
+    frames += 1;
+    $("frame").dataset.frame = String(frames);
+    $("frame").dataset.query = q.toString();
+    drawFaps(await faps.json());
+    drawCheck(await check.json());
+    $("dl-png").href = url;
+    $("dl-png").download = label() + ".png";
+    $("dl-fap").href = "/api/fap?" + q;
+    $("dl-fap").download = label() + ".fap";
+    $("dl-fdt").href = "/api/fdt?" + q;
+    $("dl-fdt").download = label() + ".fdt.json";
+    const total = (performance.now() - started).toFixed(0);
+    $("status").textContent = `frame ${frames}: ${total} ms in the page, render ` +
+      `${res.headers.get("X-Quadface-Render-Ms")} ms + PNG ${res.headers.get("X-Quadface-Encode-Ms")} ms ` +
+      `on the server`;
+    showError("");
+    for (const id of ["t", "t2", "yaw"]) $(id + "-value").classList.remove("bad");
+  } catch (e) {
+    showError(e.message);
+    const m = /^(t2|t|yaw):/.exec(e.message);
+    if (m) $(m[1] + "-value").classList.add("bad");
+  }
+}
+
+function drawFaps(doc) {
+  const box = $("faps");
+  box.replaceChildren();
+  const list = doc.faps;
+  $("fap-count").textContent = `(${list.length} FAPs, standard units)`;
+  const max = Math.max(1, ...list.map((f) => Math.abs(f.value)));
+  for (const f of list) {
+    const row = document.createElement("div");
+    row.className = "bar-row";
+    row.title = `FAP ${f.number} ${f.name}: ${f.value.toFixed(1)} ${f.unit}`;
+    const name = document.createElement("span");
+    name.className = "bar-name";
+    name.textContent = `${f.number} ${f.name}`;
+    const track = document.createElement("span");
+    track.className = "bar-track";
+    const bar = document.createElement("span");
+    const w = (50 * Math.abs(f.value)) / max;
+    bar.className = f.value < 0 ? "bar neg" : "bar";
+    bar.style.left = f.value < 0 ? `${50 - w}%` : "50%";
+    bar.style.width = `${w}%`;
+    track.append(bar);
+    const value = document.createElement("span");
+    value.className = "bar-value";
+    value.textContent = f.value.toFixed(0);
+    row.append(name, track, value);
+    box.append(row);
+  }
+}
+
+function drawCheck(doc) {
+  const box = $("check");
+  box.replaceChildren();
+  if (doc.checks.length === 0) {
+    box.textContent = "No AU rules apply (neutral, or no expression of the six).";
+    return;
+  }
+  for (const c of doc.checks) {
+    const h = document.createElement("p");
+    const name = document.createElement("b");
+    name.textContent = c.expression;
+    const verdict = document.createElement("span");
+    verdict.className = c.passed ? "pass" : "fail";
+    verdict.textContent = c.passed ? "all rules pass" : "a rule fails";
+    h.append(name, ` (weight ${c.weight.toFixed(2)}): `, verdict);
+    const table = document.createElement("table");
+    table.innerHTML = "<tr><th>AU</th><th>rule</th><th>displacement</th><th></th></tr>";
+    for (const r of c.rules) {
+      const tr = document.createElement("tr");
+      const cells = [`AU${r.au}`, r.rule, r.displacement.toFixed(4), r.status];
+      cells.forEach((text, i) => {
+        const td = document.createElement("td");
+        td.textContent = text;
+        if (i === 2) td.className = "num";
+        if (i === 3) {
+          td.className = r.status;
+          if (r.waived_by_au) td.title = `AU${r.waived_by_au} holds: ${r.waiver_reason}`;
+        }
+        tr.append(td);
+      });
+      table.append(tr);
+    }
+    box.append(h, table);
+    if (c.unchecked_aus.length) {
+      const p = document.createElement("p");
+      p.className = "hint";
+      p.textContent = "AUs without a Fig. 3 rule: " + c.unchecked_aus.map((a) => "AU" + a).join(", ");
+      box.append(p);
+    }
+  }
+}
+
+async function start() {
+  try {
+    const [heads, exprs] = await Promise.all([getJson("/api/heads"), getJson("/api/expressions")]);
+    expressions = exprs;
+    for (const h of heads.heads) {
+      $("head").append(option(h.name, `${h.name} (${h.vertices} vertices)`, true));
+    }
+    $("head").value = heads.default;
+    fillExpressionPicker($("expr"), false);
+    fillExpressionPicker($("expr2"), true);
+    const firstWithFdt = exprs.expressions.find((e) => e.available && e.name !== "neutral");
+    const wanted = new URLSearchParams(location.search).get("expr");
+    $("expr").value = wanted || (firstWithFdt ? firstWithFdt.name : "neutral");
+    for (const id of ["t", "t2", "yaw"]) linkRange(id);
+    for (const id of ["head", "expr", "expr2"]) $(id).addEventListener("change", changed);
+    for (const r of document.querySelectorAll("input[name=path]")) {
+      r.addEventListener("change", changed);
+    }
+    document.body.dataset.ready = "1";
+    changed();
+  } catch (e) {
+    showError("cannot start: " + e.message);
+  }
+}
+
+start();
