@@ -14,7 +14,8 @@ target_link_libraries(quadface PRIVATE quadface_engine quadface_import nlohmann_
 set_target_properties(quadface PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(quadface PRIVATE
     QUADFACE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/scenes"
-    QUADFACE_DEFAULT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+    QUADFACE_DEFAULT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    QUADFACE_DEFAULT_HEAD_DIR="${PROJECT_BINARY_DIR}/heads/makehuman")
 quadface_warnings(quadface)
 
 # The embedded default head is generated into the build tree at build time, never committed

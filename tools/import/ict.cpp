@@ -172,20 +172,41 @@ void split_tongue(const ObjMesh& obj, const fs::path& obj_path, HeadMesh& mesh) 
 
 } // namespace
 
+IctModel locate_ict_model(const fs::path& source, const fs::path& cache_dir) {
+    IctModel model;
+    if (fs::is_regular_file(source)) {
+        model.dir = find_face_x_model(extract_archive(source, cache_dir, model.archive_sha256));
+    } else if (fs::is_directory(source)) {
+        model.dir = find_face_x_model(source);
+    } else {
+        throw_input(source.string() + ": no ICT-FaceKit archive or FaceXModel folder here");
+    }
+    return model;
+}
+
+std::vector<glm::vec3> read_ict_shape(const IctModel& model, const std::string& shape) {
+    const fs::path path = model.dir / (shape + ".obj");
+    if (!fs::is_regular_file(path)) {
+        throw_usage(path.string() + ": no such ICT-FaceKit shape '" + shape + "'");
+    }
+    std::vector<glm::vec3> positions = read_obj_positions(path);
+    if (positions.size() != ict_vertex_count) {
+        throw_input(path.string() + ": expected " + std::to_string(ict_vertex_count) +
+                    " vertices (ICT-FaceKit Light), found " + std::to_string(positions.size()));
+    }
+    return positions;
+}
+
 HeadAsset import_ict(const fs::path& source, const fs::path& cache_dir) {
     HeadAsset head;
     head.name = "ict";
-    fs::path model_dir;
-    std::string archive_sha;
-    if (fs::is_regular_file(source)) {
-        model_dir = find_face_x_model(extract_archive(source, cache_dir, archive_sha));
+    const IctModel model = locate_ict_model(source, cache_dir);
+    const fs::path& model_dir = model.dir;
+    if (!model.archive_sha256.empty()) {
         head.provenance["archive"] = source.filename().string();
-        head.provenance["archive_sha256"] = archive_sha;
-    } else if (fs::is_directory(source)) {
-        model_dir = find_face_x_model(source);
-        head.provenance["folder"] = model_dir.string();
+        head.provenance["archive_sha256"] = model.archive_sha256;
     } else {
-        throw_input(source.string() + ": no ICT-FaceKit archive or FaceXModel folder here");
+        head.provenance["folder"] = model_dir.string();
     }
     const fs::path obj_path = model_dir / "generic_neutral_mesh.obj";
     const ObjMesh obj = read_obj(obj_path);

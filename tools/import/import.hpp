@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace quadface::import {
 
@@ -18,6 +19,17 @@ HeadAsset import_makehuman(const std::filesystem::path& source);
 /// ICT-FaceKit Light from its archive (ict-facekit-light.tar.xz, checked against the .sha256
 /// beside it and extracted under `cache_dir`) or from a FaceXModel/ folder (or its parent).
 HeadAsset import_ict(const std::filesystem::path& source, const std::filesystem::path& cache_dir);
+
+/// Where an ICT-FaceKit FaceXModel/ folder lies: the archive is verified and extracted under
+/// `cache_dir`, or a folder is used as it is.
+struct IctModel {
+    std::filesystem::path dir;  ///< the FaceXModel folder
+    std::string archive_sha256; ///< empty when read from a folder
+};
+IctModel locate_ict_model(const std::filesystem::path& source,
+                          const std::filesystem::path& cache_dir);
+/// One sculpted shape (e.g. "mouthSmile_L") in the neutral mesh's vertex order and units.
+std::vector<glm::vec3> read_ict_shape(const IctModel& model, const std::string& shape);
 
 // ---- shared helpers (import_util.cpp) ------------------------------------------------------
 

@@ -1,6 +1,7 @@
 // quadface check FDT... : conformity of FDTs with the FACS AU rules of the paper's Fig. 3 (§V).
 // Exit codes: 0 every rule of every expression passes, 1 a rule fails, 2 bad input.
 #include "cli.hpp"
+#include "scene.hpp"
 
 #include "quadface/conformity.hpp"
 #include "quadface/error.hpp"
@@ -169,15 +170,22 @@ int run_check(const Args& args) {
     if (args.positional().empty()) {
         throw_usage("check needs at least one FDT file or directory");
     }
-    const auto fdps_path = args.get("fdps");
-    if (!fdps_path) {
-        throw_usage("check needs the neutral feature points: --fdps FILE (quadface.fdps JSON)");
-    }
     const double tolerance =
         args.get_double("tolerance", default_conformity_tolerance, 0.0, 1.0);
-
-    const FdpPositions points = read_fdp_positions_file(*fdps_path);
-    const NeutralFace neutral = make_neutral_face(points, *fdps_path);
+    // The neutral feature points: --fdps FILE, else the head's (--head, $QUADFACE_HEAD, or the
+    // embedded default head).
+    std::optional<std::string> fdps_path = args.get("fdps");
+    NeutralFace neutral;
+    if (fdps_path) {
+        if (args.has("head")) {
+            throw_usage("give --fdps or --head, not both");
+        }
+        neutral = make_neutral_face(read_fdp_positions_file(*fdps_path), *fdps_path);
+    } else {
+        const HeadAsset head = load_scene_head(args);
+        fdps_path = "head '" + head.name + "'";
+        neutral = make_neutral_face(head);
+    }
 
     // Everything is read and checked before anything is printed, so bad input (exit 2) never
     // leaves half a report on stdout.
@@ -212,13 +220,14 @@ int run_check(const Args& args) {
 const Registrar check_command{Command{
     "check",
     "check FDTs against the FACS AU rules of the paper's Fig. 3",
-    "quadface check FDT... --fdps FILE [--tolerance T] [--json]\n\n"
+    "quadface check FDT... [--head DIR | --fdps FILE] [--tolerance T] [--json]\n\n"
     "FDT... are FDT files or directories of them (*.json). Each expression's FDT is applied to\n"
     "the neutral feature points and every Fig. 3 rule of the AUs of that expression is\n"
     "evaluated (displacements in the face frame, unit ES0: x = the face's left, y = up).\n"
     "Expressions: smile (joy), sad (sadness), fear, surprise, anger, disgust.\n"
     "Exit codes: 0 all rules pass, 1 a rule fails, 2 bad input.",
     {
+        {"head", true, "head whose neutral FDPs are used (default: the embedded default head)"},
         {"fdps", true, "neutral feature points: quadface.fdps JSON, FDP -> [x,y,z] in model space"},
         {"tolerance", true, "a rule passes when its signed displacement exceeds this (ES0; "
                             "default 1e-6)"},

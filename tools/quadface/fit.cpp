@@ -1,9 +1,14 @@
 // quadface fit: correspondences (JSON, or a neutral and an expressive iBUG .pts file) -> FDT.
 #include "cli.hpp"
 
+#include "import.hpp"
+
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
 #include "quadface/fdt.hpp"
+#include "quadface/fdt_recipes.hpp"
+#include "quadface/greta.hpp"
+#include "quadface/head.hpp"
 #include "quadface/fit.hpp"
 #include "quadface/landmarks.hpp"
 
@@ -27,16 +32,91 @@ std::string format_g(double value) {
     return buffer;
 }
 
+std::string default_shared_dir() {
+    if (const char* env = std::getenv("QUADFACE_SHARED"); env != nullptr && *env != '\0') {
+        return env;
+    }
+    return QUADFACE_DEFAULT_SHARED_DIR;
+}
+
+// Recipes (issue 4, default FDTs): dense correspondences from a deformed head.
+//   --greta EXPR: Greta's AU -> FAP values of EXPR through the FAP path of the head;
+//   --ict EXPR:   ICT-FaceKit's sculpted shapes for EXPR's AUs (the head must be ICT's).
+// Both take the expression's AU intensities from Greta's face library, so they start alike.
+CorrespondenceSet recipe_correspondences(const Args& args, const std::string& recipe,
+                                         const std::string& expression) {
+    const auto head_dir = args.get("head");
+    if (!head_dir) {
+        throw_usage("--" + recipe + " needs --head DIR (the head asset to deform)");
+    }
+    const HeadAsset head = load_head(*head_dir);
+    const std::string expressions = data_dir() + "/expressions/";
+    const GretaLibrary greta = load_greta_library(expressions + "greta-aulibrary.json",
+                                                  expressions + "greta-facelibrary.json");
+    auto known = greta.expressions.find(expression);
+    if (known == greta.expressions.end()) {
+        greta_expression_faps(greta, expression); // throws, naming the known expressions
+    }
+    CorrespondenceSet set;
+    set.expression = expression;
+    std::vector<glm::vec3> deformed;
+    std::vector<int> undefined;
+    if (recipe == "greta") {
+        deformed = deform_with_faps(head, greta_expression_faps(greta, expression, &undefined));
+        set.source = "Greta AU->FAP values of '" + expression + "' (scenes/expressions/greta-*.json) "
+                     "through the FAP path of head '" + head.name + "'";
+    } else {
+        if (head.name != "ict") {
+            throw_usage(*head_dir + ": --ict needs the ICT-FaceKit head (this one is '" +
+                        head.name + "')");
+        }
+        const IctAuShapes table = load_ict_au_shapes(expressions + "ict-au-shapes.json");
+        const auto weights = ict_shape_weights(table, known->second, &undefined);
+        const import::IctModel model = import::locate_ict_model(
+            args.get_or("source", default_shared_dir() + "/heads/ict-facekit-light.tar.xz"),
+            args.get_or("cache",
+                        (std::filesystem::temp_directory_path() / "quadface-cache").string()));
+        std::vector<std::pair<std::vector<glm::vec3>, double>> shapes;
+        std::string list;
+        for (const auto& [shape, weight] : weights) {
+            shapes.emplace_back(import::read_ict_shape(model, shape), weight);
+            list += (list.empty() ? "" : " + ") + format_g(weight) + " " + shape;
+        }
+        deformed = combine_shapes(head.mesh.positions, shapes);
+        set.source = "ICT-FaceKit sculpted shapes " + list + " for '" + expression +
+                     "' (scenes/expressions/ict-au-shapes.json)";
+    }
+    if (!undefined.empty()) {
+        set.source += "; AUs without data:";
+        for (int au : undefined) {
+            set.source += " AU" + std::to_string(au);
+        }
+    }
+    set.points = correspondences_from_deformation(head, deformed);
+    return set;
+}
+
 int run_fit(const Args& args) {
+    const auto greta_expression = args.get("greta");
+    const auto ict_expression = args.get("ict");
+    if (greta_expression && ict_expression) {
+        throw_usage("--greta and --ict are two recipes: give one");
+    }
+    if (greta_expression || ict_expression) {
+        if (!args.positional().empty()) {
+            throw_usage("a recipe (--greta/--ict) takes no correspondence file");
+        }
+    }
     const auto& inputs = args.positional();
-    if (inputs.empty() || inputs.size() > 2) {
+    const bool recipe = greta_expression || ict_expression;
+    if (!recipe && (inputs.empty() || inputs.size() > 2)) {
         throw_usage("expected CORRESPONDENCES.json, or NEUTRAL.pts EXPRESSIVE.pts");
     }
-    const bool pts = inputs.size() == 2;
+    const bool pts = !recipe && inputs.size() == 2;
     if (pts && !(is_pts(inputs[0]) && is_pts(inputs[1]))) {
         throw_usage("two inputs must both be .pts landmark files (neutral, then expressive)");
     }
-    if (!pts && is_pts(inputs[0])) {
+    if (!recipe && !pts && is_pts(inputs[0])) {
         throw_usage(inputs[0] + ": a .pts file needs its expressive partner: "
                                 "quadface fit NEUTRAL.pts EXPRESSIVE.pts");
     }
@@ -49,9 +129,12 @@ int run_fit(const Args& args) {
     options.min_rcond = args.get_double("min-rcond", options.min_rcond, 1e-12, 0.5);
 
     const CorrespondenceSet set =
-        pts ? read_pts_correspondences(inputs[0], inputs[1]) : read_correspondence_file(inputs[0]);
+        recipe ? recipe_correspondences(args, greta_expression ? "greta" : "ict",
+                                        greta_expression ? *greta_expression : *ict_expression)
+        : pts  ? read_pts_correspondences(inputs[0], inputs[1])
+               : read_correspondence_file(inputs[0]);
     std::string expression = args.get_or("expression", set.expression);
-    if (expression.empty()) {
+    if (expression.empty() && !recipe) {
         expression = std::filesystem::path(pts ? inputs[1] : inputs[0]).stem().string();
     }
     options.expression = expression;
@@ -113,6 +196,11 @@ const Registrar fit_command{Command{
     "       quadface fit NEUTRAL.pts EXPRESSIVE.pts [-o FDT.json]",
     {{"output", true, "write the fitted FDT here (JSON)"},
      {"expression", true, "expression name of the FDT (default: from the file)"},
+     {"head", true, "head asset to deform for a recipe (--greta, --ict)"},
+     {"greta", true, "recipe: Greta's AU->FAP values of EXPRESSION through the head's FAP path"},
+     {"ict", true, "recipe: ICT-FaceKit's sculpted shapes for EXPRESSION's AUs (ICT head)"},
+     {"source", true, "ICT-FaceKit archive or FaceXModel folder (default ../shared/heads)"},
+     {"cache", true, "where the ICT archive is extracted (default a temp dir)"},
      {"min-rcond", true, "smallest reciprocal condition number a model may have (default 1e-3)"}},
     run_fit}};
 

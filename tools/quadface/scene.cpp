@@ -11,8 +11,8 @@ namespace fs = std::filesystem;
 
 std::vector<OptionSpec> scene_options(std::vector<OptionSpec> options) {
     options.push_back({"head", true,
-                       "head directory made by 'quadface import' (default $QUADFACE_HEAD or "
-                       "scenes/heads/makehuman)"});
+                       "head directory made by 'quadface import' (default $QUADFACE_HEAD, else the "
+                       "embedded MakeHuman head of the build)"});
     options.push_back({"fdt", true, "FDT file or directory of FDT files (default scenes/fdt)"});
     options.push_back({"device", true, "Vulkan device: index or part of its name"});
     options.push_back({"backend", true, "deformation on the gpu (default) or the cpu"});
@@ -26,10 +26,12 @@ HeadAsset load_scene_head(const Args& args) {
     } else if (const char* env = std::getenv("QUADFACE_HEAD"); env != nullptr && *env != '\0') {
         dir = env;
     } else {
-        dir = data_dir() + "/heads/makehuman";
+        // The embedded default: the MakeHuman head the build imports into <build>/heads.
+        dir = QUADFACE_DEFAULT_HEAD_DIR;
         if (!fs::exists(fs::path(dir) / "head.json")) {
             throw_input("no head asset in " + dir +
-                        ": make one with 'quadface import makehuman -o DIR' and pass --head DIR");
+                        ": build the default head (cmake --build build) or make one with "
+                        "'quadface import makehuman -o DIR' and pass --head DIR");
         }
     }
     if (!fs::is_directory(dir)) {

@@ -14,7 +14,8 @@ namespace quadface::cli {
 /// --head DIR, --fdt PATH, --device N|NAME, --backend gpu|cpu.
 std::vector<OptionSpec> scene_options(std::vector<OptionSpec> options);
 
-/// --head, else $QUADFACE_HEAD, else scenes/heads/makehuman when it holds an imported head.
+/// --head, else $QUADFACE_HEAD, else the embedded default head the build imports
+/// (<build>/heads/makehuman).
 /// Error(Input) telling how to make one when there is none.
 HeadAsset load_scene_head(const Args& args);
 /// --fdt (a file or a directory of FDT files), else scenes/fdt when it exists, else empty (only

@@ -29,6 +29,11 @@ struct NeutralFace {
     Fapu fapu;                ///< in face-frame units (so es0 == 1)
     /// Needed only by FapMapping::LinearRange (calibrate_linear_ranges); empty otherwise.
     std::optional<LinearRanges> linear_ranges;
+    /// Per FDP, the soft region weights of the head's mesh vertex under it. When a point has
+    /// them, apply_fdt moves it by Σ w_r · map_r, exactly as the mesh deformer moves that vertex;
+    /// points without them use their owner region (Fig. 4). A head fills them
+    /// (make_neutral_face(HeadAsset)); FDP files alone cannot.
+    std::map<FdpId, std::array<double, region_count>> region_weights;
 };
 
 /// From model-space FDPs, the head's face frame and its FAPUs (model units): positions move into

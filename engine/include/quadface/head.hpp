@@ -3,6 +3,7 @@
 // On disk: <dir>/head.glb (glTF 2.0 binary) + <dir>/head.json (FDPs, parts, provenance, derived
 // data). The in-memory form below is what the deformers and the renderer consume.
 #include "quadface/fdt.hpp"
+#include "quadface/fdt_to_fap.hpp"
 #include "quadface/mpeg4.hpp"
 
 #include <glm/vec2.hpp>
@@ -124,5 +125,10 @@ void derive_head_data(HeadAsset& head, std::string_view source);
 
 /// True for vertices whose region weights sum to 1 (the face proper; the fringe fades out).
 bool is_face_vertex(const RegionWeights& weights);
+
+/// The head's neutral FDPs in its face frame with its FAPUs, and each FDP's region weights taken
+/// from the mesh vertex under it, so FDT -> FAP and the conformity check move the feature points
+/// exactly as the mesh deformer moves the mesh.
+NeutralFace make_neutral_face(const HeadAsset& head);
 
 } // namespace quadface

@@ -159,6 +159,22 @@ NeutralFace make_neutral_face(const FdpPositions& model_points, std::string_view
 FdpPositions apply_fdt(const Fdt& fdt, const NeutralFace& neutral) {
     FdpPositions out;
     for (const auto& [id, p] : neutral.face_points) {
+        if (auto weights = neutral.region_weights.find(id); weights != neutral.region_weights.end()) {
+            double total = 0.0;
+            glm::dvec2 moved{0.0};
+            for (std::size_t r = 0; r < region_count; ++r) {
+                if (weights->second[r] > 0.0) {
+                    moved += weights->second[r] * fdt.regions[r].apply({p.x, p.y});
+                    total += weights->second[r];
+                }
+            }
+            if (total > 0.0) {
+                // Weights sum to 1 on face vertices; a fringe vertex keeps the rest unmoved.
+                moved += (1.0 - total) * glm::dvec2{p.x, p.y};
+                out.emplace(id, glm::dvec3{moved.x, moved.y, p.z});
+                continue;
+            }
+        }
         const auto region = find_owner_region(id);
         if (!region) {
             out.emplace(id, p);

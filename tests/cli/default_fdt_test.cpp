@@ -1,0 +1,79 @@
+// The shipped FDT libraries against the paper's Fig. 3 rules, on the embedded default head.
+// Every rule must pass except the few listed below, where the paper's rule conflicts with
+// another AU of the same expression or with what the muscle does (argued in docs/fdt.md); any
+// other failure, or one of these starting to pass, is a change to look at.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <set>
+#include <string>
+
+namespace {
+
+nlohmann::json check_report(const std::string& library) {
+    const std::string command = std::string(QUADFACE_BINARY) + " check " + QUADFACE_SOURCE_DIR +
+                                "/scenes/" + library + " --head " + QUADFACE_MAKEHUMAN_HEAD +
+                                " --json 2>/dev/null";
+    std::string out;
+    FILE* pipe = popen(command.c_str(), "r");
+    EXPECT_NE(pipe, nullptr);
+    char buffer[4096];
+    while (pipe != nullptr && fgets(buffer, sizeof buffer, pipe) != nullptr) {
+        out += buffer;
+    }
+    if (pipe != nullptr) {
+        pclose(pipe);
+    }
+    return nlohmann::json::parse(out);
+}
+
+std::set<std::string> failing_rules(const nlohmann::json& report) {
+    std::set<std::string> failing;
+    for (const auto& expression : report.at("expressions")) {
+        for (const auto& rule : expression.at("rules")) {
+            if (rule.at("status") == "fail") {
+                failing.insert(expression.at("expression").get<std::string>() + " AU" +
+                               std::to_string(rule.at("au").get<int>()) + " " +
+                               rule.at("rule").get<std::string>());
+            }
+        }
+    }
+    return failing;
+}
+
+} // namespace
+
+TEST(DefaultFdts, SculptedLibraryPassesEveryRuleButTheArguedOnes) {
+    const nlohmann::json report = check_report("fdt");
+    ASSERT_EQ(report.at("expressions").size(), 6u);
+    const std::set<std::string> argued{
+        // ICT's sculpted smile (and Greta's AU12) raise the upper lip's middle.
+        "smile AU12 2.2y' - 2.2y < 0",
+        // Fear's AU26 (jaw drop) lowers the lower lip more than AU20 could raise it.
+        "fear AU20 2.3y' - 2.3y > 0",
+        "fear AU20 2.8y' - 2.8y > 0",
+        "fear AU20 2.9y' - 2.9y > 0",
+        // Sadness: AU1 + AU4 leave the outer brow where it was (|d| < 1e-3 ES0).
+        "sad AU4 4.3y' - 4.3y < 0",
+        "sad AU4 4.4y' - 4.4y < 0",
+        "sad AU4 4.5y' - 4.5y < 0",
+        "sad AU4 4.6y' - 4.6y < 0",
+    };
+    EXPECT_EQ(failing_rules(report), argued);
+}
+
+TEST(DefaultFdts, GretaLibraryFailsOnlyWhereGretasDataDoes) {
+    const std::set<std::string> failing = failing_rules(check_report("fdt-greta"));
+    // Greta's library has no AU9, so its disgust moves no nose point.
+    EXPECT_TRUE(failing.count("disgust AU9 9.3y' - 9.3y > 0"));
+    for (const auto& rule : failing) {
+        const std::string expression = rule.substr(0, rule.find(' '));
+        EXPECT_TRUE(expression == "smile" || expression == "fear" || expression == "sad" ||
+                    expression == "disgust")
+            << rule;
+    }
+    // The smile's AU6 cheek raise and AU12 corner pull hold.
+    EXPECT_FALSE(failing.count("smile AU6 5.3y' - 5.3y > 0"));
+    EXPECT_FALSE(failing.count("smile AU12 2.4x' - 2.4x > 0"));
+}
