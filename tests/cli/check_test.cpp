@@ -228,9 +228,10 @@ TEST_F(CheckCli, BadInputExitsTwoWithOneLineNamingTheFile) {
     // Usage errors: no FDT, no neutral points, a bad tolerance.
     const RunResult no_fdt = run("check --fdps face.fdps.json");
     EXPECT_EQ(no_fdt.code, 2);
-    const RunResult no_points = run("check fdt/smile.json");
+    // Without --fdps the head's points are used; a head that is not there is bad input.
+    const RunResult no_points = run("check fdt/smile.json --head no-such-head");
     EXPECT_EQ(no_points.code, 2);
-    EXPECT_NE(no_points.err.find("--fdps"), std::string::npos);
+    EXPECT_NE(no_points.err.find("no-such-head"), std::string::npos);
     EXPECT_EQ(run("check fdt/smile.json --fdps face.fdps.json --tolerance nan").code, 2);
     EXPECT_EQ(run("check fdt/smile.json --fdps face.fdps.json --tolerance -1").code, 2);
     EXPECT_EQ(files(), before);

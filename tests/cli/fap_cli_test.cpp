@@ -95,7 +95,8 @@ TEST_F(FapCli, WhissellWordScalesTheApexByActivation) {
     ASSERT_EQ(run("fap furious -o " + furious.string() + " --quiet"), 0);
     const Stream a = read_stream(angry), f = read_stream(furious);
     // furious: t = 5.6 / 4.2 = 1.33 of anger's (paper Table I); FAP 31 lowers the inner brow.
-    const double ratio = static_cast<double>(fap_value(f, 25, 31)) / fap_value(a, 25, 31);
+    const double ratio = static_cast<double>(fap_value(f, 25, 31)) /
+                         static_cast<double>(fap_value(a, 25, 31));
     EXPECT_NEAR(ratio, 5.6 / 4.2, 0.05);
 }
 

@@ -118,13 +118,16 @@ int run_bench(const Args& args) {
         const double flop = (fap_path ? flop_fap : flop_fdt) + flop_rigid;
         for (const std::size_t count : head_counts) {
             const auto heads = make_heads(count, fap_path, library, neutral);
-            // The first dispatch pays lavapipe's JIT: warm up, then take the median.
-            renderer->deform(heads);
+            // deform.comp's own timestamp span, from a frame with tiny tiles so the raster
+            // costs little; the first dispatch pays lavapipe's JIT: warm up, then the median.
+            const auto columns = static_cast<std::uint32_t>(std::min<std::size_t>(count, 64));
+            const FrameLayout tiny{16, 16, columns};
+            renderer->render(heads, tiny);
             std::vector<double> gpu_ms, cpu_ms;
             for (int r = 0; r < repeats; ++r) {
                 FrameStats stats;
-                renderer->deform(heads, &stats);
-                gpu_ms.push_back(stats.compute_ms);
+                renderer->render(heads, tiny, &stats);
+                gpu_ms.push_back(stats.deform_ms);
             }
             std::vector<float> params(count * head_param_floats);
             for (std::size_t h = 0; h < count; ++h) {
