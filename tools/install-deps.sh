@@ -6,6 +6,8 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git xz-utils ca-certificates
+  # the sanitizer and fuzzing build (tools/run-tests.sh, tools/fuzz-smoke.sh): clang, libFuzzer
+  clang-14 libclang-rt-14-dev
   # Vulkan: loader, headers, lavapipe (CPU device), validation, tools, shader compiler
   libvulkan-dev libvulkan1 mesa-vulkan-drivers vulkan-tools vulkan-validationlayers
   glslang-tools spirv-tools
@@ -16,6 +18,9 @@ packages=(
   assimp-testmodels libassimp-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
+  # quadface serve: the HTTP library, and the browser of its end-to-end test (driven by
+  # playwright-core from npm with the machine's Node.js; tests/e2e/run.sh installs it)
+  libcpp-httplib-dev chromium
 )
 
 missing=()
