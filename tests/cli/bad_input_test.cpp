@@ -244,7 +244,8 @@ std::vector<Case> catalogue() {
 
         // -- check: FDT files --
         {"CheckNoInputs", {}, "check", 2, {"at least one FDT"}},
-        {"CheckWithoutFdps", {{"smile.json", fdt}}, "check smile.json", 2, {"--fdps"}},
+        {"CheckMissingHead", {{"smile.json", fdt}}, "check smile.json --head nohead", 2,
+         {"nohead"}},
         {"CheckMissingFdt", {{"face.json", fdps}}, "check nothere.json --fdps face.json", 2,
          {"nothere.json"}},
         {"CheckEmptyFdt", check_with_fdt(""), "check bad.json --fdps face.json", 2,
