@@ -34,6 +34,7 @@ set_target_properties(quadface PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BIN
 target_compile_definitions(quadface PRIVATE
     QUADFACE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/scenes"
     QUADFACE_DEFAULT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    QUADFACE_DEFAULT_HEAD_DIR="${PROJECT_BINARY_DIR}/heads/makehuman"
     QUADFACE_DEFAULT_HEADS_DIR="${PROJECT_BINARY_DIR}/heads"
     QUADFACE_SERVE_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/serve/web")
 quadface_warnings(quadface)

@@ -19,7 +19,8 @@ std::vector<OptionSpec> look_options(std::vector<OptionSpec> options);
 /// Reads the look_options into `options`; Error(Usage) for values that are none of those.
 void apply_look_options(const Args& args, RendererOptions& options);
 
-/// --head, else $QUADFACE_HEAD, else scenes/heads/makehuman when it holds an imported head.
+/// --head, else $QUADFACE_HEAD, else the embedded default head the build imports
+/// (<build>/heads/makehuman).
 /// Error(Input) telling how to make one when there is none.
 HeadAsset load_scene_head(const Args& args);
 /// --fdt (a file or a directory of FDT files), else scenes/fdt when it exists, else empty (only
