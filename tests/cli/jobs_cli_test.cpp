@@ -1,6 +1,6 @@
 // sheet, turntable, play and crowd as a user runs them. Argument errors are checked before any
-// head is loaded, so they run everywhere; rendering tests need an imported head
-// ($QUADFACE_TEST_HEAD, made by 'quadface import makehuman -o DIR') and a Vulkan device.
+// head is loaded, so they run everywhere; rendering tests use the build's default head (or
+// $QUADFACE_TEST_HEAD) and a Vulkan device.
 #include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
@@ -46,9 +46,10 @@ fs::path fresh_dir(const std::string& name) {
     return dir;
 }
 
+// $QUADFACE_TEST_HEAD, else the embedded default head the build imports.
 std::string test_head() {
     const char* head = std::getenv("QUADFACE_TEST_HEAD");
-    return head != nullptr && fs::exists(fs::path(head) / "head.json") ? head : "";
+    return head != nullptr && *head != '\0' ? head : QUADFACE_MAKEHUMAN_HEAD;
 }
 
 } // namespace
@@ -136,9 +137,7 @@ TEST(JobsCli, JobFileValueErrorsNameTheLine) {
 
 TEST(JobsCli, TurntableFramesFollowThePatternAndVideoAppears) {
     const std::string head = test_head();
-    if (head.empty()) {
-        GTEST_SKIP() << "set QUADFACE_TEST_HEAD to an imported head to run";
-    }
+    ASSERT_TRUE(fs::exists(fs::path(head) / "head.json")) << head << " holds no head asset";
     const auto dir = fresh_dir("turn");
     const Result r = run("turntable --head " + head + " --expression neutral --frame-count 6 "
                          "--width 64 -o " + dir.string() + "/t_%03d.png --frames 2-6x2 --video " +
