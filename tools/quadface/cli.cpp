@@ -175,6 +175,13 @@ long long Args::get_int(std::string_view name, long long fallback, long long min
     return value;
 }
 
+std::string default_shared_dir() {
+    if (const char* env = std::getenv("QUADFACE_SHARED"); env != nullptr && *env != '\0') {
+        return env;
+    }
+    return QUADFACE_DEFAULT_SHARED_DIR;
+}
+
 std::string data_dir() {
     if (const char* env = std::getenv("QUADFACE_DATA"); env != nullptr && *env != '\0') {
         return env;

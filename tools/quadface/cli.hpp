@@ -62,4 +62,8 @@ std::vector<OptionSpec> with_common_options(std::vector<OptionSpec> options);
 /// The project's data folder (scenes/): $QUADFACE_DATA, else the source tree's scenes/.
 std::string data_dir();
 
+/// The shared folder beside the checkout (heads/ict-facekit-light.tar.xz lies there):
+/// $QUADFACE_SHARED, else ../shared relative to the source tree.
+std::string default_shared_dir();
+
 } // namespace quadface::cli

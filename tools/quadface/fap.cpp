@@ -92,8 +92,7 @@ int run_fap(const Args& args) {
     const double hold_s = duration - attack_s - release_s;
     for (std::size_t f = 0; f < frames; ++f) {
         const double time = static_cast<double>(f) / fps;
-        const double e = attack_s > 0.0 || time > 0.0 ? envelope(time, attack_s, hold_s, release_s)
-                                                      : 1.0;
+        const double e = envelope(time, attack_s, hold_s, release_s);
         std::vector<WeightedFdt> parts;
         for (const auto& part : target.parts) {
             parts.push_back({&library.at(part.expression), part.weight * e});

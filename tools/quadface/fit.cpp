@@ -32,13 +32,6 @@ std::string format_g(double value) {
     return buffer;
 }
 
-std::string default_shared_dir() {
-    if (const char* env = std::getenv("QUADFACE_SHARED"); env != nullptr && *env != '\0') {
-        return env;
-    }
-    return QUADFACE_DEFAULT_SHARED_DIR;
-}
-
 // Recipes (issue 4, default FDTs): dense correspondences from a deformed head.
 //   --greta EXPR: Greta's AU -> FAP values of EXPR through the FAP path of the head;
 //   --ict EXPR:   ICT-FaceKit's sculpted shapes for EXPR's AUs (the head must be ICT's).

@@ -16,13 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string default_shared_dir() {
-    if (const char* env = std::getenv("QUADFACE_SHARED"); env != nullptr && *env != '\0') {
-        return env;
-    }
-    return QUADFACE_DEFAULT_SHARED_DIR;
-}
-
 int run_import(const Args& args) {
     if (args.positional().size() != 1) {
         throw_usage("expected one head kind: 'makehuman' or 'ict'");

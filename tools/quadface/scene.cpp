@@ -92,7 +92,7 @@ std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args&
     } else {
         throw_usage("--backend: '" + backend + "' is not gpu or cpu");
     }
-    options.fap_axes = fap_axes_for(head);
+    options.fap_axes = standard_fap_axes(head.fapu);
     apply_look_options(args, options);
     auto renderer = std::make_unique<Renderer>(head, options);
     if (!args.has("quiet") && !args.has("json")) {

@@ -125,7 +125,7 @@ ServeApp::ServeApp(const ServeOptions& options) : options_(options), queue_(opti
         state->neutral =
             make_neutral_face(state->asset.fdp_positions, state->asset.frame, state->asset.fapu);
         state->renderer_options = options_.renderer;
-        state->renderer_options.fap_axes = fap_axes_for(state->asset);
+        state->renderer_options.fap_axes = standard_fap_axes(state->asset.fapu);
         heads_.push_back(std::move(state));
     }
     if (!options_.fdt_path.empty()) {

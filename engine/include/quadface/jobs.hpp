@@ -19,8 +19,6 @@ namespace quadface {
 /// listing the known names).
 const Fdt& expression_fdt(const FdtLibrary& library, std::string_view name);
 
-/// FAP directions and units of a head, as the renderer's FAP path needs them.
-std::vector<FapAxis> fap_axes_for(const HeadAsset& head);
 
 /// A sheet: a grid of cells, each an expression blend (one part: one expression at its t).
 struct SheetSpec {

@@ -15,15 +15,6 @@ const Fdt& expression_fdt(const FdtLibrary& library, std::string_view name) {
     return library.at(name);
 }
 
-std::vector<FapAxis> fap_axes_for(const HeadAsset& head) {
-    std::vector<FapAxis> axes;
-    axes.reserve(fap_count);
-    for (const FapInfo& info : fap_table()) {
-        axes.push_back({info.direction, head.fapu.unit(info.unit)});
-    }
-    return axes;
-}
-
 namespace {
 
 ImageRGBA8 crop(const ImageRGBA8& image, int x, int y, int w, int h) {
