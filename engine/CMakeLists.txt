@@ -21,3 +21,8 @@ include(Shaders)
 target_link_libraries(quadface_engine PRIVATE Vulkan::Vulkan)
 quadface_embed_shaders(quadface_engine
     shaders/deform.comp shaders/normals.comp shaders/mesh.vert shaders/mesh.frag)
+
+# The head-vectorised CPU deformer may fuse multiply-adds (its results are compared with the
+# reference within a tolerance); everything else keeps ISO C++'s -ffp-contract=off.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/deform/deform_simd.cpp
+    PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")

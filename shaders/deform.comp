@@ -16,9 +16,20 @@
 // One invocation handles one vertex for HEADS_PER_INVOCATION heads (workgroup y picks the
 // chunk), so the per-vertex data is fetched once per chunk and only the small per-head block is
 // fetched per head.
+//
+// What makes it fast on lavapipe (docs/performance-deform.md has the variants and numbers):
+// - The stages a batch does not use are compiled out (USE_FDT, USE_FAP, USE_RIGID: the renderer
+//   picks the pipeline from the batch's parameters; an unused stage is exactly zero/identity).
+// - No divergent control flow inside a head: an absent region or FAP (id 0xff) has weight 0, so
+//   its id is clamped to a valid one and the zero weight cancels it.
+// - The only branches test per-vertex weights. Neighbouring vertices share them (face vs. scalp,
+//   jaw, eyes), so whole subgroups skip the fetches, which is where the time goes.
 layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const uint HEAD_PARAM_TEXELS = 128;
 layout(constant_id = 2) const uint HEADS_PER_INVOCATION = 8;
+layout(constant_id = 3) const bool USE_FDT = true;
+layout(constant_id = 4) const bool USE_FAP = true;
+layout(constant_id = 5) const bool USE_RIGID = true;
 
 const uint FDT_TEXEL = 0u;
 const uint FAP_TEXEL = 48u;
@@ -49,11 +60,21 @@ vec3 apply_rows(uint base, vec3 p) {
                 dot(texelFetch(u_params, int(base + 2u)), hp));
 }
 
+// Region r's displacement map at the monomials m2 = (xx, xy, yy), m1 = (x, y, 1).
+vec2 region(uint base, uint r, vec3 m2, vec3 m1) {
+    vec4 c0 = texelFetch(u_params, int(base + FDT_TEXEL + 3u * r));
+    vec4 c1 = texelFetch(u_params, int(base + FDT_TEXEL + 3u * r + 1u));
+    vec4 c2 = texelFetch(u_params, int(base + FDT_TEXEL + 3u * r + 2u));
+    return vec2(dot(c0.xyz, m2) + dot(vec3(c0.w, c1.xy), m1),
+                dot(vec3(c1.zw, c2.x), m2) + dot(c2.yzw, m1));
+}
+
+vec3 fap(uint base, uint f) { return texelFetch(u_params, int(base + f)).xyz; }
+
 void main() {
     uint v = gl_GlobalInvocationID.x;
     if (v >= pc.vertex_count) return;
     uint first = gl_WorkGroupID.y * HEADS_PER_INVOCATION;
-    uint last = min(first + HEADS_PER_INVOCATION, pc.head_count);
 
     vec3 p0 = texelFetch(u_pos, int(v)).xyz;
     vec4 rw = texelFetch(u_weights, int(4u * v));
@@ -64,35 +85,45 @@ void main() {
 
     vec3 rel = p0 - pc.frame_origin.xyz;
     float s = pc.frame_origin.w;
-    float inv_s = 1.0 / s;
-    float x = dot(rel, pc.frame_x.xyz) * inv_s;
-    float y = dot(rel, pc.frame_y.xyz) * inv_s;
-    vec3 mono = vec3(x * x, x * y, y * y);
-    float fap_w[8] = float[8](fw0.x, fw0.y, fw0.z, fw0.w, fw1.x, fw1.y, fw1.z, fw1.w);
+    float x = dot(rel, pc.frame_x.xyz) / s;
+    float y = dot(rel, pc.frame_y.xyz) / s;
+    vec3 m2 = vec3(x * x, x * y, y * y);
+    vec3 m1 = vec3(x, y, 1.0);
+    uvec4 r = min(uvec4(ids.x, ids.x >> 8u, ids.x >> 16u, ids.x >> 24u) & 0xffu, uvec4(15u));
+    uvec4 fa = min(uvec4(ids.y, ids.y >> 8u, ids.y >> 16u, ids.y >> 24u) & 0xffu, uvec4(67u));
+    uvec4 fb = min(uvec4(ids.z, ids.z >> 8u, ids.z >> 16u, ids.z >> 24u) & 0xffu, uvec4(67u));
+    // The face-frame displacement back in model space: p += dx · s·x_axis + dy · s·y_axis.
+    vec3 sx = s * pc.frame_x.xyz, sy = s * pc.frame_y.xyz;
+    bool has_region = any(notEqual(rw, vec4(0.0)));
+    bool has_fap = any(notEqual(fw0, vec4(0.0))) || any(notEqual(fw1, vec4(0.0)));
+    bool is_eye = ids.w == PART_EYE_LEFT || ids.w == PART_EYE_RIGHT;
+    uint eye_rows = ids.w == PART_EYE_RIGHT ? 6u : 3u;
 
-    for (uint h = first; h < last; ++h) {
+    for (uint i = 0u; i < HEADS_PER_INVOCATION; ++i) {
+        uint h = first + i;
+        if (h >= pc.head_count) break;
         uint base = (pc.param_first + h) * HEAD_PARAM_TEXELS;
-        vec2 d = vec2(0.0);
-        for (uint j = 0u; j < 4u; ++j) {
-            uint r = (ids.x >> (8u * j)) & 0xffu;
-            if (r == 0xffu) continue;
-            vec4 c0 = texelFetch(u_params, int(base + FDT_TEXEL + 3u * r));
-            vec4 c1 = texelFetch(u_params, int(base + FDT_TEXEL + 3u * r + 1u));
-            vec4 c2 = texelFetch(u_params, int(base + FDT_TEXEL + 3u * r + 2u));
-            d.x += rw[j] * (dot(c0.xyz, mono) + c0.w * x + c1.x * y + c1.y);
-            d.y += rw[j] * (dot(vec3(c1.zw, c2.x), mono) + c2.y * x + c2.z * y + c2.w);
+        vec3 p = p0;
+        if (USE_FDT && has_region) {
+            vec2 d = vec2(0.0);
+            if (rw.x != 0.0) d += rw.x * region(base, r.x, m2, m1);
+            if (rw.y != 0.0) d += rw.y * region(base, r.y, m2, m1);
+            if (rw.z != 0.0) d += rw.z * region(base, r.z, m2, m1);
+            if (rw.w != 0.0) d += rw.w * region(base, r.w, m2, m1);
+            p += d.x * sx + d.y * sy;
         }
-        vec3 p = p0 + s * (d.x * pc.frame_x.xyz + d.y * pc.frame_y.xyz);
-        for (uint k = 0u; k < 8u; ++k) {
-            uint f = ((k < 4u ? ids.y : ids.z) >> (8u * (k & 3u))) & 0xffu;
-            if (f == 0xffu) continue;
-            p += fap_w[k] * texelFetch(u_params, int(base + FAP_TEXEL + f)).xyz;
+        if (USE_FAP && has_fap) {
+            uint fb0 = base + FAP_TEXEL;
+            p += fw0.x * fap(fb0, fa.x) + fw0.y * fap(fb0, fa.y) + fw0.z * fap(fb0, fa.z) +
+                 fw0.w * fap(fb0, fa.w) + fw1.x * fap(fb0, fb.x) + fw1.y * fap(fb0, fb.y) +
+                 fw1.z * fap(fb0, fb.z) + fw1.w * fap(fb0, fb.w);
         }
-        uint rigid = base + RIGID_TEXEL;
-        p += rigid_w.x * (apply_rows(rigid, p) - p);
-        if (ids.w == PART_EYE_LEFT) p = apply_rows(rigid + 3u, p);
-        else if (ids.w == PART_EYE_RIGHT) p = apply_rows(rigid + 6u, p);
-        p += rigid_w.y * (apply_rows(rigid + 9u, p) - p);
+        if (USE_RIGID) {
+            uint rigid = base + RIGID_TEXEL;
+            if (rigid_w.x != 0.0) p += rigid_w.x * (apply_rows(rigid, p) - p);
+            if (is_eye) p = apply_rows(rigid + eye_rows, p);
+            if (rigid_w.y != 0.0) p += rigid_w.y * (apply_rows(rigid + 9u, p) - p);
+        }
         out_pos[h * pc.vertex_count + v] = vec4(p, 1.0);
     }
 }

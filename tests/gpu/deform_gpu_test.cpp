@@ -125,7 +125,19 @@ TEST(DeformGpu, CpuBackendUploadsTheReferenceResult) {
     QF_RENDERER(r, head, o);
     const auto heads = random_heads(4, 8, true, false);
     const auto got = r->deform(heads);
-    EXPECT_EQ(got.positions, cpu_positions(head, heads, {}));
+    // The backend runs the head-vectorised kernel: bit for bit, and within rounding of the
+    // scalar reference.
+    const auto reference = cpu_positions(head, heads, {});
+    const auto mesh = qf::make_deform_mesh(head);
+    std::vector<float> params(heads.size() * qf::head_param_floats);
+    for (std::size_t i = 0; i < heads.size(); ++i)
+        qf::pack_head_params(mesh, heads[i].fdt, heads[i].faps, {},
+                             std::span(params).subspan(i * qf::head_param_floats,
+                                                       qf::head_param_floats));
+    std::vector<float> simd(reference.size());
+    qf::deform_cpu_simd(mesh, params, simd);
+    EXPECT_EQ(got.positions, simd);
+    EXPECT_LE(max_diff(got.positions, reference), tolerance);
     EXPECT_EQ(r->validation_messages(), 0u);
 }
 
@@ -135,5 +147,76 @@ TEST(DeformGpu, StandardFapTableIsTheDefault) {
     const auto heads = random_heads(3, 31, false, true);
     const auto gpu = r->deform(heads);
     expect_match(head, heads, gpu, qf::standard_fap_axes(head.fapu));
+    EXPECT_EQ(r->validation_messages(), 0u);
+}
+
+namespace {
+
+// Heads that use exactly the deform.comp stages in `stages` (1 FDT, 2 FAP displacements,
+// 4 rotations), so the renderer picks that pipeline variant for their batch.
+std::vector<qf::HeadInstance> heads_with_stages(unsigned stages, std::size_t count,
+                                                std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<qf::HeadInstance> heads(count);
+    for (auto& h : heads) {
+        if (stages & 1u) h.fdt = qf::testing::random_fdt(rng, 0.08);
+        if (stages & 2u) {
+            for (int i = 1; i <= 68; ++i)
+                if (!qf::is_rigid_fap(i)) set_fap(h.faps, i, 300.0 * u(rng));
+        }
+        if (stages & 4u) {
+            set_fap(h.faps, 3, 500.0 + 400.0 * u(rng));
+            set_fap(h.faps, 24, 20000.0 * u(rng));
+            set_fap(h.faps, 25, 15000.0 * u(rng));
+            set_fap(h.faps, 49, 1500.0 * u(rng));
+        }
+    }
+    return heads;
+}
+
+} // namespace
+
+TEST(DeformGpu, EveryStageVariantMatchesCpuReference) {
+    const auto head = make_synthetic_head({.rings = 16, .segments = 24, .seed = 12, .jitter = 0.1f});
+    const auto axes = qf::testing::synthetic_fap_axes(head.fapu.es0 / 1024);
+    qf::RendererOptions o;
+    o.fap_axes = axes;
+    QF_RENDERER(r, head, o);
+    for (unsigned stages = 1; stages <= 7; ++stages) {
+        SCOPED_TRACE("stages " + std::to_string(stages));
+        const auto heads = heads_with_stages(stages, 9, 40 + stages);
+        expect_match(head, heads, r->deform(heads), axes);
+    }
+    // No stage at all: the rest pose, exactly.
+    const auto neutral = heads_with_stages(0, 3, 1);
+    const auto got = r->deform(neutral);
+    for (std::size_t h = 0; h < 3; ++h)
+        for (std::size_t v = 0; v < head.mesh.vertex_count(); ++v)
+            for (int c = 0; c < 3; ++c)
+                ASSERT_EQ(got.positions[(h * head.mesh.vertex_count() + v) * 4 + c],
+                          head.mesh.positions[v][c]);
+    EXPECT_EQ(r->validation_messages(), 0u);
+}
+
+TEST(DeformGpu, BatchesWithDifferentStagesEachGetTheirVariant) {
+    // Batches of 3: FDT only, FAP only, rotations only, then one mixed batch.
+    const auto head = make_synthetic_head({.rings = 12, .segments = 16, .seed = 13});
+    const auto axes = qf::testing::synthetic_fap_axes(head.fapu.es0 / 1024);
+    qf::RendererOptions o;
+    o.fap_axes = axes;
+    o.max_batch_bytes = head.mesh.vertex_count() * 16 * 3;
+    QF_RENDERER(r, head, o);
+    std::vector<qf::HeadInstance> heads;
+    for (const unsigned stages : {1u, 2u, 4u}) {
+        const auto part = heads_with_stages(stages, 3, 60 + stages);
+        heads.insert(heads.end(), part.begin(), part.end());
+    }
+    const auto mixed = {heads_with_stages(1, 1, 70)[0], heads_with_stages(6, 1, 71)[0]};
+    heads.insert(heads.end(), mixed.begin(), mixed.end());
+    qf::FrameStats stats;
+    const auto gpu = r->deform(heads, &stats);
+    EXPECT_EQ(stats.batches, 4u);
+    expect_match(head, heads, gpu, axes);
     EXPECT_EQ(r->validation_messages(), 0u);
 }

@@ -1,6 +1,7 @@
 // quadface bench: deformation throughput (vertex-heads per second) of the Vulkan path and the
 // CPU reference, raster and encode cost, each beside the floors of this machine measured in the
 // same run (these machines are shared and noisy: compare ratios measured together).
+#include "bench_deform.hpp"
 #include "cli.hpp"
 #include "scene.hpp"
 
@@ -26,17 +27,6 @@ namespace quadface::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// Work per vertex-head, counted from deform.comp / deform_cpu (stated here so the floor
-// fractions can be checked): FDT path = face-frame transform (2 dot products, 10 FLOP) + 3
-// monomials (3) + 4 regions × 2 coordinates × 6 multiply-adds (96) + back to model space (9) ;
-// FAP path = 8 influences × 3 multiply-adds (48); rigid parts = 3 affine 3×4 transforms and
-// blends (3 × 27). Bytes: the 16-byte position streamed out (per-vertex inputs are read once per
-// 8 heads and the per-head block stays in cache).
-constexpr double flop_fdt = 10 + 3 + 96 + 9;
-constexpr double flop_fap = 48;
-constexpr double flop_rigid = 81;
-constexpr double bytes_out = 16;
 
 double ms_since(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -106,63 +96,18 @@ int run_bench(const Args& args) {
                     renderer->device_description().c_str(), head.name.c_str(), vertices,
                     floors.triad_gb_per_s, floors.fma_gflop_per_s, floors.fma_vector_bits,
                     floors.threads);
-        std::printf("%-5s %6s %14s %14s %10s %10s\n", "path", "heads", "vulkan M/s", "cpu M/s",
-                    "gpu/cpu", "of floor");
-        std::fflush(stdout);
+        print_deform_header();
     }
 
-    const DeformMesh mesh = make_deform_mesh(head);
-    const auto axes = standard_fap_axes(head.fapu);
+    // Deformation throughput (bench_deform.cpp): the scene head, then ICT when --ict names an
+    // imported ICT head (`quadface import ict -o DIR`).
     report["deform"] = nlohmann::json::array();
-    for (const bool fap_path : {false, true}) {
-        const double flop = (fap_path ? flop_fap : flop_fdt) + flop_rigid;
-        for (const std::size_t count : head_counts) {
-            const auto heads = make_heads(count, fap_path, library, neutral);
-            // deform.comp's own timestamp span, from a frame with tiny tiles so the raster
-            // costs little; the first dispatch pays lavapipe's JIT: warm up, then the median.
-            const auto columns = static_cast<std::uint32_t>(std::min<std::size_t>(count, 64));
-            const FrameLayout tiny{16, 16, columns};
-            renderer->render(heads, tiny);
-            std::vector<double> gpu_ms, cpu_ms;
-            for (int r = 0; r < repeats; ++r) {
-                FrameStats stats;
-                renderer->render(heads, tiny, &stats);
-                gpu_ms.push_back(stats.deform_ms);
-            }
-            std::vector<float> params(count * head_param_floats);
-            for (std::size_t h = 0; h < count; ++h) {
-                pack_head_params(mesh, heads[h].fdt, heads[h].faps, axes,
-                                 std::span<float>(params).subspan(h * head_param_floats,
-                                                                  head_param_floats));
-            }
-            std::vector<float> out(count * vertices * 4);
-            for (int r = 0; r < repeats; ++r) {
-                const auto start = Clock::now();
-                deform_cpu(mesh, params, out);
-                cpu_ms.push_back(ms_since(start));
-            }
-            const double work = static_cast<double>(count * vertices);
-            const double gpu_rate = work / (median(gpu_ms) / 1e3);
-            const double cpu_rate = work / (median(cpu_ms) / 1e3);
-            const double compute_floor = floors.fma_gflop_per_s * 1e9 / flop;
-            const double bandwidth_floor = floors.triad_gb_per_s * 1e9 / bytes_out;
-            const double floor = std::min(compute_floor, bandwidth_floor);
-            report["deform"].push_back({{"path", fap_path ? "fap" : "fdt"},
-                                        {"heads", count},
-                                        {"vulkan_vertex_heads_per_s", gpu_rate},
-                                        {"cpu_vertex_heads_per_s", cpu_rate},
-                                        {"vulkan_over_cpu", gpu_rate / cpu_rate},
-                                        {"floor_vertex_heads_per_s", floor},
-                                        {"vulkan_fraction_of_floor", gpu_rate / floor},
-                                        {"flop_per_vertex_head", flop},
-                                        {"bytes_per_vertex_head", bytes_out}});
-            if (human) {
-                std::printf("%-5s %6zu %14.1f %14.1f %10.2f %9.1f%%\n", fap_path ? "fap" : "fdt",
-                            count, gpu_rate / 1e6, cpu_rate / 1e6, gpu_rate / cpu_rate,
-                            100.0 * gpu_rate / floor);
-                std::fflush(stdout);
-            }
-        }
+    const DeformBenchOptions deform_options{head_counts, repeats, human};
+    deform_bench(head, library, *renderer, floors, deform_options, report["deform"]);
+    if (auto ict_dir = args.get("ict")) {
+        const HeadAsset ict = load_head(*ict_dir);
+        auto ict_renderer = make_scene_renderer(ict, args);
+        deform_bench(ict, library, *ict_renderer, floors, deform_options, report["deform"]);
     }
 
     // Raster: one head at 1024² and 64 heads tiled into 2048² (quick: 256² and 16 at 512²).
@@ -224,10 +169,12 @@ int run_bench(const Args& args) {
 const Registrar bench_command{Command{
     "bench",
     "measure deformation throughput, raster and encode cost against this machine's floors",
-    "quadface bench [--quick] [--heads 1,16,64,256,1024] [--repeats N] [--json] [--head DIR]",
+    "quadface bench [--quick] [--heads 1,16,64,256,1024] [--repeats N] [--json] [--head DIR] "
+    "[--ict DIR]",
     scene_options({{"quick", false, "small sizes and few repeats (a smoke test)"},
                    {"heads", true, "head counts to deform (default 1,16,64,256,1024)"},
-                   {"repeats", true, "timed repeats per case, median reported (default 5)"}}),
+                   {"repeats", true, "timed repeats per case, median reported (default 5)"},
+                   {"ict", true, "also deform this imported ICT head (quadface import ict -o DIR)"}}),
     run_bench}};
 
 } // namespace

@@ -86,6 +86,23 @@ void pack_head_params(const DeformMesh& mesh, const Fdt& fdt, const FapFrame& fa
 void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span<float> out,
                 unsigned threads = 0);
 
+/// Instruction sets deform_cpu_simd can run on; Auto picks the widest this CPU has (runtime
+/// dispatch with __builtin_cpu_supports: the binary needs no -march and runs on any x86-64).
+enum class SimdLevel { Auto, Avx512, Avx2, Portable };
+
+/// The level Auto resolves to on this CPU, and its name ("avx512", "avx2", "portable").
+SimdLevel best_simd_level();
+const char* simd_level_name(SimdLevel level);
+
+/// The fast CPU deformer: deform_cpu's math with one SIMD lane per head (16 heads per block, the
+/// per-vertex data broadcast, the heads' parameters transposed to head-minor order), skipping
+/// terms that are exactly zero for a whole block (unused regions and FAPs, identity rotations).
+/// Same contract and output layout as deform_cpu; results agree with it to float rounding (sums
+/// are reordered and fused): |Δ| ≤ 1e-5 of the mesh size (tests/unit/deform_simd_test.cpp).
+/// Throws Error(Usage) for a level this CPU does not support.
+void deform_cpu_simd(const DeformMesh& mesh, std::span<const float> params, std::span<float> out,
+                     unsigned threads = 0, SimdLevel level = SimdLevel::Auto);
+
 /// Each vertex's incident triangles as CSR: triangles of vertex v are entries
 /// offsets[v] .. offsets[v+1]-1 of `others`, each the pair (b, c) of the triangle's other two
 /// vertices in winding order (v, b, c), so cross(p_b − p_v, p_c − p_v) is its outward normal.

@@ -4,41 +4,20 @@
 
 #include "quadface/error.hpp"
 
+#include "deform/parallel.hpp"
+
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <thread>
 
 namespace quadface {
 
 namespace {
 
 constexpr double angle_unit = 1e-5; // AU, radians (reference/mpeg4.md §3)
-
-// Runs fn(begin, end) over [0, count) on up to `threads` threads.
-template <typename Fn> void parallel_ranges(std::size_t count, unsigned threads, Fn fn) {
-    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-    // Small jobs are not worth a thread start.
-    const std::size_t max_useful = std::max<std::size_t>(1, count / 2048);
-    const std::size_t workers = std::min<std::size_t>(threads, max_useful);
-    if (workers <= 1) {
-        fn(std::size_t{0}, count);
-        return;
-    }
-    std::vector<std::thread> pool;
-    pool.reserve(workers - 1);
-    const std::size_t step = (count + workers - 1) / workers;
-    for (std::size_t w = 1; w < workers; ++w) {
-        const std::size_t begin = std::min(count, w * step);
-        const std::size_t end = std::min(count, begin + step);
-        pool.emplace_back([=] { fn(begin, end); });
-    }
-    fn(std::size_t{0}, std::min(count, step));
-    for (auto& t : pool) t.join();
-}
 
 bool finite3(const glm::dvec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
@@ -285,7 +264,7 @@ void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span
     const float* fr = mesh.frame.data();
     const float inv_scale = 1.0f / fr[3];
 
-    parallel_ranges(n, threads, [&](std::size_t begin, std::size_t end) {
+    detail::parallel_ranges(n, threads, 2048, [&](std::size_t begin, std::size_t end) {
         for (std::size_t v = begin; v < end; ++v) {
             const float* p0 = &mesh.positions[v * 4];
             const float* w = &mesh.weights[v * 16];
@@ -370,7 +349,7 @@ void compute_normals_cpu(const VertexAdjacency& adjacency, std::size_t vertex_co
         throw_usage("compute_normals_cpu: positions and normals must hold heads × vertices × 4");
     if (adjacency.offsets.size() != vertex_count + 1)
         throw_usage("compute_normals_cpu: adjacency does not match the vertex count");
-    parallel_ranges(total, threads, [&](std::size_t begin, std::size_t end) {
+    detail::parallel_ranges(total, threads, 2048, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             const std::size_t h = i / vertex_count, v = i % vertex_count;
             const float* base = &positions[h * vertex_count * 4];

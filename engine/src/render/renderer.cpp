@@ -28,6 +28,25 @@ namespace {
 
 constexpr std::uint32_t workgroup = 128;        // reference/lavapipe.md §3a: 64-512 are all fine
 constexpr std::uint32_t heads_per_invocation = 8; // per-vertex fetches amortised over 8 heads
+
+// deform.comp's optional stages (its USE_FDT, USE_FAP, USE_RIGID specialisation constants): a batch
+// whose parameters leave a stage exactly zero (or the identity) runs a pipeline without it.
+constexpr std::uint8_t stage_fdt = 1, stage_fap = 2, stage_rigid = 4, stage_all = 7;
+
+// The stages one packed head block needs (deform.hpp layout): non-zero FDT coefficients, non-zero
+// FAP displacements, a rotation that is not the identity.
+std::uint8_t stages_used(std::span<const float> block) {
+    std::uint8_t stages = 0;
+    for (std::size_t i = param_fdt_texel * 4; i < param_fap_texel * 4; ++i)
+        if (block[i] != 0.0f) stages |= stage_fdt;
+    for (std::size_t i = param_fap_texel * 4; i < param_rigid_texel * 4; ++i)
+        if (block[i] != 0.0f) stages |= stage_fap;
+    for (std::size_t i = 0; i < 48; ++i) {
+        const float identity = (i % 12) % 5 == 0 ? 1.0f : 0.0f;
+        if (block[param_rigid_texel * 4 + i] != identity) stages |= stage_rigid;
+    }
+    return stages;
+}
 constexpr std::uint32_t timestamp_count = 128;
 constexpr std::uint32_t timed_batches = (timestamp_count - 2) / 4;
 
@@ -145,6 +164,7 @@ struct Renderer::Impl {
         vk::Buffer staging; // CPU backend: deformed positions then normals of every head
         vk::Buffer readback;
         VkDescriptorSet deform_set = VK_NULL_HANDLE;
+        std::vector<std::uint8_t> stages; // per head of the frame: stages_used of its block
         std::uint64_t ticket = 0;
         bool in_flight = false;
         std::uint32_t width = 0, height = 0, batches = 0;
@@ -176,7 +196,9 @@ struct Renderer::Impl {
 
     vk::DescriptorSetLayout deform_layout, normals_layout, mesh_layout;
     vk::PipelineLayout deform_pl, normals_pl, mesh_pl;
-    vk::Pipeline deform_pipe, normals_pipe, mesh_pipe;
+    vk::ShaderModule deform_module;
+    std::array<vk::Pipeline, stage_all + 1> deform_pipes; // by stage mask, created on first use
+    vk::Pipeline normals_pipe, mesh_pipe;
     vk::DescriptorPool pool;
     VkDescriptorSet normals_set = VK_NULL_HANDLE, mesh_set = VK_NULL_HANDLE;
     vk::CommandPool cmd_pool;
@@ -348,12 +370,7 @@ struct Renderer::Impl {
         deform_pl = ctx.pipeline_layout({&dl, 1}, sizeof(DeformPush), cs);
         normals_pl = ctx.pipeline_layout({&nl, 1}, sizeof(NormalsPush), cs);
         mesh_pl = ctx.pipeline_layout({&ml, 1}, sizeof(MeshPush), vs);
-        {
-            auto module = ctx.shader(shaders::spv_deform_comp);
-            const std::array<std::uint32_t, 3> spec{workgroup, std::uint32_t{head_param_texels},
-                                                    heads_per_invocation};
-            deform_pipe = ctx.compute_pipeline(deform_pl.get(), module, spec);
-        }
+        deform_module = ctx.shader(shaders::spv_deform_comp);
         {
             auto module = ctx.shader(shaders::spv_normals_comp);
             const std::array<std::uint32_t, 1> spec{workgroup};
@@ -581,6 +598,20 @@ struct Renderer::Impl {
         write_texel(dev, mesh_set, 1, normals_view.get());
     }
 
+    // The deform pipeline without the stages `stages` leaves out (lavapipe JIT-compiles each
+    // variant on its first dispatch, ~50 ms: a benchmark warms up first).
+    VkPipeline deform_pipeline(std::uint8_t stages) {
+        vk::Pipeline& p = deform_pipes[stages];
+        if (!p) {
+            const std::array<std::uint32_t, 6> spec{
+                workgroup, std::uint32_t{head_param_texels}, heads_per_invocation,
+                (stages & stage_fdt) ? 1u : 0u, (stages & stage_fap) ? 1u : 0u,
+                (stages & stage_rigid) ? 1u : 0u};
+            p = ctx.compute_pipeline(deform_pl.get(), deform_module, spec);
+        }
+        return p.get();
+    }
+
     // Packs every head's parameters into the slot (GPU) or deforms them on the host (CPU).
     void prepare_slot(Slot& s, std::span<const HeadInstance> heads) {
         const std::size_t h = heads.size();
@@ -589,6 +620,11 @@ struct Renderer::Impl {
             pack_head_params(mesh, heads[i].fdt, heads[i].faps, options.fap_axes,
                              std::span(params).subspan(i * head_param_floats, head_param_floats));
         if (options.backend == DeformBackend::Gpu) {
+            s.stages.resize(h);
+            for (std::size_t i = 0; i < h; ++i)
+                s.stages[i] = stages_used(
+                    std::span<const float>(params).subspan(i * head_param_floats,
+                                                           head_param_floats));
             if (h > s.params_heads) {
                 s.params_view.reset();
                 s.params = vk::Buffer(ctx, h * head_param_floats * 4,
@@ -610,7 +646,8 @@ struct Renderer::Impl {
                                        vk::MemoryIntent::Upload);
             auto* base = static_cast<float*>(s.staging.mapped());
             std::span<float> out_pos(base, floats), out_nrm(base + floats, floats);
-            deform_cpu(mesh, params, out_pos, options.cpu_threads);
+            // The head-vectorised kernel (deform_cpu's twin within 1e-5, ~10x faster).
+            deform_cpu_simd(mesh, params, out_pos, options.cpu_threads);
             compute_normals_cpu(adjacency, n, h, out_pos, out_nrm, options.cpu_threads);
             s.staging.flush();
             s.cpu_deform_ms =
@@ -644,7 +681,9 @@ struct Renderer::Impl {
         dp.vertex_count = n;
         dp.head_count = count;
         dp.param_first = first;
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, deform_pipe.get());
+        std::uint8_t stages = 0;
+        for (std::uint32_t i = first; i < first + count; ++i) stages |= s.stages[i];
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, deform_pipeline(stages));
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, deform_pl.get(), 0, 1,
                                 &s.deform_set, 0, nullptr);
         vkCmdPushConstants(cmd, deform_pl.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(dp), &dp);

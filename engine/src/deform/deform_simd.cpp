@@ -1,0 +1,294 @@
+// The head-vectorised CPU deformer (deform_cpu_simd in quadface/deform.hpp): deform_cpu's math
+// with one SIMD lane per head. Vectorising across vertices needs gathers of per-head coefficients
+// (each vertex has its own regions and FAPs) and measured slower than scalar code on these
+// machines; across heads every per-vertex value is one broadcast and every per-head coefficient a
+// contiguous vector load (reference/lavapipe.md §3b: 320-500 M vertex-heads/s on 2 cores).
+//
+// This file is built with -ffp-contract=fast (engine/CMakeLists.txt): the multiply-adds fuse,
+// which is why results differ from deform_cpu by rounding only.
+#include "quadface/deform.hpp"
+
+#include "quadface/error.hpp"
+
+#include "deform/parallel.hpp"
+
+#include <cstring>
+#include <memory>
+#include <vector>
+
+namespace quadface {
+
+namespace {
+
+constexpr std::size_t lanes = 16; // heads per block: one AVX-512 register of floats
+using Vec = float __attribute__((vector_size(lanes * sizeof(float))));
+
+constexpr std::size_t fdt_vecs = region_count * 12;
+constexpr std::size_t fap_vecs = fap_count * 3;
+constexpr std::size_t rigid_vecs = 48;
+
+// The parameters of up to 16 heads, transposed so that lane l holds head first + l. Lanes past
+// the last head repeat it (their results are never stored), so the "used" flags stay exact.
+// Aligned explicitly: in a TU built for baseline x86-64 GCC gives the 64-byte vector type only
+// 16-byte alignment, while the AVX clones load it with aligned 32/64-byte moves.
+struct alignas(64) Block {
+    Vec fdt[fdt_vecs];     // region r, coefficient c (deform.hpp order) at r * 12 + c
+    Vec fap[fap_vecs];     // FAP i, model-space xyz at i * 3 + c
+    Vec rigid[rigid_vecs]; // jaw, left eye, right eye, head: 3 rows of 4 each
+    std::size_t first = 0, count = 0;
+    bool region_used[region_count]{}; // some lane has a non-zero coefficient
+    bool fap_used[fap_count]{};       // some lane has a non-zero displacement
+    bool rigid_used[4]{};             // some lane's matrix is not the identity
+};
+
+void fill_block(std::span<const float> params, std::size_t first, std::size_t count, Block& b) {
+    b.first = first;
+    b.count = count;
+    for (std::size_t l = 0; l < lanes; ++l) {
+        const float* p = &params[(first + std::min(l, count - 1)) * head_param_floats];
+        for (std::size_t r = 0; r < region_count; ++r) {
+            for (std::size_t c = 0; c < 12; ++c) {
+                const float value = p[(param_fdt_texel + r * 3) * 4 + c];
+                b.fdt[r * 12 + c][l] = value;
+                b.region_used[r] = b.region_used[r] || value != 0.0f;
+            }
+        }
+        for (std::size_t f = 0; f < fap_count; ++f) {
+            for (std::size_t c = 0; c < 3; ++c) {
+                const float value = p[(param_fap_texel + f) * 4 + c];
+                b.fap[f * 3 + c][l] = value;
+                b.fap_used[f] = b.fap_used[f] || value != 0.0f;
+            }
+        }
+        for (std::size_t m = 0; m < 4; ++m) {
+            for (std::size_t i = 0; i < 12; ++i) {
+                const float value = p[param_rigid_texel * 4 + m * 12 + i];
+                b.rigid[m * 12 + i][l] = value;
+                const float identity = (i % 5 == 0) ? 1.0f : 0.0f;
+                b.rigid_used[m] = b.rigid_used[m] || value != identity;
+            }
+        }
+    }
+}
+
+// q = M p for a block of 3×4 row-major matrices.
+[[gnu::always_inline]] inline void apply_rows(const Vec* m, const Vec& x, const Vec& y,
+                                              const Vec& z, Vec& qx, Vec& qy, Vec& qz) {
+    qx = m[0] * x + m[1] * y + m[2] * z + m[3];
+    qy = m[4] * x + m[5] * y + m[6] * z + m[7];
+    qz = m[8] * x + m[9] * y + m[10] * z + m[11];
+}
+
+// Writes lane l's (x, y, z, 1) to out[((first + l)·N + v)·4]: a 4×4 transpose per group of four
+// lanes, then one 16-byte store per head.
+[[gnu::always_inline]] inline void store_lanes(const Vec& x, const Vec& y, const Vec& z,
+                                               std::size_t first, std::size_t count,
+                                               std::size_t n, std::size_t v, float* out) {
+    const Vec one = Vec{} + 1.0f;
+    // __builtin_shufflevector (GCC 12+ and clang): per 128-bit group, unpacklo/hi then pairs.
+#define QF_LO(a, b) __builtin_shufflevector(a, b, 0, 16, 1, 17, 4, 20, 5, 21, 8, 24, 9, 25, 12, \
+                                            28, 13, 29)
+#define QF_HI(a, b) __builtin_shufflevector(a, b, 2, 18, 3, 19, 6, 22, 7, 23, 10, 26, 11, 27, \
+                                            14, 30, 15, 31)
+#define QF_PAIR0(a, b) __builtin_shufflevector(a, b, 0, 1, 16, 17, 4, 5, 20, 21, 8, 9, 24, 25, \
+                                               12, 13, 28, 29)
+#define QF_PAIR1(a, b) __builtin_shufflevector(a, b, 2, 3, 18, 19, 6, 7, 22, 23, 10, 11, 26, \
+                                               27, 14, 15, 30, 31)
+    const Vec xy_lo = QF_LO(x, y), xy_hi = QF_HI(x, y);
+    const Vec z1_lo = QF_LO(z, one), z1_hi = QF_HI(z, one);
+    // rows[k] holds, in its 4-float group g, the output of lane 4g + k.
+    const Vec rows[4] = {QF_PAIR0(xy_lo, z1_lo), QF_PAIR1(xy_lo, z1_lo), QF_PAIR0(xy_hi, z1_hi),
+                         QF_PAIR1(xy_hi, z1_hi)};
+#undef QF_LO
+#undef QF_HI
+#undef QF_PAIR0
+#undef QF_PAIR1
+    for (std::size_t g = 0; g < lanes / 4; ++g) {
+        for (std::size_t k = 0; k < 4; ++k) {
+            const std::size_t lane = 4 * g + k;
+            if (lane >= count) return;
+            float v4[4] = {rows[k][4 * g], rows[k][4 * g + 1], rows[k][4 * g + 2],
+                           rows[k][4 * g + 3]};
+            std::memcpy(out + ((first + lane) * n + v) * 4, v4, sizeof v4);
+        }
+    }
+}
+
+struct Job {
+    const DeformMesh* mesh;
+    const Block* blocks;
+    std::size_t block_count;
+    float* out;
+};
+
+// Every block over vertices [begin, end). Inlined into one function per instruction set below.
+[[gnu::always_inline]] inline void deform_range(const Job& job, std::size_t begin,
+                                                std::size_t end) {
+    const DeformMesh& mesh = *job.mesh;
+    const std::size_t n = mesh.vertex_count;
+    const float* fr = mesh.frame.data();
+    const float inv_scale = 1.0f / fr[3];
+    const float s = fr[3];
+    const float sx[3] = {s * fr[4], s * fr[5], s * fr[6]};
+    const float sy[3] = {s * fr[8], s * fr[9], s * fr[10]};
+    constexpr auto eye_left = static_cast<std::uint32_t>(Part::EyeLeft);
+    constexpr auto eye_right = static_cast<std::uint32_t>(Part::EyeRight);
+    for (std::size_t bi = 0; bi < job.block_count; ++bi) {
+        const Block& b = job.blocks[bi];
+        for (std::size_t v = begin; v < end; ++v) {
+            const float* p0 = &mesh.positions[v * 4];
+            const float* w = &mesh.weights[v * 16];
+            const std::uint32_t* id = &mesh.indices[v * 4];
+            Vec x = Vec{} + p0[0], y = Vec{} + p0[1], z = Vec{} + p0[2];
+
+            // FDT: Σ_j w_j · map_j(x, y) with the weight folded into the 6 monomials, so each
+            // region costs 12 fused multiply-adds per head.
+            const float rel[3] = {p0[0] - fr[0], p0[1] - fr[1], p0[2] - fr[2]};
+            const float fx = (rel[0] * fr[4] + rel[1] * fr[5] + rel[2] * fr[6]) * inv_scale;
+            const float fy = (rel[0] * fr[8] + rel[1] * fr[9] + rel[2] * fr[10]) * inv_scale;
+            Vec dx{}, dy{};
+            bool moved = false;
+            for (unsigned j = 0; j < 4; ++j) {
+                const std::uint32_t r = (id[0] >> (8 * j)) & 0xffu;
+                if (r == 0xffu || w[j] == 0.0f || !b.region_used[r]) continue;
+                const float m[6] = {w[j] * fx * fx, w[j] * fx * fy, w[j] * fy * fy,
+                                    w[j] * fx,      w[j] * fy,      w[j]};
+                const Vec* c = &b.fdt[r * 12];
+                dx += m[0] * c[0] + m[1] * c[1] + m[2] * c[2] + m[3] * c[3] + m[4] * c[4] +
+                      m[5] * c[5];
+                dy += m[0] * c[6] + m[1] * c[7] + m[2] * c[8] + m[3] * c[9] + m[4] * c[10] +
+                      m[5] * c[11];
+                moved = true;
+            }
+            if (moved) {
+                x += dx * sx[0] + dy * sy[0];
+                y += dx * sx[1] + dy * sy[1];
+                z += dx * sx[2] + dy * sy[2];
+            }
+
+            // FAP displacements.
+            for (unsigned k = 0; k < 8; ++k) {
+                const std::uint32_t f = (id[1 + k / 4] >> (8 * (k % 4))) & 0xffu;
+                const float wk = w[4 + k];
+                if (f == 0xffu || wk == 0.0f || !b.fap_used[f]) continue;
+                const Vec* d = &b.fap[f * 3];
+                x += wk * d[0];
+                y += wk * d[1];
+                z += wk * d[2];
+            }
+
+            // Rigid parts: an identity rotation is skipped (it would give p exactly).
+            Vec qx, qy, qz;
+            if (w[12] != 0.0f && b.rigid_used[0]) {
+                apply_rows(&b.rigid[0], x, y, z, qx, qy, qz);
+                x += w[12] * (qx - x);
+                y += w[12] * (qy - y);
+                z += w[12] * (qz - z);
+            }
+            const std::uint32_t part = id[3];
+            if ((part == eye_left && b.rigid_used[1]) || (part == eye_right && b.rigid_used[2])) {
+                apply_rows(&b.rigid[part == eye_left ? 12 : 24], x, y, z, qx, qy, qz);
+                x = qx;
+                y = qy;
+                z = qz;
+            }
+            if (w[13] != 0.0f && b.rigid_used[3]) {
+                apply_rows(&b.rigid[36], x, y, z, qx, qy, qz);
+                x += w[13] * (qx - x);
+                y += w[13] * (qy - y);
+                z += w[13] * (qz - z);
+            }
+            store_lanes(x, y, z, b.first, b.count, n, v, job.out);
+        }
+    }
+}
+
+// One copy of the kernel per instruction set, chosen at run time.
+#if defined(__x86_64__) || defined(__i386__)
+#define QUADFACE_X86 1
+[[gnu::target("avx512f,avx512vl,avx512dq,avx2,fma")]] void
+deform_range_avx512(const Job& job, std::size_t begin, std::size_t end) {
+    deform_range(job, begin, end);
+}
+[[gnu::target("avx2,fma")]] void deform_range_avx2(const Job& job, std::size_t begin,
+                                                   std::size_t end) {
+    deform_range(job, begin, end);
+}
+#endif
+void deform_range_portable(const Job& job, std::size_t begin, std::size_t end) {
+    deform_range(job, begin, end);
+}
+
+bool supported(SimdLevel level) {
+    switch (level) {
+    case SimdLevel::Auto:
+    case SimdLevel::Portable:
+        return true;
+#ifdef QUADFACE_X86
+    case SimdLevel::Avx512:
+        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+               __builtin_cpu_supports("avx512dq");
+    case SimdLevel::Avx2:
+        return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+    case SimdLevel::Avx512:
+    case SimdLevel::Avx2:
+        return false;
+#endif
+    }
+    return false;
+}
+
+} // namespace
+
+SimdLevel best_simd_level() {
+    static const SimdLevel best = supported(SimdLevel::Avx512) ? SimdLevel::Avx512
+                                  : supported(SimdLevel::Avx2) ? SimdLevel::Avx2
+                                                               : SimdLevel::Portable;
+    return best;
+}
+
+const char* simd_level_name(SimdLevel level) {
+    switch (level) {
+    case SimdLevel::Auto: return simd_level_name(best_simd_level());
+    case SimdLevel::Avx512: return "avx512";
+    case SimdLevel::Avx2: return "avx2";
+    case SimdLevel::Portable: return "portable";
+    }
+    return "?";
+}
+
+void deform_cpu_simd(const DeformMesh& mesh, std::span<const float> params, std::span<float> out,
+                     unsigned threads, SimdLevel level) {
+    const std::size_t n = mesh.vertex_count;
+    if (params.size() % head_param_floats != 0)
+        throw_usage("deform_cpu_simd: params must hold a whole number of 512-float head blocks");
+    const std::size_t heads = params.size() / head_param_floats;
+    if (out.size() != heads * n * 4)
+        throw_usage("deform_cpu_simd: out must hold heads × vertices × 4");
+    if (mesh.positions.size() != n * 4 || mesh.weights.size() != n * 16 ||
+        mesh.indices.size() != n * 4)
+        throw_usage("deform_cpu_simd: the mesh arrays do not match its vertex count");
+    if (!supported(level))
+        throw_usage(std::string("deform_cpu_simd: this CPU cannot run the ") +
+                    simd_level_name(level) + " kernel");
+    if (heads == 0 || n == 0) return;
+    if (level == SimdLevel::Auto) level = best_simd_level();
+
+    const std::size_t block_count = (heads + lanes - 1) / lanes;
+    std::vector<Block> blocks(block_count);
+    for (std::size_t i = 0; i < block_count; ++i)
+        fill_block(params, i * lanes, std::min(lanes, heads - i * lanes), blocks[i]);
+    const Job job{&mesh, blocks.data(), block_count, out.data()};
+    void (*range)(const Job&, std::size_t, std::size_t) = deform_range_portable;
+#ifdef QUADFACE_X86
+    if (level == SimdLevel::Avx512) range = deform_range_avx512;
+    if (level == SimdLevel::Avx2) range = deform_range_avx2;
+#endif
+    // A worker per ~16k vertex-heads at least: below that a thread start costs more than it saves.
+    const std::size_t min_vertices = std::max<std::size_t>(1, 16384 / heads);
+    detail::parallel_ranges(n, threads, min_vertices,
+                            [&](std::size_t begin, std::size_t end) { range(job, begin, end); });
+}
+
+} // namespace quadface

@@ -1,0 +1,32 @@
+#pragma once
+// The deformation section of `quadface bench` (issue 6): vertex-heads per second of the Vulkan
+// deform.comp dispatch, the head-vectorised CPU kernel and the scalar CPU reference, each beside
+// this machine's compute and bandwidth floors measured in the same run.
+#include "quadface/fdt.hpp"
+#include "quadface/head.hpp"
+#include "quadface/machine_floors.hpp"
+#include "quadface/renderer.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <vector>
+
+namespace quadface::cli {
+
+struct DeformBenchOptions {
+    std::vector<std::size_t> head_counts;
+    int repeats = 5;
+    bool human = true; ///< print a table to stdout as rows complete
+};
+
+/// Prints the table header for deform_bench rows.
+void print_deform_header();
+
+/// Measures the FDT and FAP paths of `head` at every head count, appending one JSON object per
+/// (path, head count) to `rows`. The Vulkan number is deform.comp's own timestamp span (the
+/// first frame of each case, which pays lavapipe's JIT, is a warm-up), median of `repeats`.
+void deform_bench(const HeadAsset& head, const FdtLibrary& library, Renderer& renderer,
+                  const MachineFloors& floors, const DeformBenchOptions& options,
+                  nlohmann::json& rows);
+
+} // namespace quadface::cli
