@@ -1,4 +1,6 @@
 // `quadface devices` as a user runs it, with and without a Vulkan driver.
+#include "cli_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -10,22 +12,10 @@
 
 namespace {
 
-struct Result {
-    int code = -1;
-    std::string out; ///< stdout and stderr together
-};
+using Result = quadface::cli_test::CliResult;
 
 Result run(const std::string& env, const std::string& args) {
-    Result r;
-    const std::string command = env + " " + std::string(QUADFACE_BINARY) + " " + args + " 2>&1";
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (pipe == nullptr) return r;
-    std::array<char, 512> buffer{};
-    while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr)
-        r.out += buffer.data();
-    const int status = ::pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
+    return quadface::cli_test::run_quadface(args, env);
 }
 
 } // namespace

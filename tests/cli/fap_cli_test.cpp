@@ -1,5 +1,6 @@
 // `quadface fap`: a stream for an expression, a Whissell word and a blend, read back as text.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <cstdlib>
@@ -111,4 +112,73 @@ TEST_F(FapCli, BadInputIsOneLineAndLeavesNoFile) {
     EXPECT_NE(err.find("does not exist"), std::string::npos) << err;
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1);
     EXPECT_FALSE(fs::exists(out));
+}
+
+namespace {
+
+nlohmann::json read_json(const fs::path& path) {
+    std::ifstream in(path);
+    return nlohmann::json::parse(in);
+}
+
+} // namespace
+
+// Issue 5: a stream written by `quadface fap` plays back to the same per-frame FAP values. The
+// writer's values come from its own computation, the player's from parsing the file, so this
+// catches quantisation, masks, frame numbering and frame-rate errors between the two.
+TEST_F(FapCli, PlayRendersEachFrameWithTheValuesItWasWrittenWith) {
+    const fs::path stream = dir_ / "happy.fap", written = dir_ / "written.json",
+                   played = dir_ / "played.json";
+    ASSERT_EQ(run("fap smile --fps 10 --duration 1 -o " + stream.string() + " --values " +
+                  written.string() + " --quiet"),
+              0);
+    std::string err;
+    ASSERT_EQ(run("play " + stream.string() + " -o " + (dir_ / "f_####.png").string() +
+                      " --width 32 --values " + played.string(),
+                  &err),
+              0)
+        << err;
+    const auto w = read_json(written), p = read_json(played);
+    EXPECT_EQ(w["fps"].get<double>(), 10.0);
+    EXPECT_EQ(p["fps"].get<double>(), 10.0);
+    ASSERT_EQ(w["frames"].size(), 10u);
+    ASSERT_EQ(p["frames"].size(), 10u);
+    // What the head cannot show is left out, and said once on stderr; everything else plays
+    // with exactly the written value.
+    const auto ignored_line = err.find("cannot show FAP");
+    const std::string ignored =
+        ignored_line == std::string::npos ? "" : err.substr(ignored_line, err.find('\n', ignored_line) - ignored_line);
+    EXPECT_EQ(err.find("cannot show FAP", ignored_line + 1), std::string::npos) << err;
+    std::size_t moving_frames = 0;
+    for (std::size_t f = 0; f < 10; ++f) {
+        EXPECT_EQ(p["frames"][f]["frame"].get<int>(), static_cast<int>(f) + 1);
+        const auto& played_faps = p["frames"][f]["faps"];
+        const auto& written_faps = w["frames"][f]["faps"];
+        for (const auto& [number, value] : written_faps.items()) {
+            if (played_faps.contains(number)) {
+                EXPECT_EQ(played_faps[number], value) << "FAP " << number << ", frame " << f + 1;
+            } else {
+                EXPECT_NE(ignored.find(" " + number + " "), std::string::npos)
+                    << "FAP " << number << " dropped without being reported: " << err;
+            }
+        }
+        EXPECT_LE(played_faps.size(), written_faps.size());
+        EXPECT_GE(played_faps.size(), written_faps.size() - 2);
+        moving_frames += written_faps.value("59", 0.0) > 10.0 ? 1 : 0;
+        char name[16];
+        std::snprintf(name, sizeof name, "f_%04zu.png", f + 1);
+        EXPECT_TRUE(fs::exists(dir_ / name)) << name;
+    }
+    EXPECT_GE(moving_frames, 5u) << "the smile's lip corner (FAP 59) should rise in the clip";
+
+    // A frame range plays exactly those frames of the stream.
+    ASSERT_EQ(run("play " + stream.string() + " -o " + (dir_ / "r_####.png").string() +
+                  " --width 32 --frames 4-6 --values " + played.string() + " --quiet"),
+              0);
+    const auto range = read_json(played);
+    ASSERT_EQ(range["frames"].size(), 3u);
+    for (std::size_t i = 0; i < 3; ++i) {
+        EXPECT_EQ(range["frames"][i]["frame"].get<int>(), static_cast<int>(i) + 4);
+        EXPECT_EQ(range["frames"][i]["faps"], p["frames"][i + 3]["faps"]);
+    }
 }

@@ -1,4 +1,6 @@
 // quadface info / import as a user runs them.
+#include "cli_support.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -13,22 +15,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-    int code;
-    std::string out;
-};
+using quadface::cli_test::CliResult;
 
-CliResult run(const std::string& args) {
-    const std::string cmd = std::string(QUADFACE_BINARY) + " " + args + " 2>&1";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf{};
-    while (pipe != nullptr && fgets(buf.data(), static_cast<int>(buf.size()), pipe) != nullptr) {
-        out += buf.data();
-    }
-    const int status = pipe != nullptr ? pclose(pipe) : -1;
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+CliResult run(const std::string& args) { return quadface::cli_test::run_quadface(args); }
 
 const fs::path default_head = fs::path(QUADFACE_BINARY).parent_path() / "heads" / "makehuman";
 

@@ -1,4 +1,6 @@
 // `quadface job JOB.json` as a user runs it: exit codes and file:line messages.
+#include "cli_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -12,26 +14,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    int code = -1;
-    std::string out; ///< stdout and stderr together
-};
+using quadface::cli_test::CliResult;
+using Result = CliResult;
 
-Result run(const std::string& args) {
-    Result r;
-    const std::string command = std::string(QUADFACE_BINARY) + " " + args + " 2>&1";
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (pipe == nullptr) {
-        return r;
-    }
-    std::array<char, 512> buffer{};
-    while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr) {
-        r.out += buffer.data();
-    }
-    const int status = ::pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+Result run(const std::string& args) { return quadface::cli_test::run_quadface(args); }
 
 fs::path write_job(const std::string& name, const std::string& text) {
     const fs::path dir =

@@ -3,6 +3,8 @@
 // $QUADFACE_TEST_HEAD) and a Vulkan device.
 #include <nlohmann/json.hpp>
 
+#include "cli_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -17,40 +19,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    int code = -1;
-    std::string out;
-};
+using Result = quadface::cli_test::CliResult;
+using quadface::cli_test::fresh_dir;
+using quadface::cli_test::test_head;
 
 Result run(const std::string& args, const std::string& env = "") {
-    Result r;
-    const std::string command = env + " " + std::string(QUADFACE_BINARY) + " " + args + " 2>&1";
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (pipe == nullptr) {
-        return r;
-    }
-    std::array<char, 512> buffer{};
-    while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr) {
-        r.out += buffer.data();
-    }
-    const int status = ::pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
+    return quadface::cli_test::run_quadface(args, env);
 }
 
-fs::path fresh_dir(const std::string& name) {
-    const fs::path dir =
-        fs::temp_directory_path() / ("quadface_cli_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
 
-// $QUADFACE_TEST_HEAD, else the embedded default head the build imports.
-std::string test_head() {
-    const char* head = std::getenv("QUADFACE_TEST_HEAD");
-    return head != nullptr && *head != '\0' ? head : QUADFACE_MAKEHUMAN_HEAD;
-}
 
 } // namespace
 

@@ -1,5 +1,7 @@
 // --look / --light / --framing on `quadface render` (issue 9): each value renders, the looks
 // differ, and a bad value is exit 2 naming the flag, with no file left behind.
+#include "cli_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -15,24 +17,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    int code = -1;
-    std::string out;
-};
+using Result = quadface::cli_test::CliResult;
 
 Result render(const std::string& args) {
-    Result r;
-    const std::string command = std::string(QUADFACE_BINARY) + " render --quiet --head " +
-                                QUADFACE_MAKEHUMAN_HEAD + " --size 96x96 " + args + " 2>&1";
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (pipe == nullptr)
-        return r;
-    std::array<char, 512> buffer{};
-    while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr)
-        r.out += buffer.data();
-    const int status = ::pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
+    return quadface::cli_test::run_quadface("render --quiet --head " +
+                                            std::string(QUADFACE_MAKEHUMAN_HEAD) +
+                                            " --size 96x96 " + args);
 }
 
 std::string bytes(const fs::path& path) {

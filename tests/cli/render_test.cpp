@@ -1,5 +1,7 @@
 // `quadface render` as a user runs it: bad input is exit 2 with a message, a real render writes
 // the file.
+#include "cli_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -7,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,23 +18,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    int code = -1;
-    std::string out;
-};
+using Result = quadface::cli_test::CliResult;
 
-Result run(const std::string& args) {
-    Result r;
-    const std::string command = std::string(QUADFACE_BINARY) + " render " + args + " 2>&1";
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (pipe == nullptr) return r;
-    std::array<char, 512> buffer{};
-    while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr)
-        r.out += buffer.data();
-    const int status = ::pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+Result run(const std::string& args) { return quadface::cli_test::run_quadface("render " + args); }
 
 fs::path temp_dir() {
     const fs::path dir = fs::temp_directory_path() / ("quadface_cli_render_" + std::to_string(::getpid()));
@@ -45,9 +34,12 @@ const std::string head = QUADFACE_MAKEHUMAN_HEAD;
 
 TEST(RenderCli, BadInputIsExitTwoNamingTheProblem) {
     const std::string out = (temp_dir() / "x.png").string();
-    auto r = run("-o " + out);
+    auto r = run("--head " + head);
     EXPECT_EQ(r.code, 2);
-    EXPECT_NE(r.out.find("--head"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("-o/--output"), std::string::npos) << r.out;
+    r = run("scene.txt -o " + out);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.out.find("'scene.txt'"), std::string::npos) << r.out;
     r = run("--head /nonexistent/head -o " + out);
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.out.find("/nonexistent/head"), std::string::npos) << r.out;
@@ -65,17 +57,11 @@ TEST(RenderCli, BadInputIsExitTwoNamingTheProblem) {
 
 TEST(RenderCli, NoDeviceIsExitThree) {
     const std::string out = (temp_dir() / "none.png").string();
-    const std::string command = "env VK_ICD_FILENAMES=/nonexistent VK_DRIVER_FILES=/nonexistent " +
-                                std::string(QUADFACE_BINARY) + " render --head " + head + " -o " +
-                                out + " --size 64x64 2>&1";
-    FILE* pipe = ::popen(command.c_str(), "r");
-    ASSERT_NE(pipe, nullptr);
-    std::string text;
-    std::array<char, 512> buffer{};
-    while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr)
-        text += buffer.data();
-    const int status = ::pclose(pipe);
-    EXPECT_EQ(WEXITSTATUS(status), 3) << text;
+    const Result r = quadface::cli_test::run_quadface(
+        "render --head " + head + " -o " + out + " --size 64x64",
+        "env VK_ICD_FILENAMES=/nonexistent VK_DRIVER_FILES=/nonexistent");
+    const std::string& text = r.out;
+    EXPECT_EQ(r.code, 3) << text;
     EXPECT_NE(text.find("mesa-vulkan-drivers"), std::string::npos) << text;
     EXPECT_FALSE(fs::exists(out));
 }
@@ -89,4 +75,29 @@ TEST(RenderCli, RendersTheDefaultHead) {
     ASSERT_EQ(r.code, 0) << r.out;
     ASSERT_TRUE(fs::exists(out));
     EXPECT_GT(fs::file_size(out), 1000u);
+}
+
+// Issue 5: `quadface render JOB.json` runs the job the file describes, with the file's options.
+TEST(RenderCli, RunsAJobFile) {
+    const fs::path dir = quadface::cli_test::fresh_dir("render_job");
+    const fs::path sheet = dir / "sheet.png";
+    const fs::path job = dir / "sheet.json";
+    std::ofstream(job) << "{\n  \"version\": 1,\n  \"command\": \"sheet\",\n  \"output\": \""
+                       << sheet.string()
+                       << "\",\n  \"rows\": [\"neutral\", \"smile\"],\n  \"t\": [1.0],\n"
+                          "  \"tile\": 64,\n  \"head\": \""
+                       << head << "\",\n  \"quiet\": true\n}\n";
+    const Result r = run(job.string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    ASSERT_TRUE(fs::exists(sheet));
+    EXPECT_GT(fs::file_size(sheet), 1000u);
+
+    // The file's own mistakes are named with file:line, and nothing is written.
+    fs::remove(sheet);
+    std::ofstream(job) << "{\n  \"command\": \"sheet\",\n  \"output\": \"" << sheet.string()
+                       << "\",\n  \"tile\": \"big\"\n}\n";
+    const Result bad = run(job.string());
+    EXPECT_EQ(bad.code, 2) << bad.out;
+    EXPECT_NE(bad.out.find(job.string() + ":4:"), std::string::npos) << bad.out;
+    EXPECT_FALSE(fs::exists(sheet));
 }

@@ -1,5 +1,7 @@
 // `quadface serve` as a user starts it: bad options and assets exit 2 naming the problem, no
 // device exits 3, and --bench renders frames and reports their latency.
+#include "cli_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -11,22 +13,10 @@
 
 namespace {
 
-struct Result {
-    int code = -1;
-    std::string out; ///< stdout and stderr together
-};
+using Result = quadface::cli_test::CliResult;
 
 Result run(const std::string& env, const std::string& args) {
-    Result r;
-    const std::string command = env + " " + std::string(QUADFACE_BINARY) + " " + args + " 2>&1";
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (pipe == nullptr) return r;
-    std::array<char, 512> buffer{};
-    while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr)
-        r.out += buffer.data();
-    const int status = ::pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
+    return quadface::cli_test::run_quadface(args, env);
 }
 
 } // namespace

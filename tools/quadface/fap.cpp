@@ -1,6 +1,7 @@
 // quadface fap: writes an MPEG-4 FAP stream for an expression, a Whissell word or a Plutchik
 // blend: neutral -> apex -> hold -> release (paper §VI: FDT -> FAP values on the head's FDPs).
 #include "cli.hpp"
+#include "outputs.hpp"
 #include "scene.hpp"
 
 #include "quadface/affect.hpp"
@@ -70,6 +71,10 @@ int run_fap(const Args& args) {
         throw_usage("-o OUT.fap is required");
     }
     check_output_path(*output);
+    const auto values_path = args.get("values");
+    if (values_path) {
+        check_output_path(*values_path);
+    }
     const double t = args.get_double("t", 1.0, 0.0, 10.0);
     const double fps = args.get_double("fps", 25.0, 1.0, 1000.0);
     const double duration = args.get_double("duration", 2.0, 0.04, 3600.0);
@@ -104,6 +109,13 @@ int run_fap(const Args& args) {
         stream.frames.push_back(frame);
     }
     write_fap_stream(*output, stream);
+    if (values_path) {
+        std::vector<NumberedFapFrame> numbered;
+        for (std::size_t f = 0; f < stream.frames.size(); ++f) {
+            numbered.push_back({static_cast<long long>(f) + 1, stream.frames[f]});
+        }
+        write_fap_values(*values_path, fps, numbered);
+    }
 
     if (args.has("json")) {
         nlohmann::json report{{"output", *output}, {"frames", frames}, {"fps", fps},
@@ -133,7 +145,9 @@ const Registrar fap_command{Command{
                    {"fps", true, "frames per second (default 25)"},
                    {"duration", true, "seconds (default 2)"},
                    {"attack", true, "fraction of the clip spent rising (default 0.25)"},
-                   {"release", true, "fraction of the clip spent returning (default 0.25)"}}),
+                   {"release", true, "fraction of the clip spent returning (default 0.25)"},
+                   {"values", true, "also write the per-frame FAP values as JSON (the format "
+                                    "of quadface play --values)"}}),
     run_fap}};
 
 } // namespace

@@ -1,5 +1,6 @@
 #include "outputs.hpp"
 
+#include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
 #include "quadface/frames.hpp"
 
@@ -92,6 +93,23 @@ void print_summary(const Args& args, const std::string& command, const SequenceR
         summary[key] = value;
     }
     std::cout << summary.dump(2) << "\n";
+}
+
+void write_fap_values(const std::string& path, double fps,
+                      const std::vector<NumberedFapFrame>& frames) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& numbered : frames) {
+        nlohmann::json faps = nlohmann::json::object();
+        for (int number = 1; number <= static_cast<int>(fap_count); ++number) {
+            if (numbered.faps.has(number)) {
+                // + 0.0 turns a rounded -0 into 0: both are the .fap file's "0".
+                faps[std::to_string(number)] = numbered.faps.get(number) + 0.0;
+            }
+        }
+        list.push_back({{"frame", numbered.frame}, {"faps", std::move(faps)}});
+    }
+    write_file_atomically(path, nlohmann::json{{"fps", fps}, {"frames", std::move(list)}}.dump(1) +
+                                    "\n");
 }
 
 } // namespace quadface::cli

@@ -3,6 +3,7 @@
 // pattern, --frames, --video, progress on stderr and the --json summary on stdout.
 #include "cli.hpp"
 
+#include "quadface/mpeg4.hpp"
 #include "quadface/progress.hpp"
 #include "quadface/sequence.hpp"
 
@@ -28,5 +29,17 @@ Progress make_progress(const Args& args, std::size_t total, const std::string& w
 /// {"command", "frames", "seconds", "fps", "files", "video"} plus `extra`, printed when --json.
 void print_summary(const Args& args, const std::string& command, const SequenceReport& report,
                    const nlohmann::json& extra = nlohmann::json::object());
+
+/// One frame's FAP values as `quadface fap --values` and `quadface play --values` write them.
+struct NumberedFapFrame {
+    long long frame = 0; ///< 1-based, as in --frames
+    FapFrame faps;
+};
+
+/// Writes {"fps": F, "frames": [{"frame": N, "faps": {"3": 120, ...}}, ...]} (only the FAPs
+/// present in each frame's mask) to `path` atomically. The two commands write the same format
+/// so that a stream can be checked to play back to the values it was written with.
+void write_fap_values(const std::string& path, double fps,
+                      const std::vector<NumberedFapFrame>& frames);
 
 } // namespace quadface::cli

@@ -38,6 +38,10 @@ int run_play(const Args& args) {
     if (output.video) {
         check_video_output(*output.video);
     }
+    const auto values_path = args.get("values");
+    if (values_path) {
+        check_output_path(*values_path);
+    }
 
     const HeadAsset head = load_scene_head(args);
     const std::vector<int> dropped = unshowable_faps(head, stream);
@@ -51,20 +55,29 @@ int run_play(const Args& args) {
                      head.name.c_str(), dropped.size() > 1 ? "s" : "", names.c_str(),
                      dropped.size() > 1 ? "they are" : "it is");
     }
+    // The values each frame is rendered with, after the unshowable FAPs are dropped.
+    std::vector<NumberedFapFrame> played;
+    played.reserve(frames.size());
+    for (const long long frame : frames) {
+        played.push_back(
+            {frame, without_faps(stream.frames[static_cast<std::size_t>(frame - 1)], dropped)});
+    }
     auto renderer = make_scene_renderer(head, args);
     install_interrupt_handler();
     Progress progress = make_progress(args, frames.size(), "play");
     const auto report = write_sequence(
         frames, output,
-        [&](long long frame, std::size_t) {
+        [&](long long, std::size_t index) {
             HeadInstance instance;
-            instance.faps = without_faps(stream.frames[static_cast<std::size_t>(frame - 1)],
-                                         dropped);
+            instance.faps = played[index].faps;
             instance.yaw_deg = yaw;
             instance.pitch_deg = pitch;
             return renderer->render(std::span(&instance, 1), {width, height, 1});
         },
         &progress);
+    if (values_path) {
+        write_fap_values(*values_path, stream.fps, played);
+    }
     print_summary(args, "play", report,
                   {{"input", args.positional().front()},
                    {"stream_fps", stream.fps},
@@ -81,6 +94,8 @@ const Registrar registrar{Command{
         {"height", true, "frame height in pixels (default = width)"},
         {"yaw", true, "camera yaw, degrees"},
         {"pitch", true, "camera pitch, degrees"},
+        {"values", true, "also write the FAP values each frame was rendered with as JSON "
+                         "(the format of quadface fap --values)"},
     })),
     run_play,
 }};

@@ -1,5 +1,7 @@
-// quadface render: one image of one head with one expression (FDT path), seen from --yaw/--pitch.
+// quadface render: one image of one head with one expression (FDT path), seen from --yaw/--pitch;
+// or, given JOB.json, the job that file describes (tools/quadface/job.hpp).
 #include "cli.hpp"
+#include "job.hpp"
 #include "scene.hpp"
 
 #include "quadface/atomic_file.hpp"
@@ -28,15 +30,14 @@ std::pair<std::uint32_t, std::uint32_t> parse_size(const std::string& text) {
     return {static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(h)};
 }
 
-DeformBackend parse_backend(const std::string& text) {
-    if (text == "gpu") return DeformBackend::Gpu;
-    if (text == "cpu") return DeformBackend::Cpu;
-    throw_usage("--backend must be gpu or cpu, not '" + text + "'");
-}
-
 int run_render(const Args& args) {
-    const auto head_dir = args.get("head");
-    if (!head_dir) throw_usage("--head DIR is required");
+    if (args.positional().size() == 1 && is_job_file(args.positional().front())) {
+        return run_job_file(args.positional().front());
+    }
+    if (!args.positional().empty()) {
+        throw_usage("unexpected argument '" + args.positional().front() +
+                    "' (a job file ends in .json)");
+    }
     const auto output = args.get("output");
     if (!output) throw_usage("-o/--output FILE is required");
     check_image_extension(*output);
@@ -46,29 +47,21 @@ int run_render(const Args& args) {
     const auto [width, height] = parse_size(args.get_or("size", "512x512"));
     const double yaw = args.get_double("yaw", 0.0, -360.0, 360.0);
     const double pitch = args.get_double("pitch", 0.0, -89.0, 89.0);
-    const DeformBackend backend = parse_backend(args.get_or("backend", "gpu"));
 
     Fdt fdt = Fdt::neutral();
     if (expression != "neutral") {
-        const std::string library = args.get_or("fdt", data_dir() + "/fdt");
-        fdt = interpolate(load_fdt_library(library).at(expression), t);
+        fdt = interpolate(load_scene_library(args).at(expression), t);
     }
-    const HeadAsset head = load_head(*head_dir);
-
-    RendererOptions options;
-    options.device = args.get_or("device", "");
-    options.backend = backend;
-    apply_look_options(args, options);
+    const HeadAsset head = load_scene_head(args);
     const auto t0 = std::chrono::steady_clock::now();
-    Renderer renderer(head, options);
     const bool quiet = args.has("quiet");
-    if (!quiet) std::cerr << "device: " << renderer.device_description() << "\n";
+    auto renderer = make_scene_renderer(head, args);
     HeadInstance instance;
     instance.fdt = std::move(fdt);
     instance.yaw_deg = yaw;
     instance.pitch_deg = pitch;
     FrameStats stats;
-    const ImageRGBA8 image = renderer.render({&instance, 1}, {width, height, 1}, &stats);
+    const ImageRGBA8 image = renderer->render({&instance, 1}, {width, height, 1}, &stats);
     write_image(*output, image);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -79,8 +72,8 @@ int run_render(const Args& args) {
                                     {"height", height},
                                     {"expression", expression},
                                     {"t", t},
-                                    {"backend", backend == DeformBackend::Gpu ? "gpu" : "cpu"},
-                                    {"device", renderer.device_description()},
+                                    {"backend", args.get_or("backend", "gpu")},
+                                    {"device", renderer->device_description()},
                                     {"gpu_ms", stats.gpu_ms},
                                     {"seconds", seconds}}
                          .dump(2)
@@ -94,22 +87,16 @@ int run_render(const Args& args) {
 
 const Registrar render_command({
     "render",
-    "render one head with one expression into an image",
-    "quadface render --head DIR [--expression NAME --t 0.8] -o out.png [--yaw DEG --pitch DEG "
-    "--size WxH --device N|NAME --backend gpu|cpu --fdt PATH --look painted|grey --light "
-    "soft|three-point --framing face|head]",
-    look_options({
-        {"head", true, "head asset folder (head.glb + head.json)"},
+    "render one head with one expression into an image, or run a JSON job file",
+    "quadface render [--expression NAME --t 0.8] -o out.png [--yaw DEG --pitch DEG --size WxH] | "
+    "quadface render JOB.json",
+    scene_options({
         {"expression", true, "FDT expression name (default neutral)"},
         {"t", true, "intensity: 0 neutral, 1 the expression, >1 exaggerates (default 1)"},
-        {"fdt", true, "FDT library file or folder (default scenes/fdt)"},
         {"output", true, "output image: .png, .exr, .tif or .jpg"},
         {"yaw", true, "camera yaw in degrees; positive looks from the face's left (default 0)"},
         {"pitch", true, "camera pitch in degrees; positive looks from above (default 0)"},
         {"size", true, "image size WIDTHxHEIGHT (default 512x512)"},
-        {"device", true, "Vulkan device index or part of its name (see quadface devices)"},
-        {"backend", true, "deformation on the gpu (compute shaders) or cpu (reference); the GPU "
-                          "rasterises in both cases (default gpu)"},
     }),
     run_render,
 });
