@@ -27,12 +27,14 @@ std::vector<OptionSpec> look_options(std::vector<OptionSpec> options) {
                        "soft (default: soft key from the front and above, low fill, mid-grey "
                        "background) or three-point (key, fill and rim on a dark background)"});
     options.push_back({"framing", true,
-                       "face (default: the face ~60% of the tile width) or head (the whole mesh, "
-                       "orbiting its centre, as turntables in profile want)"});
+                       "face (the face ~60% of the tile width; the default except for turntables) or "
+                       "head (the whole mesh, orbiting its centre, as turntables in profile want; "
+                       "their default)"});
     return options;
 }
 
-void apply_look_options(const Args& args, RendererOptions& options) {
+void apply_look_options(const Args& args, RendererOptions& options,
+                        std::string_view default_framing) {
     const std::string look = args.get_or("look", "painted");
     const auto parsed = look_from_name(look);
     if (!parsed)
@@ -43,7 +45,7 @@ void apply_look_options(const Args& args, RendererOptions& options) {
     if (!rig)
         throw_usage("--light: '" + light + "' is not soft or three-point");
     options.light = *rig;
-    const std::string framing = args.get_or("framing", "face");
+    const std::string framing = args.get_or("framing", std::string(default_framing));
     if (framing != "face" && framing != "head")
         throw_usage("--framing: '" + framing + "' is not face or head");
     options.face_fraction = framing == "face" ? 0.6 : 0.0;
@@ -81,7 +83,8 @@ FdtLibrary load_scene_library(const Args& args) {
     return {};
 }
 
-std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args& args) {
+std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args& args,
+                                              std::string_view default_framing) {
     RendererOptions options;
     options.device = args.get_or("device", "");
     const std::string backend = args.get_or("backend", "gpu");
@@ -93,7 +96,7 @@ std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args&
         throw_usage("--backend: '" + backend + "' is not gpu or cpu");
     }
     options.fap_axes = standard_fap_axes(head.fapu);
-    apply_look_options(args, options);
+    apply_look_options(args, options, default_framing);
     auto renderer = std::make_unique<Renderer>(head, options);
     if (!args.has("quiet") && !args.has("json")) {
         std::fprintf(stderr, "device: %s\n", renderer->device_description().c_str());

@@ -8,6 +8,7 @@
 #include "quadface/renderer.hpp"
 
 #include <memory>
+#include <string_view>
 
 namespace quadface::cli {
 
@@ -17,7 +18,9 @@ std::vector<OptionSpec> scene_options(std::vector<OptionSpec> options);
 /// --look painted|grey, --light soft|three-point, --framing face|head (issue 9).
 std::vector<OptionSpec> look_options(std::vector<OptionSpec> options);
 /// Reads the look_options into `options`; Error(Usage) for values that are none of those.
-void apply_look_options(const Args& args, RendererOptions& options);
+/// `default_framing` ("face" or "head") applies when --framing is not given.
+void apply_look_options(const Args& args, RendererOptions& options,
+                        std::string_view default_framing = "face");
 
 /// --head, else $QUADFACE_HEAD, else the embedded default head the build imports
 /// (<build>/heads/makehuman).
@@ -26,6 +29,8 @@ HeadAsset load_scene_head(const Args& args);
 /// --fdt (a file or a directory of FDT files), else scenes/fdt when it exists, else empty (only
 /// "neutral" is then known).
 FdtLibrary load_scene_library(const Args& args);
-std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args& args);
+/// A turntable passes "head": face framing centres the face, which swings out of a profile view.
+std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args& args,
+                                              std::string_view default_framing = "face");
 
 } // namespace quadface::cli

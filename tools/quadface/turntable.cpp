@@ -53,7 +53,7 @@ int run_turntable(const Args& args) {
     const HeadAsset head = load_scene_head(args);
     const FdtLibrary library = load_scene_library(args);
     const Fdt& fdt = expression_fdt(library, expression);
-    auto renderer = make_scene_renderer(head, args);
+    auto renderer = make_scene_renderer(head, args, "head");
     if (!args.has("quiet") && !args.has("json") && output.images) {
         std::fprintf(stderr, "turntable: %zu frames -> %s\n", frames.size(),
                      output.images->printf_form().c_str());
