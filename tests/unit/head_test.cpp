@@ -8,6 +8,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <tuple>
 #include <glm/geometric.hpp>
 #include <unistd.h>
 
@@ -76,15 +78,22 @@ TEST(Head, MakehumanImportsWithEyesAndClosedNeck) {
     const auto& h = makehuman();
     EXPECT_GT(h.mesh.vertex_count(), 4500u);
     EXPECT_EQ(std::count(h.mesh.parts.begin(), h.mesh.parts.end(), Part::EyeLeft), 532);
-    // Watertight skin after capping: every skin edge is shared by two triangles.
-    std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+    // Watertight skin after capping: every skin edge is shared by two triangles once the cap's
+    // own copies of the rim are matched to the neck's rim by position.
+    std::map<std::tuple<float, float, float>, std::uint32_t> by_position;
+    auto welded = [&](std::uint32_t v) {
+        const auto& p = h.mesh.positions[v];
+        return by_position.emplace(std::make_tuple(p.x, p.y, p.z), v).first->second;
+    };
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges, index_edges;
     for (std::size_t t = 0; t < h.mesh.indices.size(); t += 3) {
         if (h.mesh.parts[h.mesh.indices[t]] != Part::Skin) {
             continue;
         }
         for (std::size_t k = 0; k < 3; ++k) {
-            auto a = h.mesh.indices[t + k], b = h.mesh.indices[t + (k + 1) % 3];
-            edges[{std::min(a, b), std::max(a, b)}]++;
+            const auto a = h.mesh.indices[t + k], b = h.mesh.indices[t + (k + 1) % 3];
+            edges[std::minmax(welded(a), welded(b))]++;
+            index_edges[std::minmax(a, b)]++;
         }
     }
     std::size_t open = 0;
@@ -92,6 +101,23 @@ TEST(Head, MakehumanImportsWithEyesAndClosedNeck) {
         open += n == 1 ? 1 : 0;
     }
     EXPECT_EQ(open, 0u);
+    // The neck ends in one plane: every rim vertex (an edge of one triangle by index: the neck's
+    // side and the cap's copies) lies at the lowest height of the skin.
+    float bottom = 1e30f;
+    for (std::size_t v = 0; v < h.mesh.vertex_count(); ++v) {
+        if (h.mesh.parts[v] == Part::Skin) {
+            bottom = std::min(bottom, h.mesh.positions[v].y);
+        }
+    }
+    std::size_t rim_edges = 0;
+    for (const auto& [e, n] : index_edges) {
+        if (n == 1) {
+            ++rim_edges;
+            EXPECT_NEAR(h.mesh.positions[e.first].y, bottom, 1e-4f);
+            EXPECT_NEAR(h.mesh.positions[e.second].y, bottom, 1e-4f);
+        }
+    }
+    EXPECT_GT(rim_edges, 20u);
 }
 
 TEST(Head, FapusArePositiveAndPlausible) {

@@ -25,7 +25,7 @@ namespace {
 // The neck cut: a horizontal plane this far below the top of the head (metres, source units).
 // heads.md §2 measured crops above y = 1.45 m and 1.40 m of the 1.66 m body; 1.45 m leaves no
 // neck below the chin (seen on the overlay), so the cut is at about 1.42 m, above the shoulders'
-// slope. The plane is snapped to the lowest kept ring, so the cap is flat.
+// slope. Triangles across the plane are clipped to it, so the cap is flat.
 constexpr float neck_cut_below_top_m = 0.24f;
 
 struct Welded {
@@ -42,9 +42,8 @@ Welded weld(const aiMesh& m) {
     std::vector<std::uint32_t> remap(m.mNumVertices);
     for (unsigned i = 0; i < m.mNumVertices; ++i) {
         const aiVector3D& p = m.mVertices[i];
-        auto [it, inserted] =
-            seen.emplace(std::make_tuple(p.x, p.y, p.z),
-                         static_cast<std::uint32_t>(out.positions.size()));
+        auto [it, inserted] = seen.emplace(std::make_tuple(p.x, p.y, p.z),
+                                           static_cast<std::uint32_t>(out.positions.size()));
         if (inserted) {
             out.positions.emplace_back(p.x, p.y, p.z);
             if (m.HasTextureCoords(0)) {
@@ -77,8 +76,8 @@ HeadAsset import_makehuman(const fs::path& source) {
                     ": MakeHuman model not found (install Debian's assimp-testmodels)");
     }
     Assimp::Importer importer;
-    const aiScene* scene = importer.ReadFile(
-        source.string(), aiProcess_Triangulate | aiProcess_PreTransformVertices);
+    const aiScene* scene =
+        importer.ReadFile(source.string(), aiProcess_Triangulate | aiProcess_PreTransformVertices);
     if (scene == nullptr || scene->mNumMeshes == 0) {
         throw_input(source.string() + ": cannot read the model (" +
                     std::string(importer.GetErrorString()) + ")");
@@ -111,91 +110,128 @@ HeadAsset import_makehuman(const fs::path& source) {
     }
     const float cut = top - neck_cut_below_top_m;
 
-    // Keep body triangles entirely above the cut, then the vertices they use (in source order,
-    // so the vertex numbering is stable for fdp.json).
-    std::vector<std::uint32_t> kept_tris;
+    // Clip the body at the plane: triangles wholly above it are kept, and triangles across it
+    // are cut at the plane, so the neck ends in one planar rim and no triangle is stretched (the
+    // earlier cut flattened the ragged ring of whole triangles, which streaked the neck).
+    // Vertex order: the kept source vertices in source order, one cap centre per rim, the eyes,
+    // then the vertices the clip makes and the cap's own copies of the rim, so that fdp.json's
+    // vertex numbers (eyes included) do not depend on how the plane cuts the triangles.
+    // The source vertices of the wholly kept triangles are numbered first: above-plane vertices
+    // that only clipped triangles use join the clip's own vertices at the end.
+    auto above = [&](std::uint32_t v) { return b.positions[v].y >= cut; };
+    std::vector<bool> used(b.positions.size(), false);
     for (std::size_t t = 0; t + 2 < b.indices.size(); t += 3) {
-        if (b.positions[b.indices[t]].y >= cut && b.positions[b.indices[t + 1]].y >= cut &&
-            b.positions[b.indices[t + 2]].y >= cut) {
-            kept_tris.insert(kept_tris.end(), {b.indices[t], b.indices[t + 1], b.indices[t + 2]});
+        if (above(b.indices[t]) && above(b.indices[t + 1]) && above(b.indices[t + 2])) {
+            used[b.indices[t]] = used[b.indices[t + 1]] = used[b.indices[t + 2]] = true;
         }
     }
-    std::vector<std::int64_t> new_index(b.positions.size(), -1);
+    std::vector<std::uint32_t> new_index(b.positions.size(), 0);
     HeadAsset head;
     head.name = "makehuman";
     HeadMesh& mesh = head.mesh;
-    std::vector<bool> used(b.positions.size(), false);
-    for (std::uint32_t v : kept_tris) {
-        used[v] = true;
-    }
     for (std::size_t v = 0; v < b.positions.size(); ++v) {
         if (used[v]) {
-            new_index[v] = static_cast<std::int64_t>(mesh.positions.size());
+            new_index[v] = static_cast<std::uint32_t>(mesh.positions.size());
             mesh.positions.push_back(b.positions[v]);
             mesh.uvs.push_back(b.uvs[v]);
             mesh.parts.push_back(Part::Skin);
         }
     }
-    for (std::uint32_t v : kept_tris) {
-        mesh.indices.push_back(static_cast<std::uint32_t>(new_index[v]));
-    }
-
-    // Close the neck: the boundary loop(s) of the cut are flattened onto the lowest ring's height
-    // and capped with a fan around their centroid.
-    std::map<std::pair<std::uint32_t, std::uint32_t>, int> edge_count;
-    for (std::size_t t = 0; t < mesh.indices.size(); t += 3) {
-        for (int k = 0; k < 3; ++k) {
-            const std::uint32_t a = mesh.indices[t + static_cast<std::size_t>(k)];
-            const std::uint32_t c = mesh.indices[t + static_cast<std::size_t>((k + 1) % 3)];
-            edge_count[{std::min(a, c), std::max(a, c)}]++;
+    // Until the final numbering is known, a clip vertex k is named clip_base + k.
+    constexpr std::uint32_t clip_base = 1u << 30;
+    std::vector<glm::vec3> clip_positions;
+    std::vector<glm::vec2> clip_uvs;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> clip_of_edge;
+    auto clip_vertex = [&](std::uint32_t a, std::uint32_t c) {
+        const auto key = std::minmax(a, c);
+        auto [it, inserted] = clip_of_edge.emplace(
+            key, clip_base + static_cast<std::uint32_t>(clip_positions.size()));
+        if (inserted) {
+            const float f = (cut - b.positions[a].y) / (b.positions[c].y - b.positions[a].y);
+            glm::vec3 p = b.positions[a] + f * (b.positions[c] - b.positions[a]);
+            p.y = cut;
+            clip_positions.push_back(p);
+            clip_uvs.push_back(b.uvs[a] + f * (b.uvs[c] - b.uvs[a]));
+        }
+        return it->second;
+    };
+    std::map<std::uint32_t, std::uint32_t> clip_of_source;
+    auto kept_vertex = [&](std::uint32_t v) {
+        if (used[v]) {
+            return new_index[v];
+        }
+        auto [it, inserted] = clip_of_source.emplace(
+            v, clip_base + static_cast<std::uint32_t>(clip_positions.size()));
+        if (inserted) {
+            clip_positions.push_back(b.positions[v]);
+            clip_uvs.push_back(b.uvs[v]);
+        }
+        return it->second;
+    };
+    std::vector<std::uint32_t> tris;
+    for (std::size_t t = 0; t + 2 < b.indices.size(); t += 3) {
+        std::vector<std::uint32_t> polygon; // the part above the plane, in the triangle's order
+        for (std::size_t k = 0; k < 3; ++k) {
+            const std::uint32_t a = b.indices[t + k], c = b.indices[t + (k + 1) % 3];
+            if (above(a)) {
+                polygon.push_back(kept_vertex(a));
+            }
+            if (above(a) != above(c)) {
+                polygon.push_back(clip_vertex(a, c));
+            }
+        }
+        for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
+            tris.insert(tris.end(), {polygon[0], polygon[k], polygon[k + 1]});
         }
     }
-    std::map<std::uint32_t, std::uint32_t> next; // boundary edge a->c in triangle order
-    for (std::size_t t = 0; t < mesh.indices.size(); t += 3) {
-        for (int k = 0; k < 3; ++k) {
-            const std::uint32_t a = mesh.indices[t + static_cast<std::size_t>(k)];
-            const std::uint32_t c = mesh.indices[t + static_cast<std::size_t>((k + 1) % 3)];
-            if (edge_count[{std::min(a, c), std::max(a, c)}] == 1) {
+
+    // The rims: boundary edges (used by one triangle), chained in triangle order.
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> edge_count;
+    for (std::size_t t = 0; t < tris.size(); t += 3) {
+        for (std::size_t k = 0; k < 3; ++k) {
+            edge_count[std::minmax(tris[t + k], tris[t + (k + 1) % 3])]++;
+        }
+    }
+    std::map<std::uint32_t, std::uint32_t> next;
+    for (std::size_t t = 0; t < tris.size(); t += 3) {
+        for (std::size_t k = 0; k < 3; ++k) {
+            const std::uint32_t a = tris[t + k], c = tris[t + (k + 1) % 3];
+            if (edge_count[std::minmax(a, c)] == 1) {
                 next[a] = c;
             }
         }
     }
-    std::size_t loops = 0;
+    std::vector<std::vector<std::uint32_t>> rims;
     while (!next.empty()) {
-        std::vector<std::uint32_t> loop;
+        std::vector<std::uint32_t> rim;
         std::uint32_t v = next.begin()->first;
         while (next.count(v) != 0) {
-            loop.push_back(v);
+            rim.push_back(v);
             const std::uint32_t n = next[v];
             next.erase(v);
             v = n;
         }
-        if (loop.size() < 3) {
-            continue;
+        if (rim.size() >= 3) {
+            rims.push_back(std::move(rim));
         }
-        ++loops;
-        float floor_y = 1e9f;
+    }
+    if (rims.empty()) {
+        throw_input(source.string() + ": the neck cut left no boundary to close");
+    }
+    auto position_of = [&](std::uint32_t v) {
+        return v >= clip_base ? clip_positions[v - clip_base] : mesh.positions[v];
+    };
+    const auto centre_base = static_cast<std::uint32_t>(mesh.positions.size());
+    for (const auto& rim : rims) {
         glm::vec3 centre(0.0f);
-        for (auto i : loop) {
-            floor_y = std::min(floor_y, mesh.positions[i].y);
-            centre += mesh.positions[i];
+        for (auto v : rim) {
+            centre += position_of(v);
         }
-        centre /= static_cast<float>(loop.size());
-        for (auto i : loop) {
-            mesh.positions[i].y = floor_y;
-        }
-        centre.y = floor_y;
-        const auto c = static_cast<std::uint32_t>(mesh.positions.size());
+        centre /= static_cast<float>(rim.size());
+        centre.y = cut;
         mesh.positions.push_back(centre);
         mesh.uvs.emplace_back(0.0f, 0.0f);
         mesh.parts.push_back(Part::Skin);
-        for (std::size_t k = 0; k < loop.size(); ++k) {
-            // The mesh runs a->b along the boundary; the cap runs b->a to face outwards (down).
-            mesh.indices.insert(mesh.indices.end(), {loop[(k + 1) % loop.size()], loop[k], c});
-        }
-    }
-    if (loops == 0) {
-        throw_input(source.string() + ": the neck cut left no boundary to close");
     }
 
     // Eyeballs: the face's left eye is at +x (MPEG-4 convention, reference/mpeg4.md §0).
@@ -205,8 +241,35 @@ HeadAsset import_makehuman(const fs::path& source) {
         mesh.uvs.push_back(e.uvs[v]);
         mesh.parts.push_back(e.positions[v].x > 0.0f ? Part::EyeLeft : Part::EyeRight);
     }
+
+    const auto clip_first = static_cast<std::uint32_t>(mesh.positions.size());
+    mesh.positions.insert(mesh.positions.end(), clip_positions.begin(), clip_positions.end());
+    mesh.uvs.insert(mesh.uvs.end(), clip_uvs.begin(), clip_uvs.end());
+    mesh.parts.resize(mesh.positions.size(), Part::Skin);
+    auto final_index = [&](std::uint32_t v) {
+        return v >= clip_base ? clip_first + (v - clip_base) : v;
+    };
+    for (auto v : tris) {
+        mesh.indices.push_back(final_index(v));
+    }
     for (std::uint32_t i : e.indices) {
         mesh.indices.push_back(eye_base + i);
+    }
+    // The caps: their own copies of the rim, so that the flat bottom's normals do not bend the
+    // neck's shading at the rim.
+    for (std::size_t r = 0; r < rims.size(); ++r) {
+        const auto copies = static_cast<std::uint32_t>(mesh.positions.size());
+        for (auto v : rims[r]) {
+            mesh.positions.push_back(mesh.positions[final_index(v)]);
+            mesh.uvs.push_back(mesh.uvs[final_index(v)]);
+            mesh.parts.push_back(Part::Skin);
+        }
+        const auto centre = centre_base + static_cast<std::uint32_t>(r);
+        const auto count = static_cast<std::uint32_t>(rims[r].size());
+        for (std::uint32_t k = 0; k < count; ++k) {
+            // The mesh runs a->b along the rim; the cap runs b->a to face outwards (down).
+            mesh.indices.insert(mesh.indices.end(), {copies + (k + 1) % count, copies + k, centre});
+        }
     }
 
     // Units: metres -> centimetres (ICT's unit, so both heads share one scale); centre the head
@@ -230,8 +293,8 @@ HeadAsset import_makehuman(const fs::path& source) {
     head.provenance["units"] = "cm (source metres x 100)";
     head.provenance["neck_cut"] =
         "plane " + std::to_string(neck_cut_below_top_m) + " m below the top of the head";
-    head.provenance["offset_cm"] = std::to_string(offset.x) + " " + std::to_string(offset.y) +
-                                   " " + std::to_string(offset.z);
+    head.provenance["offset_cm"] =
+        std::to_string(offset.x) + " " + std::to_string(offset.y) + " " + std::to_string(offset.z);
     return head;
 }
 
