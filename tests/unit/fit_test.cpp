@@ -242,13 +242,13 @@ TEST(Fit, ProvenanceRecordsMethodSourceAndResiduals) {
 // ---- FDP regions and iBUG landmarks ------------------------------------------------------------
 
 TEST(Landmarks, FdpIdsAndRegions) {
-    EXPECT_EQ(parse_fdp_id("4.1"), (FdpId{4, 1}));
-    EXPECT_EQ(parse_fdp_id("9.15"), (FdpId{9, 15}));
-    EXPECT_FALSE(parse_fdp_id("4.7"));
-    EXPECT_FALSE(parse_fdp_id("12.1"));
-    EXPECT_FALSE(parse_fdp_id("4."));
-    EXPECT_FALSE(parse_fdp_id("4.1x"));
-    EXPECT_FALSE(parse_fdp_id("a.b"));
+    EXPECT_EQ(FdpId::parse("4.1"), (FdpId{4, 1}));
+    EXPECT_EQ(FdpId::parse("9.15"), (FdpId{9, 15}));
+    EXPECT_FALSE(FdpId::parse("4.7"));
+    EXPECT_FALSE(FdpId::parse("12.1"));
+    EXPECT_FALSE(FdpId::parse("4."));
+    EXPECT_FALSE(FdpId::parse("4.1x"));
+    EXPECT_FALSE(FdpId::parse("a.b"));
     EXPECT_EQ(regions_of_fdp({4, 1}),
               (std::vector<Region>{Region::ForeheadLeft, Region::BrowLeft, Region::Nose}));
     EXPECT_EQ(regions_of_fdp({8, 3}),

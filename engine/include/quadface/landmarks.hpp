@@ -18,10 +18,6 @@ namespace quadface {
 /// ears, skull).
 std::vector<Region> regions_of_fdp(FdpId id);
 
-/// "3.5" -> {3, 5} when it is one of the standard's 84 points (group sizes of reference/mpeg4.md
-/// §2), else nullopt. Works without the FDP table.
-std::optional<FdpId> parse_fdp_id(std::string_view text);
-std::string fdp_id_string(FdpId id);
 
 // ---- iBUG / dlib 68-point landmarks -----------------------------------------------------------
 

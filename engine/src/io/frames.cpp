@@ -138,16 +138,25 @@ void FramePattern::require_placeholder(std::string_view what) const {
 
 namespace {
 
+// 'item', built by appending: GCC 12 at -O3 reports a false -Wrestrict overlap for
+// "'" + std::string(item) (GCC bug 105329).
+std::string quoted(std::string_view item) {
+    std::string q(1, '\'');
+    q += item;
+    q += '\'';
+    return q;
+}
+
 [[noreturn]] void bad_range(std::string_view text, const std::string& problem) {
     throw_usage("frame range '" + std::string(text) + "': " + problem);
 }
 
 long long parse_frame_number(std::string_view whole, std::string_view item, std::string_view part) {
     if (part.empty()) {
-        bad_range(whole, "'" + std::string(item) + "' is missing a number");
+        bad_range(whole, quoted(item) + " is missing a number");
     }
     if (part.front() == '-' || part.front() == '+') {
-        bad_range(whole, "'" + std::string(item) + "': frame numbers are >= 0");
+        bad_range(whole, quoted(item) + ": frame numbers are >= 0");
     }
     long long value = 0;
     auto [ptr, ec] = std::from_chars(part.data(), part.data() + part.size(), value);
@@ -157,7 +166,7 @@ long long parse_frame_number(std::string_view whole, std::string_view item, std:
                              std::to_string(max_frame_number));
     }
     if (ec != std::errc() || ptr != part.data() + part.size()) {
-        bad_range(whole, "'" + std::string(item) + "' is not a frame, a range a-b or a-bxstep");
+        bad_range(whole, quoted(item) + " is not a frame, a range a-b or a-bxstep");
     }
     return value;
 }
@@ -195,13 +204,13 @@ std::vector<long long> parse_frame_range(std::string_view text) {
                 step = parse_frame_number(text, item, rest.substr(x + 1));
                 rest = rest.substr(0, x);
                 if (step < 1) {
-                    bad_range(text, "'" + std::string(item) + "': the step must be >= 1");
+                    bad_range(text, quoted(item) + ": the step must be >= 1");
                 }
             }
             last = parse_frame_number(text, item, rest);
             if (last < first) {
-                bad_range(text, "'" + std::string(item) +
-                                    "' runs backwards (reversed ranges are not supported)");
+                bad_range(text,
+                          quoted(item) + " runs backwards (reversed ranges are not supported)");
             }
         }
         if (frames.size() + static_cast<std::size_t>((last - first) / step + 1) >

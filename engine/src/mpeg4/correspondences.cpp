@@ -185,7 +185,7 @@ CorrespondenceSet parse_correspondences(std::string_view text, std::string_view 
                 ctx.fail(field + ".fdp", "must be a string such as \"4.1\"");
             }
             const std::string text_id = p["fdp"].get<std::string>();
-            const auto id = parse_fdp_id(text_id);
+            const auto id = FdpId::parse(text_id);
             if (!id) {
                 ctx.fail(field + ".fdp", "unknown FDP '" + text_id + "'");
             }

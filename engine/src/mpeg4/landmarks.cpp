@@ -14,9 +14,6 @@ namespace {
 
 using R = Region;
 
-// FDPs per group, groups 2..11 (reference/mpeg4.md §2, from the GC-family _MPEG4ELEMENTS_H).
-constexpr std::array<int, 10> fdp_group_sizes{14, 14, 6, 4, 4, 1, 10, 15, 10, 6};
-
 struct FdpRegions {
     FdpId id;
     std::vector<Region> regions;
@@ -237,30 +234,6 @@ std::vector<Region> regions_of_fdp(FdpId id) {
     return {};
 }
 
-std::optional<FdpId> parse_fdp_id(std::string_view text) {
-    const auto dot = text.find('.');
-    if (dot == std::string_view::npos || dot == 0 || dot + 1 >= text.size()) {
-        return std::nullopt;
-    }
-    int group = 0;
-    int index = 0;
-    const auto g = std::from_chars(text.data(), text.data() + dot, group);
-    const auto i = std::from_chars(text.data() + dot + 1, text.data() + text.size(), index);
-    if (g.ec != std::errc() || g.ptr != text.data() + dot || i.ec != std::errc() ||
-        i.ptr != text.data() + text.size()) {
-        return std::nullopt;
-    }
-    if (group < 2 || group > 11 || index < 1 ||
-        index > fdp_group_sizes[static_cast<std::size_t>(group - 2)]) {
-        return std::nullopt;
-    }
-    return FdpId{static_cast<std::uint8_t>(group), static_cast<std::uint8_t>(index)};
-}
-
-std::string fdp_id_string(FdpId id) {
-    return std::to_string(id.group) + "." + std::to_string(id.index);
-}
-
 const LandmarkInfo& ibug_landmark(std::size_t index) {
     if (index >= ibug_landmark_count) {
         throw_usage("landmark index " + std::to_string(index) + " is not in 0..67");
@@ -418,7 +391,7 @@ std::vector<Correspondence> ibug_correspondences(std::span<const glm::dvec2> neu
         c.neutral = neutral[i];
         c.expressive = expressive[i];
         c.label = "landmark " + std::to_string(i) +
-                  (info.fdp ? " (" + fdp_id_string(*info.fdp) + ")" : std::string());
+                  (info.fdp ? " (" + info.fdp->to_string() + ")" : std::string());
         out.push_back(std::move(c));
     }
     return out;
