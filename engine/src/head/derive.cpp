@@ -67,9 +67,11 @@ Region zone_region(std::size_t zone, bool left) {
 // Region weights (ES0 units): zones blend over `zone_band` past their geodesic Voronoi border;
 // the face proper is everything within `face_inner` of a zone seed and fades to nothing at
 // `face_outer`; left and right blend over ±`midline_half_width` about the face frame's x = 0.
+// The fade is wide because the maps are 2D: a jaw drop carried by the chin and jaw regions
+// creased the ICT head along the jaw line where a 0.35 ES0 fade (face_outer 0.75) cut it off.
 constexpr double zone_band = 0.15;
 constexpr double face_inner = 0.40;
-constexpr double face_outer = 0.75;
+constexpr double face_outer = 1.20;
 constexpr double midline_half_width = 0.08;
 
 struct Context {
