@@ -10,6 +10,10 @@ layout(location = 3) flat in uint v_part;
 layout(location = 4) in vec2 v_eye;
 layout(location = 0) out vec4 o_color;
 
+// Lights with a colour, which the renderer puts first: a loop over unlit slots costs a third of
+// the shading on lavapipe for the default two-light rig (docs/performance.md).
+layout(constant_id = 0) const int light_count = 3;
+
 layout(set = 0, binding = 5) uniform Asset {
     vec4 eye_centre[2];
     vec4 face_z;
@@ -58,7 +62,7 @@ void main() {
     vec3 view_dir = normalize(-v_pos);
     if (dot(n, view_dir) < 0.0) n = normalize(n - 1.01 * dot(n, view_dir) * view_dir);
     vec3 colour = asset.ambient.rgb * albedo;
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < light_count; ++i) {
         vec3 l = asset.light_dir[i].xyz;
         float wrap = asset.light_dir[i].w;
         float ndl = max((dot(n, l) + wrap) / (1.0 + wrap), 0.0);

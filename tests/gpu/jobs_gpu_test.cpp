@@ -93,6 +93,37 @@ TEST(JobsGpu, TurntableFramesFollowTheOrbit) {
     dump(f2, "jobs_turntable_2.png");
 }
 
+// Rendering ahead (several frames in flight) must give every frame exactly the picture it gets
+// alone, in order, for a frame selection with gaps.
+TEST(JobsGpu, TurntableFramesRenderedAheadMatchFramesRenderedAlone) {
+    const auto head = qf::testing::make_synthetic_head();
+    QF_RENDERER(renderer, head, qf::RendererOptions{});
+    const auto library = test_library();
+    qf::TurntableSpec spec;
+    spec.frame_count = 12;
+    const auto& joy = qf::expression_fdt(library, "joy");
+    const std::vector<long long> frames{1, 2, 3, 5, 8, 9, 12};
+    std::vector<qf::ImageRGBA8> alone;
+    for (long long f : frames)
+        alone.push_back(qf::render_turntable_frame(*renderer, joy, spec, f - 1, 64, 48));
+    {
+        qf::TurntableFrames ahead(*renderer, joy, spec, frames, 1, 64, 48);
+        for (std::size_t i = 0; i < frames.size(); ++i) {
+            const auto image = ahead.image(i);
+            EXPECT_EQ(image.pixels, alone[i].pixels) << "frame " << frames[i];
+        }
+        EXPECT_THROW((void)ahead.image(0), qf::Error); // out of order
+    }
+    {
+        // Abandoned with frames in flight: the renderer is usable afterwards.
+        qf::TurntableFrames ahead(*renderer, joy, spec, frames, 1, 64, 48);
+        (void)ahead.image(0);
+    }
+    EXPECT_EQ(qf::render_turntable_frame(*renderer, joy, spec, 4, 64, 48).pixels,
+              alone[3].pixels);
+    EXPECT_THROW(qf::TurntableFrames(*renderer, joy, spec, {13}, 1, 64, 48), qf::Error);
+}
+
 TEST(JobsGpu, CrowdIsOneTiledImage) {
     const auto head = qf::testing::make_synthetic_head({.rings = 12, .segments = 16});
     QF_RENDERER(renderer, head, qf::RendererOptions{});

@@ -29,6 +29,9 @@ std::vector<OptionSpec> look_options(std::vector<OptionSpec> options) {
     options.push_back({"framing", true,
                        "face (default: the face ~60% of the tile width) or head (the whole mesh, "
                        "orbiting its centre, as turntables in profile want)"});
+    options.push_back({"samples", true,
+                       "antialiasing samples per pixel: 4 (default), 2 or 1 (off; on lavapipe "
+                       "~2-3x faster rasterisation, jagged silhouettes)"});
     return options;
 }
 
@@ -47,6 +50,10 @@ void apply_look_options(const Args& args, RendererOptions& options) {
     if (framing != "face" && framing != "head")
         throw_usage("--framing: '" + framing + "' is not face or head");
     options.face_fraction = framing == "face" ? 0.6 : 0.0;
+    const auto samples = args.get_int("samples", 4, 1, 4);
+    if (samples == 3)
+        throw_usage("--samples: 3 is not 1, 2 or 4");
+    options.samples = static_cast<unsigned>(samples);
 }
 
 HeadAsset load_scene_head(const Args& args) {

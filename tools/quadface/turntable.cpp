@@ -60,11 +60,10 @@ int run_turntable(const Args& args) {
     }
     install_interrupt_handler();
     Progress progress = make_progress(args, frames.size(), "turntable");
+    // Rendered ahead: the device works on the next frames while this one is encoded.
+    TurntableFrames ahead(*renderer, fdt, spec, frames, 1, width, height);
     const auto report = write_sequence(
-        frames, output,
-        [&](long long frame, std::size_t) {
-            return render_turntable_frame(*renderer, fdt, spec, frame - 1, width, height);
-        },
+        frames, output, [&](long long, std::size_t index) { return ahead.image(index); },
         &progress);
     print_summary(args, "turntable", report,
                   {{"expression", expression}, {"width", width}, {"height", height}});

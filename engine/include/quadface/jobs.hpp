@@ -52,6 +52,37 @@ ImageRGBA8 render_turntable_frame(Renderer& renderer, const Fdt& expression,
                                   const TurntableSpec& spec, long long index,
                                   std::uint32_t width, std::uint32_t height);
 
+/// Turntable frames rendered ahead of the caller: image(i) returns frame `frames[i]`'s picture
+/// (schedule index = frame number - first_frame) while up to Renderer::ring_size() - 1 later
+/// frames are already submitted, so the device renders them while the caller encodes or pipes
+/// this one (issue 6: wall time close to max(render, encode / cores)). Ask for i = 0, 1, 2, ...
+/// in order; Error(Usage) otherwise. Frames still in flight are collected and dropped by the
+/// destructor.
+class TurntableFrames {
+public:
+    TurntableFrames(Renderer& renderer, const Fdt& expression, const TurntableSpec& spec,
+                    std::vector<long long> frames, long long first_frame, std::uint32_t width,
+                    std::uint32_t height);
+    ~TurntableFrames();
+    TurntableFrames(const TurntableFrames&) = delete;
+    TurntableFrames& operator=(const TurntableFrames&) = delete;
+
+    ImageRGBA8 image(std::size_t index);
+
+private:
+    void submit_through(std::size_t index);
+
+    Renderer& renderer_;
+    Fdt expression_;
+    TurntableSpec spec_;
+    std::vector<long long> frames_;
+    long long first_frame_;
+    std::uint32_t width_, height_;
+    std::vector<std::uint64_t> tickets_; ///< per frame index, 0 = not submitted yet
+    std::size_t next_submit_ = 0;
+    std::size_t next_collect_ = 0;
+};
+
 /// All heads of the crowd in one frame, tiled crowd_columns(count) wide.
 ImageRGBA8 render_crowd(Renderer& renderer, const FdtLibrary& library, const CrowdSpec& spec,
                         std::uint32_t tile);

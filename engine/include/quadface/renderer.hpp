@@ -88,6 +88,9 @@ struct RendererOptions {
     /// back of the head may leave the tile in profile). 0 = orbit and fit the whole mesh, as
     /// turntables want.
     double face_fraction = 0.6;
+    /// Multisample antialiasing: 4 (default), 2 or 1 (off). On lavapipe 4x costs ~2-3x the
+    /// raster time of 1x (docs/performance.md); the device's maximum is used when it is lower.
+    unsigned samples = 4;
 };
 
 /// One head of a frame: its expression (an interpolated/blended FDT), FAP values, and the camera

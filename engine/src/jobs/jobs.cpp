@@ -140,6 +140,54 @@ ImageRGBA8 render_turntable_frame(Renderer& renderer, const Fdt& expression,
     return renderer.render(std::span(&head, 1), {width, height, 1});
 }
 
+TurntableFrames::TurntableFrames(Renderer& renderer, const Fdt& expression,
+                                 const TurntableSpec& spec, std::vector<long long> frames,
+                                 long long first_frame, std::uint32_t width, std::uint32_t height)
+    : renderer_(renderer), expression_(expression), spec_(spec), frames_(std::move(frames)),
+      first_frame_(first_frame), width_(width), height_(height), tickets_(frames_.size(), 0) {
+    validate(spec_);
+    for (long long f : frames_) {
+        if (f < first_frame_ || f - first_frame_ >= spec_.frame_count) {
+            throw_usage("frame " + std::to_string(f) + " is outside the turntable's frames " +
+                        std::to_string(first_frame_) + "-" +
+                        std::to_string(first_frame_ + spec_.frame_count - 1));
+        }
+    }
+}
+
+TurntableFrames::~TurntableFrames() {
+    // The renderer's ring must be empty again for whoever uses it next.
+    for (; next_collect_ < next_submit_; ++next_collect_) {
+        try {
+            (void)renderer_.collect(tickets_[next_collect_]);
+        } catch (...) { // a lost device: nothing left to collect
+        }
+    }
+}
+
+void TurntableFrames::submit_through(std::size_t index) {
+    for (; next_submit_ <= index && next_submit_ < frames_.size(); ++next_submit_) {
+        const TurntableKey key = turntable_key(spec_, frames_[next_submit_] - first_frame_);
+        HeadInstance head;
+        head.fdt = interpolate(expression_, key.t);
+        head.yaw_deg = key.yaw_deg;
+        head.pitch_deg = key.pitch_deg;
+        tickets_[next_submit_] = renderer_.submit(std::span(&head, 1), {width_, height_, 1});
+    }
+}
+
+ImageRGBA8 TurntableFrames::image(std::size_t index) {
+    if (index != next_collect_ || index >= frames_.size()) {
+        throw_usage("turntable frames are collected in order: asked for " +
+                    std::to_string(index) + ", next is " + std::to_string(next_collect_));
+    }
+    // Keep the ring full: this frame and the next ring_size() - 1 are on the device.
+    submit_through(index + Renderer::ring_size() - 1);
+    ImageRGBA8 image = renderer_.collect(tickets_[index]);
+    ++next_collect_;
+    return image;
+}
+
 ImageRGBA8 render_crowd(Renderer& renderer, const FdtLibrary& library, const CrowdSpec& spec,
                         std::uint32_t tile) {
     if (tile < 16 || tile > 4096) {

@@ -184,6 +184,9 @@ struct Renderer::Impl {
 
     VkFormat color_format = VK_FORMAT_R8G8B8A8_SRGB, depth_format = VK_FORMAT_D32_SFLOAT;
     vk::RenderPass pass_clear, pass_load;
+    // 1 sample: the colour attachment is `resolve` itself (no msaa image, no resolve step).
+    VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_4_BIT;
+    std::uint32_t lit_lights = 3; // mesh.frag's light_count specialisation
     vk::Image msaa, depth, resolve;
     vk::Framebuffer framebuffer;
     VkExtent2D extent{0, 0};
@@ -201,6 +204,7 @@ struct Renderer::Impl {
         adjacency = build_adjacency(head.mesh.indices, mesh.vertex_count);
         has_albedo = head.mesh.albedo.size() == mesh.vertex_count;
         choose_batch_limit();
+        choose_samples();
         create_static_buffers(head);
         create_pipelines();
         create_descriptors();
@@ -245,6 +249,21 @@ struct Renderer::Impl {
                             std::to_string(bytes) + " a batch may use");
         batch_limit = static_cast<std::uint32_t>(
             std::min<std::uint64_t>({bytes / per_head, lim.maxComputeWorkGroupCount[1], 1u << 20}));
+    }
+
+    // Antialiasing samples: the option, clamped to what colour and depth attachments support.
+    void choose_samples() {
+        if (options.samples != 1 && options.samples != 2 && options.samples != 4)
+            throw_usage("samples must be 1, 2 or 4 (got " + std::to_string(options.samples) + ")");
+        const auto& lim = ctx.limits();
+        const VkSampleCountFlags supported =
+            lim.framebufferColorSampleCounts & lim.framebufferDepthSampleCounts;
+        samples = VK_SAMPLE_COUNT_1_BIT;
+        for (const auto want : {VK_SAMPLE_COUNT_4_BIT, VK_SAMPLE_COUNT_2_BIT})
+            if (static_cast<std::uint32_t>(want) <= options.samples && (supported & want)) {
+                samples = want;
+                break;
+            }
     }
 
     template <typename T>
@@ -303,14 +322,18 @@ struct Renderer::Impl {
         u.eye_centre[1] = glm::vec4(glm::vec3(mesh.eye_centre[1]), 0.0f);
         u.face_z = glm::vec4(glm::vec3(mesh.face_frame.z_axis), 0.0f);
         u.eye_radius = glm::vec4(0.82f, 0.965f, 0.0f, 0.0f); // iris ~35°, pupil ~15° half-angle
+        lit_lights = 0;
         for (std::size_t i = 0; i < 3; ++i) {
             const Light& l = options.light.lights[i];
             const float len = glm::length(l.direction);
             if (!(len > 0.0f) || !std::isfinite(len) || !std::isfinite(l.wrap) || l.wrap < 0.0f)
                 throw_usage("light " + std::to_string(i) +
                             " needs a finite non-zero direction and a wrap >= 0");
-            u.light_dir[i] = glm::vec4(l.direction / len, l.wrap);
-            u.light_colour[i] = glm::vec4(l.colour, 0.0f);
+            // A black light adds exactly nothing: mesh.frag loops over the lit ones only.
+            if (l.colour == glm::vec3(0.0f)) continue;
+            u.light_dir[lit_lights] = glm::vec4(l.direction / len, l.wrap);
+            u.light_colour[lit_lights] = glm::vec4(l.colour, 0.0f);
+            ++lit_lights;
         }
         u.ambient = glm::vec4(options.light.ambient, options.light.specular);
         u.look[0] = options.look == Look::Painted ? 1u : 0u;
@@ -378,18 +401,21 @@ struct Renderer::Impl {
     }
 
     vk::RenderPass make_render_pass(bool clear) {
+        const bool multisampled = samples != VK_SAMPLE_COUNT_1_BIT;
         std::array<VkAttachmentDescription, 3> a{};
         a[0].format = color_format;
-        a[0].samples = VK_SAMPLE_COUNT_4_BIT;
+        a[0].samples = samples;
         a[0].loadOp = clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD;
         a[0].storeOp = VK_ATTACHMENT_STORE_OP_STORE; // later batches of the frame load it
         a[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
         a[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-        a[0].initialLayout = clear ? VK_IMAGE_LAYOUT_UNDEFINED
-                                   : VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-        a[0].finalLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        // Single-sampled, the colour attachment is the image the readback copies from.
+        const VkImageLayout color_final = multisampled ? VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL
+                                                       : VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+        a[0].initialLayout = clear ? VK_IMAGE_LAYOUT_UNDEFINED : color_final;
+        a[0].finalLayout = color_final;
         a[1].format = depth_format;
-        a[1].samples = VK_SAMPLE_COUNT_4_BIT;
+        a[1].samples = samples;
         a[1].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR; // tiles never overlap: each batch starts fresh
         a[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
         a[1].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
@@ -411,7 +437,7 @@ struct Renderer::Impl {
         sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
         sub.colorAttachmentCount = 1;
         sub.pColorAttachments = &color;
-        sub.pResolveAttachments = &resolve_ref;
+        sub.pResolveAttachments = multisampled ? &resolve_ref : nullptr;
         sub.pDepthStencilAttachment = &depth_ref;
         std::array<VkSubpassDependency, 2> deps{};
         const auto att_stages = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
@@ -437,7 +463,7 @@ struct Renderer::Impl {
                                 VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
         VkRenderPassCreateInfo ci{};
         ci.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO;
-        ci.attachmentCount = static_cast<std::uint32_t>(a.size());
+        ci.attachmentCount = multisampled ? 3u : 2u;
         ci.pAttachments = a.data();
         ci.subpassCount = 1;
         ci.pSubpasses = &sub;
@@ -459,6 +485,9 @@ struct Renderer::Impl {
         stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
         stages[1].module = frag.get();
         stages[1].pName = "main";
+        const VkSpecializationMapEntry light_entry{0, 0, sizeof(std::uint32_t)};
+        VkSpecializationInfo frag_spec{1, &light_entry, sizeof(lit_lights), &lit_lights};
+        stages[1].pSpecializationInfo = &frag_spec;
         VkPipelineVertexInputStateCreateInfo vin{};
         vin.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO;
         VkPipelineInputAssemblyStateCreateInfo ia{};
@@ -478,7 +507,7 @@ struct Renderer::Impl {
         rs.lineWidth = 1.0f;
         VkPipelineMultisampleStateCreateInfo ms{};
         ms.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO;
-        ms.rasterizationSamples = VK_SAMPLE_COUNT_4_BIT;
+        ms.rasterizationSamples = samples;
         VkPipelineDepthStencilStateCreateInfo ds{};
         ds.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO;
         ds.depthTestEnable = VK_TRUE;
@@ -670,18 +699,22 @@ struct Renderer::Impl {
         if (e.width == extent.width && e.height == extent.height) return;
         vk::check(vkQueueWaitIdle(ctx.queue()), "vkQueueWaitIdle");
         framebuffer.reset();
-        msaa = vk::Image(ctx, color_format, e, VK_SAMPLE_COUNT_4_BIT,
-                         VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
-        depth = vk::Image(ctx, depth_format, e, VK_SAMPLE_COUNT_4_BIT,
+        const bool multisampled = samples != VK_SAMPLE_COUNT_1_BIT;
+        if (multisampled)
+            msaa = vk::Image(ctx, color_format, e, samples, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT,
+                             VK_IMAGE_ASPECT_COLOR_BIT);
+        depth = vk::Image(ctx, depth_format, e, samples,
                           VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
         resolve = vk::Image(ctx, color_format, e, VK_SAMPLE_COUNT_1_BIT,
                             VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                             VK_IMAGE_ASPECT_COLOR_BIT);
-        const std::array<VkImageView, 3> views{msaa.view(), depth.view(), resolve.view()};
+        const std::array<VkImageView, 3> views =
+            multisampled ? std::array<VkImageView, 3>{msaa.view(), depth.view(), resolve.view()}
+                         : std::array<VkImageView, 3>{resolve.view(), depth.view(), VK_NULL_HANDLE};
         VkFramebufferCreateInfo ci{};
         ci.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO;
         ci.renderPass = pass_clear.get();
-        ci.attachmentCount = static_cast<std::uint32_t>(views.size());
+        ci.attachmentCount = multisampled ? 3u : 2u;
         ci.pAttachments = views.data();
         ci.width = e.width;
         ci.height = e.height;
