@@ -8,8 +8,11 @@
 #include "quadface/error.hpp"
 #include "quadface/fdt_to_fap.hpp"
 #include "quadface/image_io.hpp"
+#include "quadface/jobs.hpp"
 #include "quadface/machine_floors.hpp"
 #include "quadface/renderer.hpp"
+#include "quadface/sequence.hpp"
+#include "quadface/video.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +22,7 @@
 #include <filesystem>
 #include <iostream>
 #include <random>
+#include <thread>
 
 #include <unistd.h>
 
@@ -62,6 +66,269 @@ std::vector<HeadInstance> make_heads(std::size_t count, bool fap_path, const Fdt
         }
     }
     return heads;
+}
+
+// ---- Frame cost: raster, sheet end to end, encode, turntable (issue 6) ----
+
+struct FrameTimes {
+    double wall_ms = 0, gpu_ms = 0, deform_ms = 0, normals_ms = 0, raster_ms = 0;
+};
+
+// One warm-up frame (lavapipe JIT-compiles shaders and allocates at first use: lavapipe.md §7
+// pitfall 9), then the median of `repeats` frames: wall time of submit + wait + readback, and
+// the device's own timestamps per stage.
+FrameTimes time_frames(Renderer& renderer, const std::vector<HeadInstance>& heads,
+                       const FrameLayout& layout, int repeats, ImageRGBA8* last) {
+    *last = renderer.render(heads, layout);
+    std::vector<double> wall, gpu, deform, normals, raster;
+    for (int r = 0; r < repeats; ++r) {
+        FrameStats stats;
+        const auto start = Clock::now();
+        *last = renderer.render(heads, layout, &stats);
+        wall.push_back(ms_since(start));
+        gpu.push_back(stats.gpu_ms);
+        deform.push_back(stats.deform_ms);
+        normals.push_back(stats.normals_ms);
+        raster.push_back(stats.raster_ms);
+    }
+    return {median(wall), median(gpu), median(deform), median(normals), median(raster)};
+}
+
+std::filesystem::path bench_dir() {
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("quadface-bench-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibrary& library,
+                          const NeutralFace& neutral, bool quick, int repeats, bool human,
+                          nlohmann::json& report) {
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    const auto dir = bench_dir();
+    struct RemoveDir {
+        std::filesystem::path dir;
+        ~RemoveDir() {
+            std::error_code ec;
+            std::filesystem::remove_all(dir, ec);
+        }
+    } cleanup{dir};
+
+    // Both antialiasing settings, each on its own renderer (the sample count is fixed per
+    // pipeline): 4x is the default look, 1x the fast one.
+    std::vector<unsigned> sample_counts{4, 1};
+    if (args.has("samples")) {
+        sample_counts = {static_cast<unsigned>(args.get_int("samples", 4, 1, 4))};
+    }
+    struct RasterCase {
+        std::size_t heads;
+        std::uint32_t tile, columns;
+    };
+    // One head at 1024² and 64 heads tiled 8x8 into 2048² (quick: 256² and 16 at 512²).
+    const std::vector<RasterCase> raster_cases =
+        quick ? std::vector<RasterCase>{{1, 256, 1}, {16, 128, 4}}
+              : std::vector<RasterCase>{{1, 1024, 1}, {64, 256, 8}};
+    report["raster"] = nlohmann::json::array();
+    report["sheet"] = nlohmann::json::array();
+    ImageRGBA8 largest;
+    if (human) {
+        std::printf("\n%-7s %5s %9s %10s %10s %9s %9s %9s %8s\n", "raster", "heads", "size",
+                    "wall ms", "device ms", "deform", "normals", "raster", "ms/head");
+    }
+    std::unique_ptr<Renderer> turntable_renderer;
+    for (const unsigned samples : sample_counts) {
+        RendererOptions options;
+        options.device = args.get_or("device", "");
+        options.fap_axes = standard_fap_axes(head.fapu);
+        apply_look_options(args, options);
+        options.samples = samples;
+        auto renderer = std::make_unique<Renderer>(head, options);
+        for (const auto& c : raster_cases) {
+            const auto heads = make_heads(c.heads, false, library, neutral);
+            ImageRGBA8 image;
+            const FrameTimes t =
+                time_frames(*renderer, heads, {c.tile, c.tile, c.columns}, repeats, &image);
+            report["raster"].push_back({{"samples", samples},
+                                        {"heads", c.heads},
+                                        {"width", image.width},
+                                        {"height", image.height},
+                                        {"frame_ms", t.wall_ms},
+                                        {"device_ms", t.gpu_ms},
+                                        {"deform_ms", t.deform_ms},
+                                        {"normals_ms", t.normals_ms},
+                                        {"raster_ms", t.raster_ms},
+                                        {"raster_ms_per_head",
+                                         t.raster_ms / static_cast<double>(c.heads)}});
+            if (human) {
+                std::printf("%-7s %5zu %9s %10.1f %10.1f %9.2f %9.2f %9.1f %8.2f\n",
+                            (std::to_string(samples) + "x").c_str(), c.heads,
+                            (std::to_string(image.width) + "x" + std::to_string(image.height))
+                                .c_str(),
+                            t.wall_ms, t.gpu_ms, t.deform_ms, t.normals_ms, t.raster_ms,
+                            t.raster_ms / static_cast<double>(c.heads));
+                std::fflush(stdout);
+            }
+            if (image.pixels.size() > largest.pixels.size()) largest = std::move(image);
+        }
+
+        // The sheet end to end, as `quadface sheet` makes it: deform + raster + readback of
+        // all heads in one frame, cut into tiles, composed with labels, written as level-1 PNG.
+        const auto names = library.names();
+        const std::size_t side = quick ? 4 : 8;
+        std::vector<std::string> rows;
+        for (std::size_t r = 0; r < side; ++r) rows.push_back(names[r % names.size()]);
+        std::vector<double> ts;
+        for (std::size_t c = 0; c < side; ++c) ts.push_back(0.25 + 0.125 * static_cast<double>(c));
+        SheetSpec spec = sheet_by_intensity(rows, ts);
+        spec.tile = quick ? 128 : 256;
+        const auto sheet_path = dir / "sheet.png";
+        (void)render_sheet(*renderer, library, spec); // warm-up
+        std::vector<double> render_ms, write_ms, total_ms;
+        ImageRGBA8 sheet;
+        for (int r = 0; r < repeats; ++r) {
+            const auto start = Clock::now();
+            sheet = render_sheet(*renderer, library, spec);
+            const double rendered = ms_since(start);
+            write_image(sheet_path, sheet);
+            total_ms.push_back(ms_since(start));
+            render_ms.push_back(rendered);
+            write_ms.push_back(total_ms.back() - rendered);
+        }
+        report["sheet"].push_back({{"samples", samples},
+                                   {"heads", side * side},
+                                   {"tile", spec.tile},
+                                   {"width", sheet.width},
+                                   {"height", sheet.height},
+                                   {"render_compose_ms", median(render_ms)},
+                                   {"png_write_ms", median(write_ms)},
+                                   {"end_to_end_ms", median(total_ms)}});
+        if (human) {
+            std::printf("sheet %ux %zu heads (%dx%d png level 1): %.1f ms end to end = %.1f "
+                        "render+compose + %.1f png\n",
+                        samples, side * side, sheet.width, sheet.height, median(total_ms),
+                        median(render_ms), median(write_ms));
+            std::fflush(stdout);
+        }
+        if (!turntable_renderer) turntable_renderer = std::move(renderer); // the default look
+    }
+
+    // Encoders on the largest raster frame, one thread each.
+    report["encode"] = nlohmann::json::array();
+    struct Encoder {
+        const char* name;
+        const char* extension;
+        int png_level;
+    };
+    for (const Encoder e : {Encoder{"png-1", "png", 1}, Encoder{"png-6", "png", 6},
+                            Encoder{"exr", "exr", 1}, Encoder{"tif", "tif", 1},
+                            Encoder{"jpg", "jpg", 1}}) {
+        const auto path = dir / (std::string("frame.") + e.extension);
+        ImageWriteOptions options;
+        options.png_compression = e.png_level;
+        std::vector<double> wall;
+        for (int r = 0; r < repeats; ++r) {
+            const auto start = Clock::now();
+            write_image(path, largest, options);
+            wall.push_back(ms_since(start));
+        }
+        const auto bytes = std::filesystem::file_size(path);
+        report["encode"].push_back({{"format", e.name},
+                                    {"width", largest.width},
+                                    {"height", largest.height},
+                                    {"ms", median(wall)},
+                                    {"bytes", bytes}});
+        if (human) {
+            std::printf("%sencode %-5s %dx%d: %7.1f ms, %.2f MB\n",
+                        e.name == std::string("png-1") ? "\n" : "", e.name, largest.width,
+                        largest.height, median(wall), static_cast<double>(bytes) / 1e6);
+            std::fflush(stdout);
+        }
+    }
+
+    // The turntable pipeline: render only (frames rendered ahead, nothing written), encode only
+    // (the same frames, one encoder thread), and both through write_sequence as `quadface
+    // turntable` runs them. The target is wall <= 1.2 x max(render, encode / cores).
+    Renderer& renderer = *turntable_renderer;
+    const Fdt& expression = library.at(library.names().front());
+    TurntableSpec spec;
+    spec.frame_count = quick ? 6 : 36;
+    const std::uint32_t size = quick ? 128 : 512;
+    std::vector<long long> frames;
+    for (long long f = 1; f <= spec.frame_count; ++f) frames.push_back(f);
+    const double count = static_cast<double>(frames.size());
+    {
+        TurntableFrames warm(renderer, expression, spec, {1}, 1, size, size);
+        (void)warm.image(0);
+    }
+    report["turntable"] = nlohmann::json::array();
+    std::vector<ImageRGBA8> images;
+    std::vector<double> render_ms;
+    for (int r = 0; r < std::max(1, repeats / 2); ++r) {
+        images.clear();
+        const auto start = Clock::now();
+        TurntableFrames ahead(renderer, expression, spec, frames, 1, size, size);
+        for (std::size_t i = 0; i < frames.size(); ++i) images.push_back(ahead.image(i));
+        render_ms.push_back(ms_since(start));
+    }
+    const double render_wall = median(render_ms);
+    const bool have_ffmpeg = !find_on_path("ffmpeg").empty();
+    for (const char* format : {"png", "mp4"}) {
+        const bool video = std::string(format) == "mp4";
+        if (video && !have_ffmpeg) continue;
+        std::vector<double> encode_ms, total_ms;
+        for (int r = 0; r < std::max(1, repeats / 2); ++r) {
+            // Encode only: one thread (PNG) or ffmpeg fed as fast as it reads (video).
+            auto start = Clock::now();
+            if (video) {
+                VideoWriter writer(dir / "encode.mp4", images.front().width,
+                                   images.front().height);
+                for (const auto& image : images) writer.write_frame(image);
+                writer.finish();
+            } else {
+                for (std::size_t i = 0; i < images.size(); ++i)
+                    write_image(dir / ("encode_" + std::to_string(i) + ".png"), images[i]);
+            }
+            encode_ms.push_back(ms_since(start));
+            SequenceOutput output;
+            if (video) {
+                output.video = dir / "turn.mp4";
+            } else {
+                output.images = FramePattern((dir / "turn_####.png").string());
+            }
+            start = Clock::now();
+            TurntableFrames ahead(renderer, expression, spec, frames, 1, size, size);
+            (void)write_sequence(
+                frames, output, [&](long long, std::size_t i) { return ahead.image(i); },
+                nullptr);
+            total_ms.push_back(ms_since(start));
+        }
+        const double encode_wall = median(encode_ms), total = median(total_ms);
+        // ffmpeg is multi-threaded itself: its encode-only wall time is already spread over
+        // the cores; a PNG encode runs on one core, so divide by the core count.
+        const double encode_per_core = video ? encode_wall : encode_wall / cores;
+        const double bound = std::max(render_wall, encode_per_core);
+        report["turntable"].push_back({{"format", format},
+                                       {"frames", frames.size()},
+                                       {"width", size},
+                                       {"height", size},
+                                       {"cores", cores},
+                                       {"render_only_ms_per_frame", render_wall / count},
+                                       {"encode_only_ms_per_frame", encode_wall / count},
+                                       {"end_to_end_ms_per_frame", total / count},
+                                       {"end_to_end_fps", 1e3 * count / total},
+                                       {"wall_over_bound", total / bound}});
+        if (human) {
+            std::printf("%sturntable %s %ux%u, %zu frames: %.1f fps end to end (%.1f ms/frame); "
+                        "render only %.1f ms/frame, encode only %.1f ms/frame%s; wall / "
+                        "max(render, encode%s) = %.2f\n",
+                        video ? "" : "\n", format, size, size, frames.size(), 1e3 * count / total,
+                        total / count, render_wall / count, encode_wall / count,
+                        video ? " (ffmpeg, its own threads)" : " (1 thread)",
+                        video ? "" : (" / " + std::to_string(cores) + " cores").c_str(),
+                        total / bound);
+            std::fflush(stdout);
+        }
+    }
 }
 
 int run_bench(const Args& args) {
@@ -165,56 +432,8 @@ int run_bench(const Args& args) {
         }
     }
 
-    // Raster: one head at 1024² and 64 heads tiled into 2048² (quick: 256² and 16 at 512²).
-    struct RasterCase {
-        std::size_t heads;
-        std::uint32_t tile, columns;
-    };
-    const std::vector<RasterCase> raster_cases =
-        quick ? std::vector<RasterCase>{{1, 256, 1}, {16, 128, 4}}
-              : std::vector<RasterCase>{{1, 1024, 1}, {64, 256, 8}};
-    report["raster"] = nlohmann::json::array();
-    ImageRGBA8 sample;
-    for (const auto& c : raster_cases) {
-        const auto heads = make_heads(c.heads, false, library, neutral);
-        const FrameLayout layout{c.tile, c.tile, c.columns};
-        sample = renderer->render(heads, layout);
-        std::vector<double> wall;
-        for (int r = 0; r < repeats; ++r) {
-            const auto start = Clock::now();
-            sample = renderer->render(heads, layout);
-            wall.push_back(ms_since(start));
-        }
-        report["raster"].push_back({{"heads", c.heads},
-                                    {"width", sample.width},
-                                    {"height", sample.height},
-                                    {"frame_ms", median(wall)}});
-        if (human) {
-            std::printf("%sraster %zu head(s) %dx%d: %.1f ms per frame\n",
-                        &c == &raster_cases.front() ? "\n" : "", c.heads, sample.width,
-                        sample.height, median(wall));
-        }
-    }
-    // Encode the last (largest) frame in each format.
-    report["encode"] = nlohmann::json::array();
-    const auto dir = std::filesystem::temp_directory_path() /
-                     ("quadface-bench-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir);
-    for (const char* format : {"png", "exr", "tif", "jpg"}) {
-        const auto path = dir / (std::string("frame.") + format);
-        std::vector<double> wall;
-        for (int r = 0; r < repeats; ++r) {
-            const auto start = Clock::now();
-            write_image(path, sample);
-            wall.push_back(ms_since(start));
-        }
-        report["encode"].push_back({{"format", format}, {"ms", median(wall)}});
-        if (human) {
-            std::printf("encode %s %dx%d: %.1f ms\n", format, sample.width, sample.height,
-                        median(wall));
-        }
-    }
-    std::filesystem::remove_all(dir);
+    // Frame cost (issue 6): raster, the sheet end to end, encoders and the turntable pipeline.
+    run_frame_benchmarks(args, head, library, neutral, quick, repeats, human, report);
     if (args.has("json")) {
         std::cout << report.dump(2) << "\n";
     }
@@ -224,7 +443,8 @@ int run_bench(const Args& args) {
 const Registrar bench_command{Command{
     "bench",
     "measure deformation throughput, raster and encode cost against this machine's floors",
-    "quadface bench [--quick] [--heads 1,16,64,256,1024] [--repeats N] [--json] [--head DIR]",
+    "quadface bench [--quick] [--heads 1,16,64,256,1024] [--repeats N] [--samples 4|1] [--json] "
+    "[--head DIR]",
     scene_options({{"quick", false, "small sizes and few repeats (a smoke test)"},
                    {"heads", true, "head counts to deform (default 1,16,64,256,1024)"},
                    {"repeats", true, "timed repeats per case, median reported (default 5)"}}),
