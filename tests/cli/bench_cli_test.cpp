@@ -26,7 +26,37 @@ TEST(BenchCli, QuickRunReportsEverySection) {
         EXPECT_GT(row.at("cpu_vertex_heads_per_s").get<double>(), 0.0);
         EXPECT_GT(row.at("vulkan_fraction_of_floor").get<double>(), 0.0);
     }
-    ASSERT_EQ(report.at("raster").size(), 2u);
-    EXPECT_EQ(report.at("raster")[1].at("width").get<int>(), 512);
-    EXPECT_EQ(report.at("encode").size(), 4u);
+    // Raster: 1 head at 256² and 16 at 512², with 4x and then 1x antialiasing.
+    const auto& raster = report.at("raster");
+    ASSERT_EQ(raster.size(), 4u);
+    EXPECT_EQ(raster[1].at("width").get<int>(), 512);
+    EXPECT_EQ(raster[1].at("samples").get<int>(), 4);
+    EXPECT_EQ(raster[3].at("samples").get<int>(), 1);
+    for (const auto& row : raster) {
+        EXPECT_GT(row.at("raster_ms").get<double>(), 0.0);
+        EXPECT_GE(row.at("frame_ms").get<double>(), row.at("raster_ms").get<double>() * 0.5);
+    }
+    // The sheet end to end: 16 heads composed with labels (larger than the bare grid).
+    ASSERT_EQ(report.at("sheet").size(), 2u);
+    for (const auto& row : report.at("sheet")) {
+        EXPECT_EQ(row.at("heads").get<int>(), 16);
+        EXPECT_GT(row.at("width").get<int>(), 512);
+        EXPECT_GT(row.at("png_write_ms").get<double>(), 0.0);
+        EXPECT_GE(row.at("end_to_end_ms").get<double>(), row.at("render_compose_ms").get<double>());
+    }
+    ASSERT_EQ(report.at("encode").size(), 5u); // png level 1 and 6, exr, tif, jpg
+    for (const auto& row : report.at("encode")) {
+        EXPECT_GT(row.at("ms").get<double>(), 0.0);
+        EXPECT_GT(row.at("bytes").get<double>(), 0.0);
+    }
+    // The turntable pipeline: png, and mp4 where ffmpeg is installed.
+    const auto& turntable = report.at("turntable");
+    ASSERT_GE(turntable.size(), 1u);
+    EXPECT_EQ(turntable[0].at("format").get<std::string>(), "png");
+    for (const auto& row : turntable) {
+        EXPECT_GT(row.at("end_to_end_fps").get<double>(), 0.0);
+        EXPECT_GT(row.at("render_only_ms_per_frame").get<double>(), 0.0);
+        EXPECT_GT(row.at("encode_only_ms_per_frame").get<double>(), 0.0);
+        EXPECT_GT(row.at("wall_over_bound").get<double>(), 0.0);
+    }
 }
