@@ -60,3 +60,37 @@ TEST(BenchCli, QuickRunReportsEverySection) {
         EXPECT_GT(row.at("wall_over_bound").get<double>(), 0.0);
     }
 }
+
+// --deform-only with --ict: the deformation rows of both heads, their floors and counts, and no
+// frame sections. The ICT head is replaced by the MakeHuman one (the option takes any imported
+// head; ICT data is never part of the test tree).
+TEST(BenchCli, DeformOnlyReportsEachHeadAgainstItsFloors) {
+    const std::string head = QUADFACE_MAKEHUMAN_HEAD;
+    const std::string command = std::string(QUADFACE_BINARY) + " bench --deform-only --heads 3" +
+                                " --repeats 1 --json --head " + head + " --ict " + head +
+                                " 2>/dev/null";
+    std::string out;
+    FILE* pipe = popen(command.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    char buffer[4096];
+    while (fgets(buffer, sizeof buffer, pipe) != nullptr) out += buffer;
+    ASSERT_EQ(pclose(pipe), 0) << out;
+    const auto report = nlohmann::json::parse(out);
+    EXPECT_FALSE(report.contains("raster"));
+    const auto& rows = report.at("deform");
+    ASSERT_EQ(rows.size(), 4u); // 2 heads × (fdt, fap) × 1 head count
+    for (const auto& row : rows) {
+        EXPECT_EQ(row.at("heads").get<int>(), 3);
+        EXPECT_GT(row.at("flop_per_vertex_head").get<double>(), 0.0);
+        EXPECT_EQ(row.at("bytes_per_vertex_head").get<double>(), 16.0);
+        EXPECT_GT(row.at("cpu_simd_vertex_heads_per_s").get<double>(), 0.0);
+        EXPECT_GT(row.at("cpu_reference_vertex_heads_per_s").get<double>(), 0.0);
+        EXPECT_GT(row.at("vulkan_fraction_of_compute_floor").get<double>(), 0.0);
+        EXPECT_GT(row.at("vulkan_fraction_of_bandwidth_floor").get<double>(), 0.0);
+    }
+    // The FDT path runs the FDT stage only; the FAP path never the FDT stage.
+    EXPECT_TRUE(rows[0].at("stages").at("fdt").get<bool>());
+    EXPECT_FALSE(rows[0].at("stages").at("fap").get<bool>());
+    EXPECT_FALSE(rows[1].at("stages").at("fdt").get<bool>());
+    EXPECT_TRUE(rows[1].at("stages").at("fap").get<bool>());
+}

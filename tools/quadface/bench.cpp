@@ -378,7 +378,8 @@ int run_bench(const Args& args) {
     }
 
     // Frame cost (issue 6): raster, the sheet end to end, encoders and the turntable pipeline.
-    run_frame_benchmarks(args, head, library, neutral, quick, repeats, human, report);
+    if (!args.has("deform-only"))
+        run_frame_benchmarks(args, head, library, neutral, quick, repeats, human, report);
     if (args.has("json")) {
         std::cout << report.dump(2) << "\n";
     }
@@ -389,11 +390,12 @@ const Registrar bench_command{Command{
     "bench",
     "measure deformation throughput, raster and encode cost against this machine's floors",
     "quadface bench [--quick] [--heads 1,16,64,256,1024] [--repeats N] [--samples 4|1] [--json] "
-    "[--head DIR] [--ict DIR]",
+    "[--head DIR] [--ict DIR] [--deform-only]",
     scene_options({{"quick", false, "small sizes and few repeats (a smoke test)"},
                    {"heads", true, "head counts to deform (default 1,16,64,256,1024)"},
                    {"repeats", true, "timed repeats per case, median reported (default 5)"},
-                   {"ict", true, "also deform this imported ICT head (quadface import ict -o DIR)"}}),
+                   {"ict", true, "also deform this imported ICT head (quadface import ict -o DIR)"},
+                   {"deform-only", false, "only the deformation section (no raster/encode)"}}),
     run_bench}};
 
 } // namespace
