@@ -76,6 +76,11 @@ void write_with_oiio(const fs::path& final_path, const fs::path& temp, const Ima
     switch (format) {
     case Format::Png:
         spec.attribute("png:compressionLevel", std::clamp(options.png_compression, 0, 9));
+        // At the fast zlib levels libpng's adaptive filter choice (all five filters tried on
+        // every row) costs more than the compression: no filter writes a 2048² sheet 2.1-2.4x
+        // faster for 2 % more bytes ("Up": 1.7-1.9x, same size; docs/performance.md).
+        // 0x08 is PNG_FILTER_NONE in libpng's png.h.
+        if (options.png_compression <= 3) spec.attribute("png:filter", 0x08);
         spec.attribute("oiio:ColorSpace", "sRGB");
         break;
     case Format::Jpeg:
