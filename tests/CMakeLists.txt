@@ -18,8 +18,10 @@ gtest_discover_tests(quadface_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOU
 file(GLOB QUADFACE_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cpp)
 if(QUADFACE_CLI_TESTS)
     add_executable(quadface_cli_tests ${QUADFACE_CLI_TESTS})
+    # zlib: the interruption test inflates the frames left behind to prove them complete.
+    find_package(ZLIB REQUIRED)
     target_link_libraries(quadface_cli_tests PRIVATE nlohmann_json::nlohmann_json
-        GTest::gtest GTest::gtest_main)
+        GTest::gtest GTest::gtest_main ZLIB::ZLIB)
     target_compile_definitions(quadface_cli_tests PRIVATE
         QUADFACE_BINARY="$<TARGET_FILE:quadface>"
         QUADFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

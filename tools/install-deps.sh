@@ -6,8 +6,9 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git xz-utils ca-certificates
-  # the sanitizer and fuzzing build (tools/run-tests.sh, tools/fuzz-smoke.sh): clang, libFuzzer
-  clang-14 libclang-rt-14-dev
+  # the sanitizer and fuzzing build (tools/run-tests.sh, tools/fuzz-smoke.sh): clang (the plain
+  # clang++ name the scripts call comes from the "clang" package), libFuzzer and the sanitizers
+  clang clang-14 libclang-rt-14-dev
   # Vulkan: loader, headers, lavapipe (CPU device), validation, tools, shader compiler
   libvulkan-dev libvulkan1 mesa-vulkan-drivers vulkan-tools vulkan-validationlayers
   glslang-tools spirv-tools
@@ -17,7 +18,7 @@ packages=(
   # heads: the embedded MakeHuman head and its importer
   assimp-testmodels libassimp-dev
   # tests and benchmarks
-  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  libgtest-dev libgmock-dev googletest libbenchmark-dev zlib1g-dev
   # quadface serve: the HTTP library, and the browser of its end-to-end test (driven by
   # playwright-core from npm with the machine's Node.js; tests/e2e/run.sh installs it)
   libcpp-httplib-dev chromium

@@ -199,6 +199,9 @@ struct Case {
     std::vector<std::string> message;          ///< substrings of the one stderr line
     std::string env = {};                      ///< "VAR=value ..." for the run
     bool needs_head = false; ///< import the MakeHuman head into head/ first (part of "before")
+    /// Non-empty: copy the build's default head into head/ with this feature point taken out of
+    /// its head.json (part of "before").
+    std::string head_without_fdp = {};
 };
 
 /// The project's MakeHuman feature points with one entry removed (a head missing an FDP).
@@ -219,6 +222,28 @@ std::string head_json(const std::string& pointer = "", json value = nullptr) {
     return doc.dump(2);
 }
 
+/// A two-frame MPEG-4 FAP stream (FAPs 3, 12, 13: the jaw and the inner lip corners).
+std::string fap_text(const std::string& first_jaw = "300") {
+    std::string mask(68 * 2 - 1, ' ');
+    for (std::size_t i = 0; i < 68; ++i) {
+        mask[2 * i] = (i == 2 || i == 11 || i == 12) ? '1' : '0';
+    }
+    return "2.1 test 25 2\n" + mask + "\n0 " + first_jaw + " -120 -120\n" + mask +
+           "\n1 150 -60 -60\n";
+}
+
+/// A shipped FDT (scenes/fdt/smile.json) with its first "a4" value replaced by `literal` (NaN,
+/// 1e999: what other tools write for non-finite numbers).
+std::string shipped_fdt_with_a4(const std::string& literal) {
+    std::ifstream in(std::string(QUADFACE_SOURCE_DIR) + "/scenes/fdt/smile.json");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    const auto key = text.find("\"a4\": ");
+    const auto end = text.find_first_of(",\n}", key);
+    return text.replace(key + 6, end - key - 6, literal);
+}
+
 std::vector<Case> catalogue() {
     const std::string fdt = fdt_doc().dump(2);
     const std::string fdps = fdps_doc().dump(2);
@@ -232,6 +257,8 @@ std::vector<Case> catalogue() {
         return std::map<std::string, std::string>{{"smile.json", fdt}, {"bad.json", text}};
     };
     const std::string job_start = "{\n  \"version\": 1,\n  \"command\": \"fit\",\n";
+    const std::string turntable_job =
+        "{\n  \"command\": \"turntable\",\n  \"output\": \"t_####.png\",\n";
     return {
         // -- the dispatcher and option parsing --
         {"UnknownCommand", {}, "frobnicate", 2, {"unknown command 'frobnicate'"}},
@@ -260,6 +287,9 @@ std::vector<Case> catalogue() {
         {"CheckFdtCoefficientInfinite",
          check_with_fdt(replace_once(with(fdt_doc(), "/regions/chin/a4", 7.25), "7.25", "1e999")),
          "check bad.json --fdps face.json", 2, {"bad.json", "1e999"}},
+        {"CheckFdtCoefficientNaN",
+         check_with_fdt(replace_once(with(fdt_doc(), "/regions/chin/a4", 7.25), "7.25", "NaN")),
+         "check bad.json --fdps face.json", 2, {"bad.json:", "malformed JSON", "NaN"}},
         {"CheckFdtUnknownRegion",
          check_with_fdt(with(fdt_doc(), "/regions/forehead_middle", json::object())),
          "check bad.json --fdps face.json", 2, {"bad.json", "forehead_middle", "unknown region"}},
@@ -422,6 +452,130 @@ std::vector<Case> catalogue() {
           {"j.json", job_start + "  \"inputs\": \"c.json\",\n  \"output\": \"out\"\n}\n"}},
          "job j.json", 2, {"j.json:5", "is a directory"}},
         {"JobWithoutJsonExtension", {{"j.txt", "{}"}}, "job j.txt", 2, {"JOB.json"}},
+        {"JobNaN", {{"j.json", turntable_job + "  \"t\": NaN\n}\n"}}, "job j.json", 2,
+         {"j.json:4", "malformed JSON", "NaN"}},
+        {"JobInfinite", {{"j.json", turntable_job + "  \"t\": 1e999\n}\n"}}, "job j.json", 2,
+         {"j.json:4", "1e999", "out of range"}},
+        {"JobTurntableTAbsurd", {{"j.json", turntable_job + "  \"t\": 11\n}\n"}}, "job j.json",
+         2, {"j.json:4", "--t", "11"}},
+        {"JobCrowdHundredThousandHeads",
+         {{"j.json", "{\n  \"command\": \"crowd\",\n  \"output\": \"c.png\",\n"
+                     "  \"count\": 100000\n}\n"}},
+         "job j.json", 2, {"j.json:4", "--count", "100000"}},
+
+        // -- render: one image --
+        {"RenderSizeZero", {}, "render --head {head} -o o.png --size 0x0", 2,
+         {"--size 0x0", "out of range"}},
+        {"RenderSizeHuge", {}, "render --head {head} -o o.png --size 100000x100000", 2,
+         {"--size 100000x100000", "out of range"}},
+        {"RenderTNegative", {}, "render --head {head} -o o.png --expression smile --t -1", 2,
+         {"--t", "-1", "out of range"}},
+        {"RenderTAbsurd", {}, "render --head {head} -o o.png --expression smile --t 11", 2,
+         {"--t", "11", "out of range"}},
+        {"RenderOutputIsADirectory", {{"o.png/keep", "x"}}, "render --head {head} -o o.png", 2,
+         {"o.png", "is a directory"}},
+        {"RenderOutputUnwritable", {}, "render --head {head} -o /proc/quadface.png", 2,
+         {"/proc/quadface.png", "cannot create files"}},
+        {"RenderOutputParentIsAFile", {{"f.txt", "x"}}, "render --head {head} -o f.txt/o.png", 2,
+         {"f.txt/o.png"}},
+        {"RenderFdtNaN", {{"bad.json", shipped_fdt_with_a4("NaN")}},
+         "render --head {head} -o o.png --expression smile --fdt bad.json", 2,
+         {"bad.json:", "malformed JSON", "NaN"}},
+        {"RenderFdtInfinite", {{"bad.json", shipped_fdt_with_a4("1e999")}},
+         "render --head {head} -o o.png --expression smile --fdt bad.json", 2,
+         {"bad.json:", "1e999", "out of range"}},
+        {"RenderUnknownExpression", {}, "render --head {head} -o o.png --expression glee", 2,
+         {"glee"}},
+        {"RenderHeadMissingAnFdp", {}, "render --head head -o o.png --expression smile", 2,
+         {"head/head.json", "3.5", "missing"}, "", false, "3.5"},
+
+        // -- sheet: a grid in one image --
+        {"SheetTNegative", {}, "sheet -o s.png --t -0.5,1", 2, {"--t", "-0.5", "out of range"}},
+        {"SheetTAbsurd", {}, "sheet -o s.png --t 0.5,11", 2, {"--t", "11", "out of range"}},
+        {"SheetTileZero", {}, "sheet -o s.png --tile 0", 2, {"--tile", "0", "out of range"}},
+        {"SheetTileHuge", {}, "sheet -o s.png --tile 100000", 2,
+         {"--tile", "100000", "out of range"}},
+        {"SheetOutputIsADirectory", {{"s.png/keep", "x"}}, "sheet -o s.png", 2,
+         {"s.png", "is a directory"}},
+        {"SheetOutputUnwritable", {}, "sheet -o /proc/quadface.png", 2,
+         {"/proc/quadface.png", "cannot create files"}},
+        {"SheetUnknownRow", {}, "sheet -o s.png --rows neutral,glee", 2, {"glee"}},
+        {"SheetFdtNaN", {{"fdt/smile.json", shipped_fdt_with_a4("NaN")}},
+         "sheet -o s.png --rows smile --fdt fdt", 2, {"smile.json:", "NaN"}},
+        {"SheetHeadMissingAnFdp", {}, "sheet --head head -o s.png", 2,
+         {"head/head.json", "8.3", "missing"}, "", false, "8.3"},
+
+        // -- turntable: an image sequence and/or a video --
+        {"TurntableVideoWithoutFfmpeg", {}, "turntable --video t.mp4 --frame-count 2", 2,
+         {"ffmpeg not found", "t.mp4"}, "PATH=/nonexistent"},
+        {"TurntableFramesReversed", {}, "turntable -o t_####.png --frames 10-1", 2,
+         {"10-1", "backwards"}},
+        {"TurntableFramesNegative", {}, "turntable -o t_####.png --frames -5-3", 2,
+         {"-5-3", ">= 0"}},
+        {"TurntableFramesPastTheEnd", {}, "turntable -o t_####.png --frame-count 4 --frames 3-9",
+         2, {"frame 5", "outside"}},
+        {"TurntableSizeZero", {}, "turntable -o t_####.png --width 0 --height 0", 2,
+         {"--width", "0", "out of range"}},
+        {"TurntableSizeHuge", {}, "turntable -o t_####.png --width 100000 --height 100000", 2,
+         {"--width", "100000", "out of range"}},
+        {"TurntableTNegative", {}, "turntable -o t_####.png --t -1", 2,
+         {"--t", "-1", "out of range"}},
+        {"TurntableTAbsurd", {}, "turntable -o t_####.png --t 11", 2,
+         {"--t", "11", "out of range"}},
+        {"TurntableOutputIsADirectory", {{"t_0001.png/keep", "x"}},
+         "turntable -o t_####.png --frame-count 2", 2, {"t_0001.png", "is a directory"}},
+        {"TurntableOutputUnwritable", {}, "turntable -o /proc/t_####.png --frame-count 2", 2,
+         {"/proc/t_0001.png", "cannot create files"}},
+        {"TurntableVideoUnwritable", {}, "turntable --video /proc/t.mp4 --frame-count 2", 2,
+         {"/proc/t.mp4", "cannot create files"}},
+        {"TurntableFdtInfinite", {{"fdt/smile.json", shipped_fdt_with_a4("1e999")}},
+         "turntable -o t_####.png --frame-count 2 --fdt fdt", 2, {"smile.json:", "1e999"}},
+        {"TurntableHeadMissingAnFdp", {}, "turntable --head head -o t_####.png --frame-count 2",
+         2, {"head/head.json", "2.1", "missing"}, "", false, "2.1"},
+
+        // -- play: a FAP stream to images or a video --
+        {"PlayVideoWithoutFfmpeg", {{"s.fap", fap_text()}}, "play s.fap --video p.mp4", 2,
+         {"ffmpeg not found", "p.mp4"}, "PATH=/nonexistent"},
+        {"PlayFramesReversed", {{"s.fap", fap_text()}}, "play s.fap -o p_####.png --frames 2-1",
+         2, {"2-1", "backwards"}},
+        {"PlayFramesNegative", {{"s.fap", fap_text()}}, "play s.fap -o p_####.png --frames -5-3",
+         2, {"-5-3", ">= 0"}},
+        {"PlaySizeZero", {{"s.fap", fap_text()}}, "play s.fap -o p_####.png --width 0", 2,
+         {"--width", "0", "out of range"}},
+        {"PlaySizeHuge", {{"s.fap", fap_text()}},
+         "play s.fap -o p_####.png --width 100000 --height 100000", 2,
+         {"--width", "100000", "out of range"}},
+        {"PlayFapNaN", {{"s.fap", fap_text("nan")}}, "play s.fap -o p_####.png", 2, {"s.fap:3"}},
+        {"PlayFapHugeValue", {{"s.fap", fap_text("1e30")}}, "play s.fap -o p_####.png", 2,
+         {"s.fap:3"}},
+        {"PlayFapTruncated", {{"s.fap", first_half(fap_text())}}, "play s.fap -o p_####.png", 2,
+         {"s.fap"}},
+        {"PlayOutputIsADirectory", {{"s.fap", fap_text()}, {"p_0001.png/keep", "x"}},
+         "play s.fap -o p_####.png", 2, {"p_0001.png", "is a directory"}},
+        {"PlayOutputUnwritable", {{"s.fap", fap_text()}}, "play s.fap -o /proc/p_####.png", 2,
+         {"/proc/p_0001.png", "cannot create files"}},
+        {"PlayHeadMissingAnFdp", {{"s.fap", fap_text()}}, "play s.fap --head head -o p_####.png",
+         2, {"head/head.json", "8.4", "missing"}, "", false, "8.4"},
+
+        // -- crowd: many heads in one image --
+        {"CrowdHundredThousandHeads", {}, "crowd -o c.png --count 100000", 2,
+         {"--count", "100000", "out of range"}},
+        {"CrowdTileZero", {}, "crowd -o c.png --count 4 --tile 0", 2,
+         {"--tile", "0", "out of range"}},
+        {"CrowdTileHuge", {}, "crowd -o c.png --count 4 --tile 100000", 2,
+         {"--tile", "100000", "out of range"}},
+        {"CrowdTNegative", {}, "crowd -o c.png --count 4 --t-min -1", 2,
+         {"--t-min", "-1", "out of range"}},
+        {"CrowdTAbsurd", {}, "crowd -o c.png --count 4 --t-max 11", 2,
+         {"--t-max", "11", "out of range"}},
+        {"CrowdOutputIsADirectory", {{"c.png/keep", "x"}}, "crowd -o c.png --count 4", 2,
+         {"c.png", "is a directory"}},
+        {"CrowdOutputUnwritable", {}, "crowd -o /proc/quadface.png --count 4", 2,
+         {"/proc/quadface.png", "cannot create files"}},
+        {"CrowdUnknownExpression", {}, "crowd -o c.png --count 4 --expressions smile,glee", 2,
+         {"glee"}},
+        {"CrowdHeadMissingAnFdp", {}, "crowd --head head -o c.png --count 4", 2,
+         {"head/head.json", "3.6", "missing"}, "", false, "3.6"},
     };
 }
 
@@ -470,6 +624,9 @@ protected:
         for (auto at = args.find("{dir}"); at != std::string::npos; at = args.find("{dir}")) {
             args.replace(at, 5, run_dir().string());
         }
+        for (auto at = args.find("{head}"); at != std::string::npos; at = args.find("{head}")) {
+            args.replace(at, 6, QUADFACE_MAKEHUMAN_HEAD);
+        }
         // stdout and stderr go outside the run directory, so they are not "left behind".
         const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
         const std::string cmd = "cd '" + run_dir().string() + "' && " + c.env + " '" +
@@ -492,6 +649,15 @@ TEST_P(BadInput, FailsCleanlyWithOneLineNamingTheProblem) {
         const fs::path path = run_dir() / name;
         fs::create_directories(path.parent_path());
         std::ofstream(path, std::ios::binary) << text;
+    }
+    if (!c.head_without_fdp.empty()) {
+        const fs::path from = QUADFACE_MAKEHUMAN_HEAD, to = run_dir() / "head";
+        fs::create_directories(to);
+        fs::copy_file(from / "head.glb", to / "head.glb");
+        std::ifstream in(from / "head.json");
+        json doc = json::parse(in);
+        ASSERT_EQ(doc["fdp"].erase(c.head_without_fdp), 1u) << c.head_without_fdp;
+        std::ofstream(to / "head.json") << doc.dump(2);
     }
     if (c.needs_head) {
         const RunResult imported = run({"", {}, "import makehuman -o head --quiet", 0, {}});

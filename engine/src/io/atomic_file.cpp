@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace quadface {
@@ -43,6 +44,17 @@ void check_output_path(const fs::path& path) {
         throw Error(ErrorKind::Output,
                     path.string() + ": output directory " + dir.string() + " is not writable");
     }
+    // access() says yes to root for every directory, /proc and read-only mounts included; only
+    // creating a file tells, and it must be known before minutes of rendering, not after.
+    const fs::path probe = temporary_sibling(path);
+    const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    if (fd < 0) {
+        const int error = errno;
+        throw Error(ErrorKind::Output, path.string() + ": cannot create files in output directory " +
+                                           dir.string() + ": " + std::strerror(error));
+    }
+    ::close(fd);
+    ::unlink(probe.c_str());
 }
 
 void write_atomically_via(const fs::path& path,
