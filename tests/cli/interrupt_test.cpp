@@ -3,6 +3,8 @@
 // It must exit 130 with one clear line on stderr and leave only complete, readable frames,
 // numbered without gaps from the first, and no temporary file; an interrupted --video leaves no
 // video at all. Uses the build's default head and a Vulkan device (lavapipe in CI).
+#include "cli_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <zlib.h>
@@ -25,6 +27,8 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using quadface::cli_test::fresh_dir;
+using quadface::cli_test::test_head;
 using namespace std::chrono_literals;
 
 namespace {
@@ -34,14 +38,6 @@ std::string slurp(const fs::path& path) {
     std::stringstream ss;
     ss << in.rdbuf();
     return ss.str();
-}
-
-fs::path fresh_dir(const std::string& name) {
-    const fs::path dir =
-        fs::temp_directory_path() / ("quadface_interrupt_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
 }
 
 /// Starts quadface in a process group of its own (as a shell starts a foreground job), stderr
@@ -165,10 +161,10 @@ std::string one_line_of(const fs::path& err) {
 } // namespace
 
 TEST(Interrupt, TurntableLeavesOnlyCompleteFramesInOrder) {
-    const auto dir = fresh_dir("frames");
+    const auto dir = fresh_dir("interrupt_frames");
     const fs::path err = dir.parent_path() / (dir.filename().string() + ".err");
     // 100000 frames: minutes of rendering even on a fast GPU, so the run is surely cut short.
-    const pid_t pid = start({"turntable", "--head", QUADFACE_MAKEHUMAN_HEAD, "--frame-count",
+    const pid_t pid = start({"turntable", "--head", test_head(), "--frame-count",
                              "100000", "--width", "48", "--height", "40", "-o",
                              (dir / "t_####.png").string(), "--quiet"},
                             err);
@@ -203,9 +199,9 @@ TEST(Interrupt, TurntableLeavesOnlyCompleteFramesInOrder) {
 }
 
 TEST(Interrupt, VideoIsNotLeftHalfWritten) {
-    const auto dir = fresh_dir("video");
+    const auto dir = fresh_dir("interrupt_video");
     const fs::path err = dir.parent_path() / (dir.filename().string() + ".err");
-    const pid_t pid = start({"turntable", "--head", QUADFACE_MAKEHUMAN_HEAD, "--frame-count",
+    const pid_t pid = start({"turntable", "--head", test_head(), "--frame-count",
                              "100000", "--width", "48", "-o", (dir / "t_####.png").string(),
                              "--video", (dir / "t.mp4").string(), "--quiet"},
                             err);
