@@ -262,23 +262,23 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
     }
     report["turntable"] = nlohmann::json::array();
     std::vector<ImageRGBA8> images;
-    std::vector<double> render_ms;
-    for (int r = 0; r < std::max(1, repeats / 2); ++r) {
-        images.clear();
-        const auto start = Clock::now();
-        TurntableFrames ahead(renderer, expression, spec, frames, 1, size, size);
-        for (std::size_t i = 0; i < frames.size(); ++i) images.push_back(ahead.image(i));
-        render_ms.push_back(ms_since(start));
-    }
-    const double render_wall = median(render_ms);
     const bool have_ffmpeg = !find_on_path("ffmpeg").empty();
     for (const char* format : {"png", "mp4"}) {
         const bool video = std::string(format) == "mp4";
         if (video && !have_ffmpeg) continue;
-        std::vector<double> encode_ms, total_ms;
-        for (int r = 0; r < std::max(1, repeats / 2); ++r) {
-            // Encode only: one thread (PNG) or ffmpeg fed as fast as it reads (video).
+        // Each repeat measures all three back to back and gives its own ratio: the load of a
+        // shared machine drifts over seconds, so only measurements taken together compare.
+        std::vector<double> render_ms, encode_ms, total_ms, ratios;
+        for (int r = 0; r < (quick ? 1 : 3); ++r) {
+            images.clear();
             auto start = Clock::now();
+            {
+                TurntableFrames ahead(renderer, expression, spec, frames, 1, size, size);
+                for (std::size_t i = 0; i < frames.size(); ++i) images.push_back(ahead.image(i));
+            }
+            render_ms.push_back(ms_since(start));
+            // Encode only: one thread (PNG) or ffmpeg fed as fast as it reads (video).
+            start = Clock::now();
             if (video) {
                 VideoWriter writer(dir / "encode.mp4", images.front().width,
                                    images.front().height);
@@ -296,17 +296,20 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
                 output.images = FramePattern((dir / "turn_####.png").string());
             }
             start = Clock::now();
-            TurntableFrames ahead(renderer, expression, spec, frames, 1, size, size);
-            (void)write_sequence(
-                frames, output, [&](long long, std::size_t i) { return ahead.image(i); },
-                nullptr);
+            {
+                TurntableFrames ahead(renderer, expression, spec, frames, 1, size, size);
+                (void)write_sequence(
+                    frames, output, [&](long long, std::size_t i) { return ahead.image(i); },
+                    nullptr);
+            }
             total_ms.push_back(ms_since(start));
+            // ffmpeg is multi-threaded itself: its encode-only wall time is already spread
+            // over the cores; a PNG encode runs on one core, so divide by the core count.
+            const double per_core = video ? encode_ms.back() : encode_ms.back() / cores;
+            ratios.push_back(total_ms.back() / std::max(render_ms.back(), per_core));
         }
-        const double encode_wall = median(encode_ms), total = median(total_ms);
-        // ffmpeg is multi-threaded itself: its encode-only wall time is already spread over
-        // the cores; a PNG encode runs on one core, so divide by the core count.
-        const double encode_per_core = video ? encode_wall : encode_wall / cores;
-        const double bound = std::max(render_wall, encode_per_core);
+        const double render_wall = median(render_ms), encode_wall = median(encode_ms);
+        const double total = median(total_ms), ratio = median(ratios);
         report["turntable"].push_back({{"format", format},
                                        {"frames", frames.size()},
                                        {"width", size},
@@ -316,16 +319,15 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
                                        {"encode_only_ms_per_frame", encode_wall / count},
                                        {"end_to_end_ms_per_frame", total / count},
                                        {"end_to_end_fps", 1e3 * count / total},
-                                       {"wall_over_bound", total / bound}});
+                                       {"wall_over_bound", ratio}});
         if (human) {
             std::printf("%sturntable %s %ux%u, %zu frames: %.1f fps end to end (%.1f ms/frame); "
                         "render only %.1f ms/frame, encode only %.1f ms/frame%s; wall / "
                         "max(render, encode%s) = %.2f\n",
-                        video ? "" : "\n", format, size, size, frames.size(), 1e3 * count / total,
-                        total / count, render_wall / count, encode_wall / count,
-                        video ? " (ffmpeg, its own threads)" : " (1 thread)",
-                        video ? "" : (" / " + std::to_string(cores) + " cores").c_str(),
-                        total / bound);
+                        video ? "" : "\n", format, size, size, frames.size(),
+                        1e3 * count / total, total / count, render_wall / count,
+                        encode_wall / count, video ? " (ffmpeg, its own threads)" : " (1 thread)",
+                        video ? "" : (" / " + std::to_string(cores) + " cores").c_str(), ratio);
             std::fflush(stdout);
         }
     }
