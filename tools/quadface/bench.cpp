@@ -36,28 +36,6 @@ double ms_since(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-double median(std::vector<double> values) {
-    std::sort(values.begin(), values.end());
-    return values.empty() ? 0.0 : values[values.size() / 2];
-}
-
-std::vector<HeadInstance> make_heads(std::size_t count, bool fap_path, const FdtLibrary& library,
-                                     const NeutralFace& neutral) {
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<double> t(0.2, 1.2);
-    const auto names = library.names();
-    std::vector<HeadInstance> heads(count);
-    for (std::size_t h = 0; h < count; ++h) {
-        const Fdt expression = interpolate(library.at(names[h % names.size()]), t(rng));
-        if (fap_path) {
-            heads[h].faps = fdt_to_fap(expression, neutral);
-        } else {
-            heads[h].fdt = expression;
-        }
-    }
-    return heads;
-}
-
 // ---- Frame cost: raster, sheet end to end, encode, turntable (issue 6) ----
 
 struct FrameTimes {
@@ -81,12 +59,13 @@ FrameTimes time_frames(Renderer& renderer, const std::vector<HeadInstance>& head
         normals.push_back(stats.normals_ms);
         raster.push_back(stats.raster_ms);
     }
-    return {median(wall), median(gpu), median(deform), median(normals), median(raster)};
+    return {bench_median(wall), bench_median(gpu), bench_median(deform), bench_median(normals),
+            bench_median(raster)};
 }
 
 std::filesystem::path bench_dir() {
-    const auto dir = std::filesystem::temp_directory_path() /
-                     ("quadface-bench-" + std::to_string(::getpid()));
+    const auto dir =
+        std::filesystem::temp_directory_path() / ("quadface-bench-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     return dir;
 }
@@ -134,31 +113,32 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
         options.samples = samples;
         auto renderer = std::make_unique<Renderer>(head, options);
         for (const auto& c : raster_cases) {
-            const auto heads = make_heads(c.heads, false, library, neutral);
+            const auto heads = make_bench_heads(c.heads, false, library, neutral);
             ImageRGBA8 image;
             const FrameTimes t =
                 time_frames(*renderer, heads, {c.tile, c.tile, c.columns}, repeats, &image);
-            report["raster"].push_back({{"samples", samples},
-                                        {"heads", c.heads},
-                                        {"width", image.width},
-                                        {"height", image.height},
-                                        {"frame_ms", t.wall_ms},
-                                        {"device_ms", t.gpu_ms},
-                                        {"deform_ms", t.deform_ms},
-                                        {"normals_ms", t.normals_ms},
-                                        {"raster_ms", t.raster_ms},
-                                        {"raster_ms_per_head",
-                                         t.raster_ms / static_cast<double>(c.heads)}});
+            report["raster"].push_back(
+                {{"samples", samples},
+                 {"heads", c.heads},
+                 {"width", image.width},
+                 {"height", image.height},
+                 {"frame_ms", t.wall_ms},
+                 {"device_ms", t.gpu_ms},
+                 {"deform_ms", t.deform_ms},
+                 {"normals_ms", t.normals_ms},
+                 {"raster_ms", t.raster_ms},
+                 {"raster_ms_per_head", t.raster_ms / static_cast<double>(c.heads)}});
             if (human) {
-                std::printf("%-7s %5zu %9s %10.1f %10.1f %9.2f %9.2f %9.1f %8.2f\n",
-                            (std::to_string(samples) + "x").c_str(), c.heads,
-                            (std::to_string(image.width) + "x" + std::to_string(image.height))
-                                .c_str(),
-                            t.wall_ms, t.gpu_ms, t.deform_ms, t.normals_ms, t.raster_ms,
-                            t.raster_ms / static_cast<double>(c.heads));
+                std::printf(
+                    "%-7s %5zu %9s %10.1f %10.1f %9.2f %9.2f %9.1f %8.2f\n",
+                    (std::to_string(samples) + "x").c_str(), c.heads,
+                    (std::to_string(image.width) + "x" + std::to_string(image.height)).c_str(),
+                    t.wall_ms, t.gpu_ms, t.deform_ms, t.normals_ms, t.raster_ms,
+                    t.raster_ms / static_cast<double>(c.heads));
                 std::fflush(stdout);
             }
-            if (image.pixels.size() > largest.pixels.size()) largest = std::move(image);
+            if (image.pixels.size() > largest.pixels.size())
+                largest = std::move(image);
         }
 
         // The sheet end to end, as `quadface sheet` makes it: deform + raster + readback of
@@ -166,9 +146,11 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
         const auto names = library.names();
         const std::size_t side = quick ? 4 : 8;
         std::vector<std::string> rows;
-        for (std::size_t r = 0; r < side; ++r) rows.push_back(names[r % names.size()]);
+        for (std::size_t r = 0; r < side; ++r)
+            rows.push_back(names[r % names.size()]);
         std::vector<double> ts;
-        for (std::size_t c = 0; c < side; ++c) ts.push_back(0.25 + 0.125 * static_cast<double>(c));
+        for (std::size_t c = 0; c < side; ++c)
+            ts.push_back(0.25 + 0.125 * static_cast<double>(c));
         SheetSpec spec = sheet_by_intensity(rows, ts);
         spec.tile = quick ? 128 : 256;
         const auto sheet_path = dir / "sheet.png";
@@ -189,17 +171,18 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
                                    {"tile", spec.tile},
                                    {"width", sheet.width},
                                    {"height", sheet.height},
-                                   {"render_compose_ms", median(render_ms)},
-                                   {"png_write_ms", median(write_ms)},
-                                   {"end_to_end_ms", median(total_ms)}});
+                                   {"render_compose_ms", bench_median(render_ms)},
+                                   {"png_write_ms", bench_median(write_ms)},
+                                   {"end_to_end_ms", bench_median(total_ms)}});
         if (human) {
             std::printf("sheet %ux %zu heads (%dx%d png level 1): %.1f ms end to end = %.1f "
                         "render+compose + %.1f png\n",
-                        samples, side * side, sheet.width, sheet.height, median(total_ms),
-                        median(render_ms), median(write_ms));
+                        samples, side * side, sheet.width, sheet.height, bench_median(total_ms),
+                        bench_median(render_ms), bench_median(write_ms));
             std::fflush(stdout);
         }
-        if (!turntable_renderer) turntable_renderer = std::move(renderer); // the default look
+        if (!turntable_renderer)
+            turntable_renderer = std::move(renderer); // the default look
     }
 
     // Encoders on the largest raster frame, one thread each.
@@ -209,9 +192,9 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
         const char* extension;
         int png_level;
     };
-    for (const Encoder e : {Encoder{"png-1", "png", 1}, Encoder{"png-6", "png", 6},
-                            Encoder{"exr", "exr", 1}, Encoder{"tif", "tif", 1},
-                            Encoder{"jpg", "jpg", 1}}) {
+    for (const Encoder e :
+         {Encoder{"png-1", "png", 1}, Encoder{"png-6", "png", 6}, Encoder{"exr", "exr", 1},
+          Encoder{"tif", "tif", 1}, Encoder{"jpg", "jpg", 1}}) {
         const auto path = dir / (std::string("frame.") + e.extension);
         ImageWriteOptions options;
         options.png_compression = e.png_level;
@@ -225,12 +208,12 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
         report["encode"].push_back({{"format", e.name},
                                     {"width", largest.width},
                                     {"height", largest.height},
-                                    {"ms", median(wall)},
+                                    {"ms", bench_median(wall)},
                                     {"bytes", bytes}});
         if (human) {
             std::printf("%sencode %-5s %dx%d: %7.1f ms, %.2f MB\n",
                         e.name == std::string("png-1") ? "\n" : "", e.name, largest.width,
-                        largest.height, median(wall), static_cast<double>(bytes) / 1e6);
+                        largest.height, bench_median(wall), static_cast<double>(bytes) / 1e6);
             std::fflush(stdout);
         }
     }
@@ -244,7 +227,8 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
     spec.frame_count = quick ? 6 : 36;
     const std::uint32_t size = quick ? 128 : 512;
     std::vector<long long> frames;
-    for (long long f = 1; f <= spec.frame_count; ++f) frames.push_back(f);
+    for (long long f = 1; f <= spec.frame_count; ++f)
+        frames.push_back(f);
     const double count = static_cast<double>(frames.size());
     {
         TurntableFrames warm(renderer, expression, spec, {1}, 1, size, size);
@@ -255,7 +239,8 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
     const bool have_ffmpeg = !find_on_path("ffmpeg").empty();
     for (const char* format : {"png", "mp4"}) {
         const bool video = std::string(format) == "mp4";
-        if (video && !have_ffmpeg) continue;
+        if (video && !have_ffmpeg)
+            continue;
         // Each repeat measures all three back to back and gives its own ratio: the load of a
         // shared machine drifts over seconds, so only measurements taken together compare.
         std::vector<double> render_ms, encode_ms, total_ms, ratios;
@@ -264,15 +249,16 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
             auto start = Clock::now();
             {
                 TurntableFrames ahead(renderer, expression, spec, frames, 1, size, size);
-                for (std::size_t i = 0; i < frames.size(); ++i) images.push_back(ahead.image(i));
+                for (std::size_t i = 0; i < frames.size(); ++i)
+                    images.push_back(ahead.image(i));
             }
             render_ms.push_back(ms_since(start));
             // Encode only: one thread (PNG) or ffmpeg fed as fast as it reads (video).
             start = Clock::now();
             if (video) {
-                VideoWriter writer(dir / "encode.mp4", images.front().width,
-                                   images.front().height);
-                for (const auto& image : images) writer.write_frame(image);
+                VideoWriter writer(dir / "encode.mp4", images.front().width, images.front().height);
+                for (const auto& image : images)
+                    writer.write_frame(image);
                 writer.finish();
             } else {
                 for (std::size_t i = 0; i < images.size(); ++i)
@@ -298,8 +284,8 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
             const double per_core = video ? encode_ms.back() : encode_ms.back() / cores;
             ratios.push_back(total_ms.back() / std::max(render_ms.back(), per_core));
         }
-        const double render_wall = median(render_ms), encode_wall = median(encode_ms);
-        const double total = median(total_ms), ratio = median(ratios);
+        const double render_wall = bench_median(render_ms), encode_wall = bench_median(encode_ms);
+        const double total = bench_median(total_ms), ratio = bench_median(ratios);
         report["turntable"].push_back({{"format", format},
                                        {"frames", frames.size()},
                                        {"width", size},
@@ -314,9 +300,9 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
             std::printf("%sturntable %s %ux%u, %zu frames: %.1f fps end to end (%.1f ms/frame); "
                         "render only %.1f ms/frame, encode only %.1f ms/frame%s; wall / "
                         "max(render, encode%s) = %.2f\n",
-                        video ? "" : "\n", format, size, size, frames.size(),
-                        1e3 * count / total, total / count, render_wall / count,
-                        encode_wall / count, video ? " (ffmpeg, its own threads)" : " (1 thread)",
+                        video ? "" : "\n", format, size, size, frames.size(), 1e3 * count / total,
+                        total / count, render_wall / count, encode_wall / count,
+                        video ? " (ffmpeg, its own threads)" : " (1 thread)",
                         video ? "" : (" / " + std::to_string(cores) + " cores").c_str(), ratio);
             std::fflush(stdout);
         }
@@ -325,8 +311,8 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
 
 int run_bench(const Args& args) {
     const bool quick = args.has("quick");
-    std::vector<std::size_t> head_counts = quick ? std::vector<std::size_t>{1, 16}
-                                                 : std::vector<std::size_t>{1, 16, 64, 256, 1024};
+    std::vector<std::size_t> head_counts =
+        quick ? std::vector<std::size_t>{1, 16} : std::vector<std::size_t>{1, 16, 64, 256, 1024};
     if (auto list = args.get("heads")) {
         head_counts.clear();
         std::size_t start = 0;
@@ -351,8 +337,8 @@ int run_bench(const Args& args) {
 
     nlohmann::json report;
     report["device"] = renderer->device_description();
-    report["head"] = {{"name", head.name}, {"vertices", vertices},
-                      {"triangles", head.mesh.triangle_count()}};
+    report["head"] = {
+        {"name", head.name}, {"vertices", vertices}, {"triangles", head.mesh.triangle_count()}};
     const MachineFloors floors =
         measure_machine_floors(quick ? (32u << 20) : (256u << 20), 0, quick ? 2 : 5);
     report["floors"] = {{"threads", floors.threads},
@@ -389,8 +375,7 @@ int run_bench(const Args& args) {
 }
 
 const Registrar bench_command{Command{
-    "bench",
-    "measure deformation throughput, raster and encode cost against this machine's floors",
+    "bench", "measure deformation throughput, raster and encode cost against this machine's floors",
     "quadface bench [--quick] [--heads 1,16,64,256,1024] [--repeats N] [--samples 4|1] [--json] "
     "[--head DIR] [--ict DIR] [--deform-only]",
     scene_options({{"quick", false, "small sizes and few repeats (a smoke test)"},

@@ -38,9 +38,11 @@ unsigned stages_of(std::span<const float> params) {
     for (std::size_t h = 0; h < params.size() / head_param_floats; ++h) {
         const float* b = &params[h * head_param_floats];
         for (std::size_t i = param_fdt_texel * 4; i < param_fap_texel * 4; ++i)
-            if (b[i] != 0.0f) stages |= stage_fdt;
+            if (b[i] != 0.0f)
+                stages |= stage_fdt;
         for (std::size_t i = param_fap_texel * 4; i < param_rigid_texel * 4; ++i)
-            if (b[i] != 0.0f) stages |= stage_fap;
+            if (b[i] != 0.0f)
+                stages |= stage_fap;
         for (std::size_t i = 0; i < 48; ++i)
             if (b[param_rigid_texel * 4 + i] != ((i % 12) % 5 == 0 ? 1.0f : 0.0f))
                 stages |= stage_rigid;
@@ -56,15 +58,20 @@ double flop_per_vertex_head(const DeformMesh& mesh, unsigned stages) {
         const std::uint32_t part = mesh.indices[v * 4 + 3];
         if (stages & stage_fdt) {
             int regions = 0;
-            for (int j = 0; j < 4; ++j) regions += w[j] != 0.0f;
-            if (regions > 0) total += flop_region * regions + flop_to_model;
+            for (int j = 0; j < 4; ++j)
+                regions += w[j] != 0.0f;
+            if (regions > 0)
+                total += flop_region * regions + flop_to_model;
         }
         if (stages & stage_fap) {
-            for (int k = 0; k < 8; ++k) total += w[4 + k] != 0.0f ? flop_fap_slot : 0.0;
+            for (int k = 0; k < 8; ++k)
+                total += w[4 + k] != 0.0f ? flop_fap_slot : 0.0;
         }
         if (stages & stage_rigid) {
-            if (w[12] != 0.0f) total += flop_blended_rotation;
-            if (w[13] != 0.0f) total += flop_blended_rotation;
+            if (w[12] != 0.0f)
+                total += flop_blended_rotation;
+            if (w[13] != 0.0f)
+                total += flop_blended_rotation;
             if (part == static_cast<std::uint32_t>(Part::EyeLeft) ||
                 part == static_cast<std::uint32_t>(Part::EyeRight))
                 total += flop_eye_rotation;
@@ -73,13 +80,27 @@ double flop_per_vertex_head(const DeformMesh& mesh, unsigned stages) {
     return total / static_cast<double>(std::max<std::size_t>(1, mesh.vertex_count));
 }
 
-double median(std::vector<double> values) {
+// Median wall time of `repeats` calls after one warm-up call.
+template <typename Fn> double median_ms(int repeats, Fn fn) {
+    fn();
+    std::vector<double> ms;
+    for (int r = 0; r < repeats; ++r) {
+        const auto start = Clock::now();
+        fn();
+        ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    }
+    return bench_median(ms);
+}
+
+} // namespace
+
+double bench_median(std::vector<double> values) {
     std::sort(values.begin(), values.end());
     return values.empty() ? 0.0 : values[values.size() / 2];
 }
 
-std::vector<HeadInstance> make_heads(std::size_t count, bool fap_path, const FdtLibrary& library,
-                                     const NeutralFace& neutral) {
+std::vector<HeadInstance> make_bench_heads(std::size_t count, bool fap_path,
+                                           const FdtLibrary& library, const NeutralFace& neutral) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> t(0.2, 1.2);
     const auto names = library.names();
@@ -94,27 +115,12 @@ std::vector<HeadInstance> make_heads(std::size_t count, bool fap_path, const Fdt
     return heads;
 }
 
-// Median wall time of `repeats` calls after one warm-up call.
-template <typename Fn> double median_ms(int repeats, Fn fn) {
-    fn();
-    std::vector<double> ms;
-    for (int r = 0; r < repeats; ++r) {
-        const auto start = Clock::now();
-        fn();
-        ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
-    }
-    return median(ms);
-}
-
-} // namespace
-
 void print_deform_header() {
     std::printf("%-10s %-4s %5s %6s | %9s %6s %6s | %9s %6s %6s | %9s | %7s\n", "head", "path",
-                "heads", "FLOP", "vulkan", "%comp", "%bw", "cpu simd", "%comp", "%bw",
-                "cpu ref", "gpu/cpu");
-    std::printf("%-10s %-4s %5s %6s | %9s %6s %6s | %9s %6s %6s | %9s | %7s\n", "", "", "",
-                "/v·h", "M v·h/s", "floor", "floor", "M v·h/s", "floor", "floor", "M v·h/s",
-                "");
+                "heads", "FLOP", "vulkan", "%comp", "%bw", "cpu simd", "%comp", "%bw", "cpu ref",
+                "gpu/cpu");
+    std::printf("%-10s %-4s %5s %6s | %9s %6s %6s | %9s %6s %6s | %9s | %7s\n", "", "", "", "/v·h",
+                "M v·h/s", "floor", "floor", "M v·h/s", "floor", "floor", "M v·h/s", "");
     std::fflush(stdout);
 }
 
@@ -127,12 +133,12 @@ void deform_bench(const HeadAsset& head, const FdtLibrary& library, Renderer& re
     const std::size_t vertices = mesh.vertex_count;
     for (const bool fap_path : {false, true}) {
         for (const std::size_t count : options.head_counts) {
-            const auto heads = make_heads(count, fap_path, library, neutral);
+            const auto heads = make_bench_heads(count, fap_path, library, neutral);
             std::vector<float> params(count * head_param_floats);
             for (std::size_t h = 0; h < count; ++h)
-                pack_head_params(mesh, heads[h].fdt, heads[h].faps, axes,
-                                 std::span<float>(params).subspan(h * head_param_floats,
-                                                                  head_param_floats));
+                pack_head_params(
+                    mesh, heads[h].fdt, heads[h].faps, axes,
+                    std::span<float>(params).subspan(h * head_param_floats, head_param_floats));
             const unsigned stages = stages_of(params);
             const double flop = flop_per_vertex_head(mesh, stages);
 
@@ -154,42 +160,40 @@ void deform_bench(const HeadAsset& head, const FdtLibrary& library, Renderer& re
                 median_ms(options.repeats, [&] { deform_cpu(mesh, params, out); });
 
             const double work = static_cast<double>(count * vertices);
-            const double gpu_rate = work / (median(gpu_ms) / 1e3);
+            const double gpu_rate = work / (bench_median(gpu_ms) / 1e3);
             const double simd_rate = work / (simd_ms / 1e3);
             const double ref_rate = work / (ref_ms / 1e3);
             const double compute_floor = flop > 0 ? floors.fma_gflop_per_s * 1e9 / flop : 0.0;
             const double bandwidth_floor = floors.triad_gb_per_s * 1e9 / bytes_per_vertex_head;
-            const double floor = compute_floor > 0 ? std::min(compute_floor, bandwidth_floor)
-                                                   : bandwidth_floor;
+            const double floor =
+                compute_floor > 0 ? std::min(compute_floor, bandwidth_floor) : bandwidth_floor;
             auto fraction = [](double rate, double of) { return of > 0 ? rate / of : 0.0; };
-            rows.push_back({{"head", head.name},
-                            {"vertices", vertices},
-                            {"path", fap_path ? "fap" : "fdt"},
-                            {"heads", count},
-                            {"stages", {{"fdt", (stages & stage_fdt) != 0},
-                                        {"fap", (stages & stage_fap) != 0},
-                                        {"rigid", (stages & stage_rigid) != 0}}},
-                            {"vulkan_vertex_heads_per_s", gpu_rate},
-                            {"cpu_vertex_heads_per_s", simd_rate},
-                            {"cpu_simd_vertex_heads_per_s", simd_rate},
-                            {"cpu_simd_isa", simd_level_name(SimdLevel::Auto)},
-                            {"cpu_reference_vertex_heads_per_s", ref_rate},
-                            {"vulkan_over_cpu", gpu_rate / simd_rate},
-                            {"flop_per_vertex_head", flop},
-                            {"bytes_per_vertex_head", bytes_per_vertex_head},
-                            {"compute_floor_vertex_heads_per_s", compute_floor},
-                            {"bandwidth_floor_vertex_heads_per_s", bandwidth_floor},
-                            {"floor_vertex_heads_per_s", floor},
-                            {"vulkan_fraction_of_floor", fraction(gpu_rate, floor)},
-                            {"vulkan_fraction_of_compute_floor", fraction(gpu_rate, compute_floor)},
-                            {"vulkan_fraction_of_bandwidth_floor",
-                             fraction(gpu_rate, bandwidth_floor)},
-                            {"cpu_simd_fraction_of_compute_floor",
-                             fraction(simd_rate, compute_floor)},
-                            {"cpu_simd_fraction_of_bandwidth_floor",
-                             fraction(simd_rate, bandwidth_floor)},
-                            {"cpu_reference_fraction_of_compute_floor",
-                             fraction(ref_rate, compute_floor)}});
+            rows.push_back(
+                {{"head", head.name},
+                 {"vertices", vertices},
+                 {"path", fap_path ? "fap" : "fdt"},
+                 {"heads", count},
+                 {"stages",
+                  {{"fdt", (stages & stage_fdt) != 0},
+                   {"fap", (stages & stage_fap) != 0},
+                   {"rigid", (stages & stage_rigid) != 0}}},
+                 {"vulkan_vertex_heads_per_s", gpu_rate},
+                 {"cpu_vertex_heads_per_s", simd_rate},
+                 {"cpu_simd_vertex_heads_per_s", simd_rate},
+                 {"cpu_simd_isa", simd_level_name(SimdLevel::Auto)},
+                 {"cpu_reference_vertex_heads_per_s", ref_rate},
+                 {"vulkan_over_cpu", gpu_rate / simd_rate},
+                 {"flop_per_vertex_head", flop},
+                 {"bytes_per_vertex_head", bytes_per_vertex_head},
+                 {"compute_floor_vertex_heads_per_s", compute_floor},
+                 {"bandwidth_floor_vertex_heads_per_s", bandwidth_floor},
+                 {"floor_vertex_heads_per_s", floor},
+                 {"vulkan_fraction_of_floor", fraction(gpu_rate, floor)},
+                 {"vulkan_fraction_of_compute_floor", fraction(gpu_rate, compute_floor)},
+                 {"vulkan_fraction_of_bandwidth_floor", fraction(gpu_rate, bandwidth_floor)},
+                 {"cpu_simd_fraction_of_compute_floor", fraction(simd_rate, compute_floor)},
+                 {"cpu_simd_fraction_of_bandwidth_floor", fraction(simd_rate, bandwidth_floor)},
+                 {"cpu_reference_fraction_of_compute_floor", fraction(ref_rate, compute_floor)}});
             if (options.human) {
                 std::printf("%-10.10s %-4s %5zu %6.1f | %9.1f %5.1f%% %5.1f%% | %9.1f %5.1f%% "
                             "%5.1f%% | %9.1f | %7.2f\n",

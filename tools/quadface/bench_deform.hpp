@@ -3,6 +3,7 @@
 // deform.comp dispatch, the head-vectorised CPU kernel and the scalar CPU reference, each beside
 // this machine's compute and bandwidth floors measured in the same run.
 #include "quadface/fdt.hpp"
+#include "quadface/fdt_to_fap.hpp"
 #include "quadface/head.hpp"
 #include "quadface/machine_floors.hpp"
 #include "quadface/renderer.hpp"
@@ -18,6 +19,14 @@ struct DeformBenchOptions {
     int repeats = 5;
     bool human = true; ///< print a table to stdout as rows complete
 };
+
+/// The middle value (the upper one of an even count); 0 for none.
+double bench_median(std::vector<double> values);
+
+/// `count` heads cycling through the library's expressions at seeded random intensities
+/// 0.2-1.2, as FDTs or (fap_path) as the FAPs fdt_to_fap makes of them.
+std::vector<HeadInstance> make_bench_heads(std::size_t count, bool fap_path,
+                                           const FdtLibrary& library, const NeutralFace& neutral);
 
 /// Prints the table header for deform_bench rows.
 void print_deform_header();
