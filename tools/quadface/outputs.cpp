@@ -3,6 +3,8 @@
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
 #include "quadface/frames.hpp"
+#include "quadface/image_io.hpp"
+#include "quadface/video.hpp"
 
 #include <cstdio>
 #include <iostream>
@@ -42,7 +44,7 @@ std::vector<long long> selected_frames(const Args& args, long long first, long l
     return frames;
 }
 
-SequenceOutput sequence_output(const Args& args, double default_fps) {
+SequenceOutput sequence_output(const Args& args, double default_fps, long long first_frame) {
     SequenceOutput out;
     if (auto pattern = args.get("output")) {
         out.images = FramePattern(*pattern);
@@ -57,6 +59,14 @@ SequenceOutput sequence_output(const Args& args, double default_fps) {
     out.video_options.crf = static_cast<int>(args.get_int("crf", 20, 0, 51));
     out.image_options.png_compression = static_cast<int>(args.get_int("png-level", 1, 0, 9));
     out.encode_threads = static_cast<unsigned>(args.get_int("encode-threads", 0, 0, 64));
+    if (out.images) {
+        out.images->require_placeholder("-o");
+        check_image_extension(out.images->resolve(first_frame));
+        check_output_path(out.images->resolve(first_frame));
+    }
+    if (out.video) {
+        check_video_output(*out.video);
+    }
     return out;
 }
 

@@ -20,8 +20,10 @@ std::vector<OptionSpec> sequence_options(std::vector<OptionSpec> options);
 std::vector<long long> selected_frames(const Args& args, long long first, long long count);
 
 /// The outputs from the options; `default_fps` is the job's own rate (a .fap stream's).
-/// Error(Usage) when neither -o nor --video is given.
-SequenceOutput sequence_output(const Args& args, double default_fps);
+/// Checked before anything renders: Error(Usage) when neither -o nor --video is given or the
+/// pattern has no frame placeholder; the name of `first_frame` must have an image extension and
+/// a writable folder, and the video a known container and a writable folder.
+SequenceOutput sequence_output(const Args& args, double default_fps, long long first_frame);
 
 /// Bar on a terminal, lines otherwise, nothing with --quiet.
 Progress make_progress(const Args& args, std::size_t total, const std::string& what);

@@ -29,15 +29,7 @@ int run_play(const Args& args) {
     const double pitch = args.get_double("pitch", 0.0, -89.0, 89.0);
     const auto count = static_cast<long long>(stream.frames.size());
     const auto frames = selected_frames(args, 1, count);
-    const SequenceOutput output = sequence_output(args, stream.fps);
-    if (output.images) {
-        output.images->require_placeholder("-o");
-        check_image_extension(output.images->resolve(frames.front()));
-        check_output_path(output.images->resolve(frames.front()));
-    }
-    if (output.video) {
-        check_video_output(*output.video);
-    }
+    const SequenceOutput output = sequence_output(args, stream.fps, frames.front());
     const auto values_path = args.get("values");
     if (values_path) {
         check_output_path(*values_path);

@@ -40,15 +40,7 @@ int run_turntable(const Args& args) {
     const std::string expression = args.get_or("expression", "smile");
     // Frames are numbered from 1, as Blender and ffmpeg's image2 muxer number them.
     const auto frames = selected_frames(args, 1, spec.frame_count);
-    const SequenceOutput output = sequence_output(args, 30.0);
-    if (output.images) {
-        output.images->require_placeholder("-o");
-        check_image_extension(output.images->resolve(frames.front()));
-        check_output_path(output.images->resolve(frames.front()));
-    }
-    if (output.video) {
-        check_video_output(*output.video);
-    }
+    const SequenceOutput output = sequence_output(args, 30.0, frames.front());
 
     const HeadAsset head = load_scene_head(args);
     const FdtLibrary library = load_scene_library(args);
