@@ -149,8 +149,6 @@ async function update(q) {
     if (frameUrl) URL.revokeObjectURL(frameUrl);
     frameUrl = url;
     frames += 1;
-    $("frame").dataset.frame = String(frames);
-    $("frame").dataset.query = q.toString();
     drawFaps(await faps.json());
     drawCheck(await check.json());
     $("dl-png").href = url;
@@ -165,6 +163,10 @@ async function update(q) {
       `on the server`;
     showError("");
     for (const id of ["t", "t2", "yaw"]) $(id + "-value").classList.remove("bad");
+    // Last, so that a frame number seen from outside means the whole page shows that frame
+    // (bars, checks, cleared error), not just the image.
+    $("frame").dataset.frame = String(frames);
+    $("frame").dataset.query = q.toString();
   } catch (e) {
     showError(e.message);
     const m = /^(t2|t|yaw):/.exec(e.message);
