@@ -13,6 +13,12 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(Warnings)
 
 option(QUADFACE_BUILD_TESTS "Build the test suite" ON)
+# The engine and the tools compile as unity (jumbo) translation units: each batch instantiates the
+# JSON, GLM and Eigen templates once instead of once per file, which roughly halves their build
+# time (CI builds twice). File-local names must therefore be unique within a target; the tests
+# keep one translation unit per file.
+option(QUADFACE_UNITY_BUILD "Compile the engine and the tools as unity translation units" ON)
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 option(QUADFACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(QUADFACE_SANITIZE)
     add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)

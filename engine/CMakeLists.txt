@@ -14,6 +14,7 @@ target_link_libraries(quadface_engine
 target_compile_definitions(quadface_engine PRIVATE
     QUADFACE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/scenes")
 quadface_warnings(quadface_engine)
+set_target_properties(quadface_engine PROPERTIES UNITY_BUILD ${QUADFACE_UNITY_BUILD})
 
 # Vulkan: loader and build-time shader compiler (shaders/ -> embedded SPIR-V headers).
 find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
@@ -25,4 +26,4 @@ quadface_embed_shaders(quadface_engine
 # The head-vectorised CPU deformer may fuse multiply-adds (its results are compared with the
 # reference within a tolerance); everything else keeps ISO C++'s -ffp-contract=off.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/deform/deform_simd.cpp
-    PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
+    PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast" SKIP_UNITY_BUILD_INCLUSION ON)

@@ -5,6 +5,7 @@ add_library(quadface_import STATIC ${QUADFACE_IMPORT_SOURCES})
 target_include_directories(quadface_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/import)
 target_link_libraries(quadface_import PUBLIC quadface_engine PRIVATE assimp::assimp)
 quadface_warnings(quadface_import)
+set_target_properties(quadface_import PROPERTIES UNITY_BUILD ${QUADFACE_UNITY_BUILD})
 
 # quadface serve (tools/serve/): request handling, render worker and the cpp-httplib front end.
 # Debian's cpp-httplib is a compiled library whose header must see the same feature macros
@@ -17,6 +18,7 @@ target_include_directories(quadface_serve PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ser
 target_link_libraries(quadface_serve PUBLIC quadface_engine nlohmann_json::nlohmann_json
     PkgConfig::HTTPLIB PRIVATE OpenImageIO::OpenImageIO)
 quadface_warnings(quadface_serve)
+set_target_properties(quadface_serve PROPERTIES UNITY_BUILD ${QUADFACE_UNITY_BUILD})
 
 # One file per subcommand in tools/quadface/; each registers itself with the dispatcher.
 file(GLOB QUADFACE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/quadface/*.cpp)
@@ -38,6 +40,7 @@ target_compile_definitions(quadface PRIVATE
     QUADFACE_DEFAULT_HEADS_DIR="${PROJECT_BINARY_DIR}/heads"
     QUADFACE_SERVE_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/serve/web")
 quadface_warnings(quadface)
+set_target_properties(quadface PROPERTIES UNITY_BUILD ${QUADFACE_UNITY_BUILD})
 
 # The embedded default head is generated into the build tree at build time, never committed
 # (DESIGN.md "Heads"): MakeHuman from Debian's assimp-testmodels plus scenes/heads/makehuman.

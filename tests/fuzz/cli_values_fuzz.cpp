@@ -23,11 +23,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         for (std::size_t i = 0; i < frames.size(); ++i) {
             fuzz::require(frames[i] >= 0 && frames[i] <= max_frame_number, "frame out of bounds");
         }
-        // Lists may go backwards ("12,1-3" is a valid order); a frame may not repeat.
-        std::vector<long long> sorted = frames;
-        std::sort(sorted.begin(), sorted.end());
-        fuzz::require(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end(),
-                      "a frame appears twice");
+        // Lists may go backwards ("12,1-3" is a valid order); a frame may not repeat. A bitmap,
+        // not a sort, so that checking a million-frame range costs less than parsing it.
+        std::vector<bool> listed(static_cast<std::size_t>(max_frame_number) + 1);
+        for (long long frame : frames) {
+            auto slot = listed[static_cast<std::size_t>(frame)];
+            fuzz::require(!slot, "a frame appears twice");
+            slot = true;
+        }
     }
     fuzz::accepted(
         "",

@@ -75,4 +75,9 @@ TEST(FrameRange, RejectsBadRanges) {
         const auto msg = usage_message([&] { parse_frame_range(bad); });
         EXPECT_NE(msg.find("frame range"), std::string::npos) << bad << ": " << msg;
     }
+    // A repeat is named by its frame, wherever in the list the two mentions are.
+    EXPECT_NE(usage_message([] { parse_frame_range("7,1-9x3"); }).find("frame 7 is listed twice"),
+              std::string::npos);
+    EXPECT_NE(usage_message([] { parse_frame_range("0-99999,5"); }).find("frame 5 is listed twice"),
+              std::string::npos);
 }

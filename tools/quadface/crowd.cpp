@@ -67,7 +67,7 @@ int run_crowd(const Args& args) {
     return 0;
 }
 
-const Registrar registrar{Command{
+const Registrar crowd_command{Command{
     "crowd",
     "render many heads (64-1024) with varied expressions in one dispatch, tiled",
     "quadface crowd -o crowd.png [--count 64] [--expressions smile,sad,...] [--seed 1]",

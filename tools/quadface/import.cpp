@@ -72,7 +72,7 @@ int run_import(const Args& args) {
     return 0;
 }
 
-const Registrar registrar{Command{
+const Registrar import_command{Command{
     "import",
     "write a head asset (head.glb + head.json) from MakeHuman or ICT-FaceKit",
     "quadface import makehuman|ict -o DIR [--source PATH] [--fdp FILE] [--cache DIR] "

@@ -250,7 +250,7 @@ int run_info(const Args& args) {
     return 0;
 }
 
-const Registrar registrar{Command{
+const Registrar info_command{Command{
     "info",
     "describe a head asset: counts, parts, FAPUs, FDP coverage (--overlay draws the FDPs)",
     "quadface info HEAD_DIR [--json] [--overlay out.png] [--overlay-size N]",

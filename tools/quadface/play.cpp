@@ -77,7 +77,7 @@ int run_play(const Args& args) {
     return 0;
 }
 
-const Registrar registrar{Command{
+const Registrar play_command{Command{
     "play",
     "render an MPEG-4 FAP stream (.fap) at its own frame rate to images or a video",
     "quadface play IN.fap -o frame_####.png | --video out.mp4 [--frames 1-100]",

@@ -99,7 +99,7 @@ int run_sheet(const Args& args) {
     return 0;
 }
 
-const Registrar registrar{Command{
+const Registrar sheet_command{Command{
     "sheet",
     "render a labelled expression sheet: expressions x intensities, words or blends",
     "quadface sheet -o sheet.png [--rows neutral,smile,...] [--t 0.25,0.5,...] "

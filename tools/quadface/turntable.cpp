@@ -62,7 +62,7 @@ int run_turntable(const Args& args) {
     return 0;
 }
 
-const Registrar registrar{Command{
+const Registrar turntable_command{Command{
     "turntable",
     "render an orbiting camera around an expression as an image sequence or video",
     "quadface turntable [--expression smile] [--frame-count 120] -o turn_####.png "

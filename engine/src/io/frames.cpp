@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <charconv>
-#include <set>
 
 namespace quadface {
 
@@ -178,7 +177,6 @@ std::vector<long long> parse_frame_range(std::string_view text) {
         bad_range(text, "empty");
     }
     std::vector<long long> frames;
-    std::set<long long> seen;
     std::size_t start = 0;
     while (start <= text.size()) {
         std::size_t comma = text.find(',', start);
@@ -218,15 +216,19 @@ std::vector<long long> parse_frame_range(std::string_view text) {
             bad_range(text, "more than " + std::to_string(max_frames_in_range) + " frames");
         }
         for (long long f = first; f <= last; f += step) {
-            if (!seen.insert(f).second) {
-                bad_range(text, "frame " + std::to_string(f) + " is listed twice");
-            }
             frames.push_back(f);
         }
         start = comma + 1;
         if (comma == text.size()) {
             break;
         }
+    }
+    // One sort, not a set insert per frame: a million-frame range stays a few milliseconds.
+    std::vector<long long> sorted = frames;
+    std::sort(sorted.begin(), sorted.end());
+    const auto twice = std::adjacent_find(sorted.begin(), sorted.end());
+    if (twice != sorted.end()) {
+        bad_range(text, "frame " + std::to_string(*twice) + " is listed twice");
     }
     return frames;
 }

@@ -2,6 +2,7 @@
 
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
+#include "extension.hpp"
 
 #include <OpenImageIO/imageio.h>
 
@@ -26,15 +27,8 @@ namespace {
 
 enum class Format { Png, Exr, Tiff, Jpeg };
 
-std::string lower_extension(const fs::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
-}
-
 Format format_of(const fs::path& path) {
-    const std::string ext = lower_extension(path);
+    const std::string ext = detail::lower_extension(path);
     if (ext == ".png") {
         return Format::Png;
     }

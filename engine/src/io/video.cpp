@@ -2,6 +2,7 @@
 
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
+#include "extension.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -24,16 +25,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string lower_extension(const fs::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
-}
-
 /// ffmpeg's muxer name for the extension; the temporary name has no usable extension.
 std::string muxer_for(const fs::path& path) {
-    const std::string ext = lower_extension(path);
+    const std::string ext = detail::lower_extension(path);
     if (ext == ".mp4") {
         return "mp4";
     }

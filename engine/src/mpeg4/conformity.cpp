@@ -10,8 +10,8 @@ namespace quadface {
 
 namespace {
 
-constexpr int up = +1;   // "> 0"
-constexpr int down = -1; // "< 0"
+constexpr int positive = +1; // "> 0"
+constexpr int negative = -1; // "< 0"
 constexpr Axis X = Axis::X;
 constexpr Axis Y = Axis::Y;
 
@@ -20,61 +20,61 @@ constexpr Axis Y = Axis::Y;
 // §V). One row per bracketed rule, in the figure's order; sign +1 is "> 0", -1 is "< 0".
 constexpr std::array<AuRule, 43> fig3_rules{{
     // AU1 inner brow raiser
-    {1, {4, 1}, Y, up},
-    {1, {4, 2}, Y, up},
+    {1, {4, 1}, Y, positive},
+    {1, {4, 2}, Y, positive},
     // AU2 outer brow raiser
-    {2, {4, 5}, Y, up},
-    {2, {4, 6}, Y, up},
+    {2, {4, 5}, Y, positive},
+    {2, {4, 6}, Y, positive},
     // AU4 brow lowerer
-    {4, {4, 1}, Y, down},
-    {4, {4, 2}, Y, down},
-    {4, {4, 1}, X, down},
-    {4, {4, 2}, X, up},
-    {4, {4, 3}, Y, down},
-    {4, {4, 4}, Y, down},
-    {4, {4, 5}, Y, down},
-    {4, {4, 6}, Y, down},
+    {4, {4, 1}, Y, negative},
+    {4, {4, 2}, Y, negative},
+    {4, {4, 1}, X, negative},
+    {4, {4, 2}, X, positive},
+    {4, {4, 3}, Y, negative},
+    {4, {4, 4}, Y, negative},
+    {4, {4, 5}, Y, negative},
+    {4, {4, 6}, Y, negative},
     // AU5 upper lid raiser
-    {5, {3, 2}, Y, up},
-    {5, {3, 1}, Y, up},
+    {5, {3, 2}, Y, positive},
+    {5, {3, 1}, Y, positive},
     // AU6 cheek raiser
-    {6, {5, 3}, Y, up},
-    {6, {5, 4}, Y, up},
+    {6, {5, 3}, Y, positive},
+    {6, {5, 4}, Y, positive},
     // AU7 lid tightener
-    {7, {3, 3}, Y, up},
-    {7, {3, 4}, Y, up},
+    {7, {3, 3}, Y, positive},
+    {7, {3, 4}, Y, positive},
     // AU9 nose wrinkler
-    {9, {2, 2}, Y, up},
-    {9, {9, 3}, Y, up},
-    {9, {9, 1}, X, up},
-    {9, {9, 2}, X, down},
+    {9, {2, 2}, Y, positive},
+    {9, {9, 3}, Y, positive},
+    {9, {9, 1}, X, positive},
+    {9, {9, 2}, X, negative},
     // AU10 upper lip raiser
-    {10, {2, 2}, Y, up},
-    {10, {9, 1}, X, up},
-    {10, {9, 2}, X, down},
+    {10, {2, 2}, Y, positive},
+    {10, {9, 1}, X, positive},
+    {10, {9, 2}, X, negative},
     // AU12 lip corner puller
-    {12, {2, 3}, Y, up},
-    {12, {2, 2}, Y, down},
-    {12, {2, 4}, X, up},
-    {12, {2, 5}, X, down},
+    {12, {2, 3}, Y, positive},
+    {12, {2, 2}, Y, negative},
+    {12, {2, 4}, X, positive},
+    {12, {2, 5}, X, negative},
     // AU15 lip corner depressor
-    {15, {2, 4}, Y, down},
-    {15, {2, 5}, Y, down},
+    {15, {2, 4}, Y, negative},
+    {15, {2, 5}, Y, negative},
     // AU17 chin raiser
-    {17, {2, 10}, Y, up},
+    {17, {2, 10}, Y, positive},
     // AU20 lip stretcher
-    {20, {2, 3}, Y, up},
-    {20, {2, 4}, X, up},
-    {20, {2, 5}, X, down},
-    {20, {2, 4}, Y, down},
-    {20, {2, 5}, Y, down},
-    {20, {2, 8}, Y, up},
-    {20, {2, 9}, Y, up},
-    {20, {2, 6}, Y, down},
-    {20, {2, 7}, Y, down},
+    {20, {2, 3}, Y, positive},
+    {20, {2, 4}, X, positive},
+    {20, {2, 5}, X, negative},
+    {20, {2, 4}, Y, negative},
+    {20, {2, 5}, Y, negative},
+    {20, {2, 8}, Y, positive},
+    {20, {2, 9}, Y, positive},
+    {20, {2, 6}, Y, negative},
+    {20, {2, 7}, Y, negative},
     // AU25 lips part
-    {25, {2, 2}, Y, up},
-    {25, {2, 3}, Y, down},
+    {25, {2, 2}, Y, positive},
+    {25, {2, 3}, Y, negative},
 }};
 
 // The AUs of each expression: the FACS prototypes of reference/expressions.md §4.1, column

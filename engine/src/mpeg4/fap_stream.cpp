@@ -92,7 +92,7 @@ std::vector<Line> tokenize(std::string_view text) {
     return lines;
 }
 
-std::string quoted(std::string_view token) {
+std::string shown_token(std::string_view token) {
     constexpr std::size_t max_shown = 24;
     if (token.size() > max_shown) {
         return "'" + std::string(token.substr(0, max_shown)) + "...'";
@@ -100,9 +100,9 @@ std::string quoted(std::string_view token) {
     return "'" + std::string(token) + "'";
 }
 
-class Reader {
+class FapReader {
 public:
-    explicit Reader(std::string_view source) : source_(source) {}
+    explicit FapReader(std::string_view source) : source_(source) {}
 
     [[noreturn]] void fail(std::size_t line, const std::string& problem) const {
         throw_input(std::string(source_) + ":" + std::to_string(line) + ": " + problem);
@@ -133,10 +133,10 @@ public:
         long long value = 0;
         const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
         if (ec == std::errc::result_out_of_range) {
-            fail(line, what + " " + quoted(token) + " is out of range");
+            fail(line, what + " " + shown_token(token) + " is out of range");
         }
         if (ec != std::errc() || ptr != token.data() + token.size() || token.empty()) {
-            fail(line, what + " " + quoted(token) + " is not an integer");
+            fail(line, what + " " + shown_token(token) + " is not an integer");
         }
         return value;
     }
@@ -144,13 +144,13 @@ public:
     double fap_value(std::string_view token, std::size_t line, const std::string& what) const {
         const auto value = number(token);
         if (!value) {
-            fail(line, what + ": " + quoted(token) + " is not a number");
+            fail(line, what + ": " + shown_token(token) + " is not a number");
         }
         if (!std::isfinite(*value)) {
-            fail(line, what + ": " + quoted(token) + " is not finite");
+            fail(line, what + ": " + shown_token(token) + " is not finite");
         }
         if (std::fabs(*value) > max_fap_magnitude) {
-            fail(line, what + ": " + quoted(token) + " is out of range (|value| <= 1e6)");
+            fail(line, what + ": " + shown_token(token) + " is out of range (|value| <= 1e6)");
         }
         return *value;
     }
@@ -177,7 +177,7 @@ public:
         for (std::size_t i = 0; i < n; ++i) {
             const auto token = line.tokens[i];
             if (token != "0" && token != "1") {
-                fail(line.number, "mask flag " + std::to_string(i + 1) + " is " + quoted(token) +
+                fail(line.number, "mask flag " + std::to_string(i + 1) + " is " + shown_token(token) +
                                       ", expected 0 or 1");
             }
             if (i < fap_count) {
@@ -199,7 +199,7 @@ public:
             fail(line.number, "missing header: expected '2.1 <name> <fps> <frames>' "
                               "(or a mask line of 68 flags), found " +
                                   std::to_string(t.size()) + " field(s) starting with " +
-                                  quoted(version));
+                                  shown_token(version));
         }
         std::string name;
         for (std::size_t i = 1; i + 2 < t.size(); ++i) {
@@ -212,15 +212,15 @@ public:
         const auto fps_token = t[t.size() - 2];
         const auto fps = number(fps_token);
         if (!fps || !std::isfinite(*fps)) {
-            fail(line.number, "header fps " + quoted(fps_token) + " is not a number");
+            fail(line.number, "header fps " + shown_token(fps_token) + " is not a number");
         }
         if (*fps <= 0.0 || *fps > max_fps) {
-            fail(line.number, "header fps " + quoted(fps_token) + " is out of range (0, 1000]");
+            fail(line.number, "header fps " + shown_token(fps_token) + " is out of range (0, 1000]");
         }
         stream.fps = *fps;
         const long long count = integer(t.back(), line.number, "header frame count");
         if (count < 0 || count > max_frame_number) {
-            fail(line.number, "header frame count " + quoted(t.back()) + " is out of range");
+            fail(line.number, "header frame count " + shown_token(t.back()) + " is out of range");
         }
         frames = count;
     }
@@ -230,7 +230,7 @@ public:
         const auto& t = line.tokens;
         const long long frame_number = integer(t[0], line.number, "frame number");
         if (frame_number < 0 || frame_number > max_frame_number) {
-            fail(line.number, "frame number " + quoted(t[0]) + " is out of range");
+            fail(line.number, "frame number " + shown_token(t[0]) + " is out of range");
         }
         if (previous_frame && frame_number != *previous_frame + 1) {
             fail(line.number, "frame number " + std::to_string(frame_number) + " follows " +
@@ -280,7 +280,7 @@ public:
             const auto token = t[next++];
             const long long code = integer(token, line.number, "FAP " + std::to_string(fap));
             if (code < 0 || code > 255) {
-                fail(line.number, "FAP " + std::to_string(fap) + " field " + quoted(token) +
+                fail(line.number, "FAP " + std::to_string(fap) + " field " + shown_token(token) +
                                       " is out of range 0..255");
             }
         }
@@ -299,7 +299,7 @@ private:
     std::string_view source_;
 };
 
-std::string format_number(double value) {
+std::string fap_number(double value) {
     if (value == std::floor(value) && std::fabs(value) < 1e15) {
         return std::to_string(static_cast<long long>(value));
     }
@@ -311,7 +311,7 @@ std::string format_number(double value) {
 } // namespace
 
 FapStream parse_fap_stream(std::string_view text, std::string_view source) {
-    const Reader reader(source);
+    const FapReader reader(source);
     const std::vector<Line> lines = tokenize(text);
     if (lines.empty()) {
         reader.fail(1, "missing header: the stream is empty");
@@ -320,7 +320,7 @@ FapStream parse_fap_stream(std::string_view text, std::string_view source) {
     std::optional<long long> header_frames;
     std::size_t index = 0;
     std::size_t header_line = 0;
-    if (Reader::is_mask_line(lines[0])) {
+    if (FapReader::is_mask_line(lines[0])) {
         // Headerless (SEMAINE): name the stream after the file.
         stream.name = std::filesystem::path(std::string(source)).stem().string();
         if (stream.name.empty()) {
@@ -365,7 +365,7 @@ std::string format_fap_stream(const FapStream& stream) {
             c = '_';
         }
     }
-    std::string out = "2.1 " + name + " " + format_number(stream.fps) + " " +
+    std::string out = "2.1 " + name + " " + fap_number(stream.fps) + " " +
                       std::to_string(stream.frames.size()) + "\n";
     for (std::size_t f = 0; f < stream.frames.size(); ++f) {
         const FapFrame& frame = stream.frames[f];

@@ -287,7 +287,7 @@ std::vector<glm::dvec2> parse_pts(std::string_view text, std::string_view source
     ++k;
     std::vector<glm::dvec2> points;
     // Image coordinates beyond this are not pixels of any camera.
-    constexpr double max_coordinate = 1e7;
+    constexpr double max_pixel_coordinate = 1e7;
     while (k < lines.size() && !(lines[k].second.size() == 1 && lines[k].second[0] == "}")) {
         const auto& [line, tokens] = lines[k];
         if (points.size() == ibug_landmark_count) {
@@ -306,7 +306,7 @@ std::vector<glm::dvec2> parse_pts(std::string_view text, std::string_view source
                         "point " + std::to_string(points.size()) + ": '" +
                             std::string(tokens[static_cast<std::size_t>(c)]) + "' is not a number");
             }
-            if (!std::isfinite(*v) || std::fabs(*v) > max_coordinate) {
+            if (!std::isfinite(*v) || std::fabs(*v) > max_pixel_coordinate) {
                 fail_at(source, line,
                         "point " + std::to_string(points.size()) + ": '" +
                             std::string(tokens[static_cast<std::size_t>(c)]) +
