@@ -24,10 +24,9 @@ cmake --build "$build_dir" -j "$(nproc)" --target "${targets[@]}"
 
 findings=$build_dir/fuzz/findings
 mkdir -p "$findings"
-failed=0
-passed=0
-for target in "${targets[@]}"; do
-  name=${target%_fuzz}
+# One target per core at a time; each prints its verdict line when it ends.
+fuzz_one() {
+  local target=$1 name=${1%_fuzz} dict work log execs
   # Run on a scratch copy: the committed seeds stay as written, new inputs are not kept.
   work=$(mktemp -d)
   cp tests/fuzz/corpus/"$name"/* "$work"/
@@ -41,13 +40,28 @@ for target in "${targets[@]}"; do
       -artifact_prefix="$findings/$name-" >"$log" 2>&1; then
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
     echo "fuzz $name: ok, ${execs:-?} executions in ${seconds} s"
-    passed=$((passed + 1))
-  else
-    echo "fuzz $name: FAILED (log: $log; input: $findings/$name-*)"
-    grep -E "ERROR|FUZZ FINDING|SUMMARY|runtime error" "$log" | head -5 || true
-    failed=$((failed + 1))
+    rm -rf "$work"
+    return 0
   fi
+  echo "fuzz $name: FAILED (log: $log; input: $findings/$name-*)"
+  grep -E "ERROR|FUZZ FINDING|SUMMARY|runtime error" "$log" | head -5 || true
   rm -rf "$work"
+  return 1
+}
+
+failed=0
+passed=0
+running=()
+for target in "${targets[@]}"; do
+  if ((${#running[@]} >= $(nproc))); then
+    if wait "${running[0]}"; then passed=$((passed + 1)); else failed=$((failed + 1)); fi
+    running=("${running[@]:1}")
+  fi
+  fuzz_one "$target" &
+  running+=($!)
+done
+for pid in "${running[@]}"; do
+  if wait "$pid"; then passed=$((passed + 1)); else failed=$((failed + 1)); fi
 done
 echo "fuzz: $passed passed, $failed failed"
 ((failed == 0))

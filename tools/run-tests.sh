@@ -15,13 +15,14 @@ cmake --build "$build_dir" -j "$(nproc)"
 ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" --timeout 900
 
 # Sanitizers and fuzzing (issue 7): a second build, with clang, ASan + UBSan and libFuzzer's
-# coverage instrumentation, runs the unit and CLI tests (the Vulkan tests only in the first build:
-# lavapipe under ASan costs more CI time than it finds in our code), then each fuzz target for
-# QUADFACE_FUZZ_SECONDS (default 20) from its seeds. Any sanitizer report fails the run
-# (-fno-sanitize-recover, halt_on_error); LSan ignores only the Vulkan driver's own leaks
-# (tools/sanitizer-suppressions/lsan.supp). Opt-in (QUADFACE_SANITIZE_CI=1) until its CI time
-# is measured on the CI machine.
-if [[ -n ${QUADFACE_SANITIZE_CI:-} ]]; then
+# coverage instrumentation, runs the whole test suite again, then each fuzz target for
+# QUADFACE_FUZZ_SECONDS (default 15) from its seeds. Any sanitizer report fails the run
+# (-fno-sanitize-recover, halt_on_error); there are no suppressions. The Vulkan driver is
+# preloaded so that it stays mapped until exit: the loader unloads it at vkDestroyInstance, and
+# LeakSanitizer would then report the driver's static allocations, no longer reachable from its
+# unmapped globals, as leaks of an "<unknown module>". QUADFACE_SKIP_SANITIZE=1 skips the stage
+# (a quicker local run; CI always runs it).
+if [[ -z ${QUADFACE_SKIP_SANITIZE:-} ]]; then
   san_dir=${QUADFACE_SANITIZE_BUILD_DIR:-build-sanitize}
   CXX=clang++ cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
@@ -29,7 +30,14 @@ if [[ -n ${QUADFACE_SANITIZE_CI:-} ]]; then
   cmake --build "$san_dir" -j "$(nproc)"
   export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:check_initialization_order=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-  export LSAN_OPTIONS=suppressions=$PWD/tools/sanitizer-suppressions/lsan.supp
-  ctest --test-dir "$san_dir" --output-on-failure -j "$(nproc)" --timeout 900 -L 'unit|cli'
-  QUADFACE_FUZZ_BUILD_DIR=$san_dir bash tools/fuzz-smoke.sh
+  if [[ -n ${VK_ICD_FILENAMES:-} && -f $VK_ICD_FILENAMES ]]; then
+    driver=$(sed -n 's/.*"library_path": *"\([^"]*\)".*/\1/p' "$VK_ICD_FILENAMES")
+    if [[ -n $driver ]]; then
+      export LD_PRELOAD=$driver
+    fi
+  fi
+  ctest --test-dir "$san_dir" --output-on-failure -j "$(nproc)" --timeout 900
+  unset LD_PRELOAD
+  QUADFACE_FUZZ_BUILD_DIR=$san_dir QUADFACE_FUZZ_SECONDS=${QUADFACE_FUZZ_SECONDS:-15} \
+    bash tools/fuzz-smoke.sh
 fi
