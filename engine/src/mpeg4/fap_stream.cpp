@@ -177,8 +177,8 @@ public:
         for (std::size_t i = 0; i < n; ++i) {
             const auto token = line.tokens[i];
             if (token != "0" && token != "1") {
-                fail(line.number, "mask flag " + std::to_string(i + 1) + " is " + shown_token(token) +
-                                      ", expected 0 or 1");
+                fail(line.number, "mask flag " + std::to_string(i + 1) + " is " +
+                                      shown_token(token) + ", expected 0 or 1");
             }
             if (i < fap_count) {
                 flags[i] = token == "1";
@@ -215,7 +215,8 @@ public:
             fail(line.number, "header fps " + shown_token(fps_token) + " is not a number");
         }
         if (*fps <= 0.0 || *fps > max_fps) {
-            fail(line.number, "header fps " + shown_token(fps_token) + " is out of range (0, 1000]");
+            fail(line.number,
+                 "header fps " + shown_token(fps_token) + " is out of range (0, 1000]");
         }
         stream.fps = *fps;
         const long long count = integer(t.back(), line.number, "header frame count");
