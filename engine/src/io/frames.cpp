@@ -223,12 +223,16 @@ std::vector<long long> parse_frame_range(std::string_view text) {
             break;
         }
     }
-    // One sort, not a set insert per frame: a million-frame range stays a few milliseconds.
-    std::vector<long long> sorted = frames;
-    std::sort(sorted.begin(), sorted.end());
-    const auto twice = std::adjacent_find(sorted.begin(), sorted.end());
-    if (twice != sorted.end()) {
-        bad_range(text, "frame " + std::to_string(*twice) + " is listed twice");
+    // A bitmap over the frames' span (at most max_frame_number bits, 1.25 MB), not a set or a
+    // sort: a million-frame range costs one pass.
+    const auto [lowest, highest] = std::minmax_element(frames.begin(), frames.end());
+    std::vector<bool> listed(static_cast<std::size_t>(*highest - *lowest) + 1);
+    for (long long f : frames) {
+        auto slot = listed[static_cast<std::size_t>(f - *lowest)];
+        if (slot) {
+            bad_range(text, "frame " + std::to_string(f) + " is listed twice");
+        }
+        slot = true;
     }
     return frames;
 }
