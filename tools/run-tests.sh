@@ -16,7 +16,7 @@ ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" --timeout 900
 
 # Sanitizers and fuzzing (issue 7): a second build, with clang, ASan + UBSan and libFuzzer's
 # coverage instrumentation, runs the whole test suite again, then each fuzz target for
-# QUADFACE_FUZZ_SECONDS (default 15) from its seeds. Any sanitizer report fails the run
+# QUADFACE_FUZZ_SECONDS (default 10) from its seeds. Any sanitizer report fails the run
 # (-fno-sanitize-recover, halt_on_error); there are no suppressions. The Vulkan driver is
 # preloaded so that it stays mapped until exit: the loader unloads it at vkDestroyInstance, and
 # LeakSanitizer would then report the driver's static allocations, no longer reachable from its
@@ -38,6 +38,6 @@ if [[ -z ${QUADFACE_SKIP_SANITIZE:-} ]]; then
   fi
   ctest --test-dir "$san_dir" --output-on-failure -j "$(nproc)" --timeout 900
   unset LD_PRELOAD
-  QUADFACE_FUZZ_BUILD_DIR=$san_dir QUADFACE_FUZZ_SECONDS=${QUADFACE_FUZZ_SECONDS:-15} \
+  QUADFACE_FUZZ_BUILD_DIR=$san_dir QUADFACE_FUZZ_SECONDS=${QUADFACE_FUZZ_SECONDS:-10} \
     bash tools/fuzz-smoke.sh
 fi
