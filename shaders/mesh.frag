@@ -51,7 +51,9 @@ void main() {
     bool eye = v_part == 1u || v_part == 2u;
     vec3 albedo = m.albedo;
     if (!painted) {
-        if (v_part == 0u) albedo = clay;
+        // Clay: no hue anywhere, but each part keeps its lightness, so teeth still read against
+        // the mouth and the sclera against the lids.
+        albedo = v_part == 0u ? clay : vec3(dot(m.albedo, vec3(0.2126, 0.7152, 0.0722)));
     } else if (v_albedo.r >= 0.0) {
         albedo = v_albedo; // painted from the feature points at import (appearance.cpp)
     } else if (eye) {

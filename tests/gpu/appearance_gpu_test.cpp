@@ -8,6 +8,8 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
+
 namespace qf = quadface;
 
 namespace {
@@ -156,4 +158,48 @@ TEST(Appearance, AnEyebrowRaiseCarriesThePaintedBrowUp) {
         }
     }
     EXPECT_EQ(r->validation_messages(), 0u);
+}
+
+namespace {
+
+// The largest spread between an RGBA8 pixel's colour channels: 0 for a pure grey.
+int max_chroma(const qf::ImageRGBA8& img) {
+    int most = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            const auto* p = img.pixel(x, y);
+            most = std::max(most, std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}));
+        }
+    return most;
+}
+
+} // namespace
+
+// The mouth's inside, tongue and lashes are coloured materials; the grey look must show them as
+// greys. A synthetic head whose lower face is made of those parts, so they fill the view.
+TEST(Appearance, GreyLookHasNoHueInAnyPart) {
+    qf::HeadAsset head = qf::testing::make_synthetic_head();
+    const qf::Part coloured[] = {qf::Part::MouthSocket, qf::Part::Tongue, qf::Part::Teeth,
+                                 qf::Part::Eyelashes};
+    for (std::size_t v = 0; v < head.mesh.vertex_count(); ++v) {
+        const glm::vec3 p = head.mesh.positions[v];
+        if (head.mesh.parts[v] == qf::Part::Skin && p.z > 0.3f && p.y < 0.0f) {
+            head.mesh.parts[v] = coloured[static_cast<std::size_t>(p.x > 0.0f) +
+                                          2 * static_cast<std::size_t>(p.y < -0.5f)];
+        }
+    }
+    const qf::HeadInstance neutral;
+    for (const qf::Look look : {qf::Look::Painted, qf::Look::Grey}) {
+        qf::RendererOptions options;
+        options.look = look;
+        QF_RENDERER(r, head, options);
+        const auto img = r->render({&neutral, 1}, {128, 128, 1});
+        EXPECT_EQ(r->validation_messages(), 0u);
+        // The light rig is faintly warm and cool: a few levels of spread at most on a grey.
+        if (look == qf::Look::Grey) {
+            EXPECT_LE(max_chroma(img), 16);
+        } else {
+            EXPECT_GT(max_chroma(img), 48) << "the painted look shows the parts' colours";
+        }
+    }
 }
