@@ -14,8 +14,8 @@ include(Warnings)
 
 option(QUADFACE_BUILD_TESTS "Build the test suite" ON)
 # The engine and the tools compile as unity (jumbo) translation units: each batch instantiates the
-# JSON, GLM and Eigen templates once instead of once per file, which roughly halves their build
-# time (CI builds twice). File-local names must therefore be unique within a target; the tests
+# JSON, GLM and Eigen templates once instead of once per file (the sanitizer build, which CI makes
+# besides the normal one, took 269 s instead of 371 s on 2 cores). File-local names must therefore be unique within a target; the tests
 # keep one translation unit per file.
 option(QUADFACE_UNITY_BUILD "Compile the engine and the tools as unity translation units" ON)
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)

@@ -1,23 +1,19 @@
 // `quadface bench --quick`: a smoke test that the bench runs and reports every section with
 // sane, positive numbers (not a timed test: no speed is asserted).
+#include "cli_support.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <cstdio>
 #include <string>
 
+using quadface::cli_test::run_quadface_stdout;
+
 TEST(BenchCli, QuickRunReportsEverySection) {
-    const std::string command = std::string(QUADFACE_BINARY) + " bench --quick --json --head " +
-                                QUADFACE_MAKEHUMAN_HEAD + " 2>/dev/null";
-    std::string out;
-    FILE* pipe = popen(command.c_str(), "r");
-    ASSERT_NE(pipe, nullptr);
-    char buffer[4096];
-    while (fgets(buffer, sizeof buffer, pipe) != nullptr) {
-        out += buffer;
-    }
-    ASSERT_EQ(pclose(pipe), 0) << out;
-    const auto report = nlohmann::json::parse(out);
+    const auto run =
+        run_quadface_stdout(std::string("bench --quick --json --head ") + QUADFACE_MAKEHUMAN_HEAD);
+    ASSERT_EQ(run.code, 0) << run.out;
+    const auto report = nlohmann::json::parse(run.out);
     EXPECT_GT(report.at("floors").at("triad_gb_per_s").get<double>(), 0.0);
     EXPECT_GT(report.at("floors").at("fma_gflop_per_s").get<double>(), 0.0);
     ASSERT_EQ(report.at("deform").size(), 4u); // fdt and fap paths at 1 and 16 heads
@@ -66,16 +62,10 @@ TEST(BenchCli, QuickRunReportsEverySection) {
 // head; ICT data is never part of the test tree).
 TEST(BenchCli, DeformOnlyReportsEachHeadAgainstItsFloors) {
     const std::string head = QUADFACE_MAKEHUMAN_HEAD;
-    const std::string command = std::string(QUADFACE_BINARY) + " bench --deform-only --heads 3" +
-                                " --repeats 1 --json --head " + head + " --ict " + head +
-                                " 2>/dev/null";
-    std::string out;
-    FILE* pipe = popen(command.c_str(), "r");
-    ASSERT_NE(pipe, nullptr);
-    char buffer[4096];
-    while (fgets(buffer, sizeof buffer, pipe) != nullptr) out += buffer;
-    ASSERT_EQ(pclose(pipe), 0) << out;
-    const auto report = nlohmann::json::parse(out);
+    const auto run = run_quadface_stdout(
+        "bench --deform-only --heads 3 --repeats 1 --json --head " + head + " --ict " + head);
+    ASSERT_EQ(run.code, 0) << run.out;
+    const auto report = nlohmann::json::parse(run.out);
     EXPECT_FALSE(report.contains("raster"));
     const auto& rows = report.at("deform");
     ASSERT_EQ(rows.size(), 4u); // 2 heads × (fdt, fap) × 1 head count

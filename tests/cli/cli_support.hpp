@@ -17,12 +17,9 @@ struct CliResult {
     std::string out; ///< stdout and stderr together, in the order written
 };
 
-/// Runs `<env> quadface <args> 2>&1` through the shell; `env` is a prefix such as
-/// "VK_ICD_FILENAMES=/nonexistent" (empty for none).
-inline CliResult run_quadface(const std::string& args, const std::string& env = "") {
+/// Runs a shell command line and collects what it writes to stdout.
+inline CliResult run_shell(const std::string& command) {
     CliResult result;
-    const std::string command =
-        (env.empty() ? "" : env + " ") + std::string(QUADFACE_BINARY) + " " + args + " 2>&1";
     FILE* pipe = ::popen(command.c_str(), "r");
     if (pipe == nullptr) {
         return result;
@@ -34,6 +31,19 @@ inline CliResult run_quadface(const std::string& args, const std::string& env = 
     const int status = ::pclose(pipe);
     result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return result;
+}
+
+/// Runs `<env> quadface <args> 2>&1` through the shell; `env` is a prefix such as
+/// "VK_ICD_FILENAMES=/nonexistent" (empty for none).
+inline CliResult run_quadface(const std::string& args, const std::string& env = "") {
+    return run_shell((env.empty() ? "" : env + " ") + std::string(QUADFACE_BINARY) + " " + args +
+                     " 2>&1");
+}
+
+/// Runs `quadface <args>` with stderr discarded: `out` is only what goes to stdout (a --json
+/// report, parsed whole).
+inline CliResult run_quadface_stdout(const std::string& args) {
+    return run_shell(std::string(QUADFACE_BINARY) + " " + args + " 2>/dev/null");
 }
 
 /// An empty directory of this test process's own under the system temp directory.

@@ -2,30 +2,22 @@
 // Every rule must pass except the few listed below, where the paper's rule conflicts with
 // another AU of the same expression or with what the muscle does (argued in docs/fdt.md); any
 // other failure, or one of these starting to pass, is a change to look at.
+#include "cli_support.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <cstdio>
 #include <set>
 #include <string>
 
 namespace {
 
 nlohmann::json check_report(const std::string& library) {
-    const std::string command = std::string(QUADFACE_BINARY) + " check " + QUADFACE_SOURCE_DIR +
-                                "/scenes/" + library + " --head " + QUADFACE_MAKEHUMAN_HEAD +
-                                " --json 2>/dev/null";
-    std::string out;
-    FILE* pipe = popen(command.c_str(), "r");
-    EXPECT_NE(pipe, nullptr);
-    char buffer[4096];
-    while (pipe != nullptr && fgets(buffer, sizeof buffer, pipe) != nullptr) {
-        out += buffer;
-    }
-    if (pipe != nullptr) {
-        pclose(pipe);
-    }
-    return nlohmann::json::parse(out);
+    // The exit code says whether every rule passed; the known failures below make it 1.
+    return nlohmann::json::parse(quadface::cli_test::run_quadface_stdout(
+                                     std::string("check ") + QUADFACE_SOURCE_DIR + "/scenes/" +
+                                     library + " --head " + QUADFACE_MAKEHUMAN_HEAD + " --json")
+                                     .out);
 }
 
 std::set<std::string> failing_rules(const nlohmann::json& report) {

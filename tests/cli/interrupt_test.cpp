@@ -158,6 +158,19 @@ std::string one_line_of(const fs::path& err) {
     return text;
 }
 
+// Waits until `first_frames` exists (frames appear only by rename, so it and every frame before
+// it are complete), then presses Ctrl-C: SIGINT to the job's process group. The job must exit
+// 130 with one "interrupted" line.
+void interrupt_once_written(pid_t pid, const fs::path& first_frames, const fs::path& err) {
+    const bool started = poll_until(pid, 180s, [&] { return fs::exists(first_frames); });
+    ASSERT_TRUE(started) << slurp(err);
+    ::kill(-pid, SIGINT);
+    const int code = wait_for(pid, 120s);
+    EXPECT_EQ(code, 130) << slurp(err);
+    const std::string message = one_line_of(err);
+    EXPECT_EQ(message.rfind("quadface turntable: interrupted", 0), 0u) << message;
+}
+
 } // namespace
 
 TEST(Interrupt, TurntableLeavesOnlyCompleteFramesInOrder) {
@@ -168,16 +181,8 @@ TEST(Interrupt, TurntableLeavesOnlyCompleteFramesInOrder) {
                              "100000", "--width", "48", "--height", "40", "-o",
                              (dir / "t_####.png").string(), "--quiet"},
                             err);
-    // Frames appear only by rename, so t_0003.png existing means three complete frames.
-    const bool started =
-        poll_until(pid, 180s, [&] { return fs::exists(dir / "t_0003.png"); });
-    ASSERT_TRUE(started) << slurp(err);
-    ::kill(-pid, SIGINT);
-    const int code = wait_for(pid, 120s);
-
-    EXPECT_EQ(code, 130) << slurp(err);
-    const std::string message = one_line_of(err);
-    EXPECT_EQ(message.rfind("quadface turntable: interrupted", 0), 0u) << message;
+    interrupt_once_written(pid, dir / "t_0003.png", err);
+    if (HasFatalFailure()) return;
 
     const std::regex frame_name(R"(t_(\d{4})\.png)");
     std::vector<int> numbers;
@@ -206,15 +211,8 @@ TEST(Interrupt, VideoIsNotLeftHalfWritten) {
                              "--video", (dir / "t.mp4").string(), "--quiet"},
                             err);
     // Once frames are on disk ffmpeg has been fed them too: its temporary video exists.
-    const bool started =
-        poll_until(pid, 180s, [&] { return fs::exists(dir / "t_0005.png"); });
-    ASSERT_TRUE(started) << slurp(err);
-    ::kill(-pid, SIGINT);
-    const int code = wait_for(pid, 120s);
-
-    EXPECT_EQ(code, 130) << slurp(err);
-    const std::string message = one_line_of(err);
-    EXPECT_EQ(message.rfind("quadface turntable: interrupted", 0), 0u) << message;
+    interrupt_once_written(pid, dir / "t_0005.png", err);
+    if (HasFatalFailure()) return;
     std::size_t frames = 0;
     for (const auto& e : fs::directory_iterator(dir)) {
         const std::string name = e.path().filename().string();
