@@ -1,6 +1,7 @@
 # Compiles GLSL in shaders/ to SPIR-V at build time and embeds it as C arrays (glslangValidator
 # --vn); --depfile tracks #includes so editing an included file rebuilds (reference/style.md §4).
-# No .spv is committed or read at run time.
+# No .spv is committed or read at run time. quadface/gpu_layout.h (cmake/GpuLayout.cmake) is on the
+# include path, shared with the C++ side.
 function(quadface_embed_shaders target)
     set(out_dir ${CMAKE_CURRENT_BINARY_DIR}/shaders)
     file(MAKE_DIRECTORY ${out_dir})
@@ -10,7 +11,7 @@ function(quadface_embed_shaders target)
         set(out ${out_dir}/${name}.h)
         add_custom_command(OUTPUT ${out}
             COMMAND Vulkan::glslangValidator -V --target-env vulkan1.2 --quiet
-                    -I${PROJECT_SOURCE_DIR}/shaders --vn ${var} --depfile ${out}.d
+                    -I${PROJECT_SOURCE_DIR}/shaders -I${QUADFACE_GENERATED_DIR} --vn ${var} --depfile ${out}.d
                     -o ${out} ${PROJECT_SOURCE_DIR}/${src}
             DEPENDS ${PROJECT_SOURCE_DIR}/${src}
             DEPFILE ${out}.d

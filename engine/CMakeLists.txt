@@ -3,8 +3,9 @@
 file(GLOB_RECURSE QUADFACE_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 
 add_library(quadface_engine STATIC ${QUADFACE_ENGINE_SOURCES})
+include(GpuLayout)
 target_include_directories(quadface_engine
-    PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+    PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${QUADFACE_GENERATED_DIR}
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 find_package(TinyGLTF REQUIRED)
 target_link_libraries(quadface_engine

@@ -1,4 +1,6 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
+#include "quadface/gpu_layout.h" // generated from cmake/GpuLayout.cmake, shared with deform.hpp
 // Deformation of many heads (DESIGN.md "GPU"); the CPU twin is engine/src/deform/deform.cpp and the
 // math is described in engine/include/quadface/deform.hpp.
 //
@@ -12,6 +14,7 @@
 //   u_params   RGBA32F, 128 texels/head  [0, 48) 16 regions × 3: displacement-map coefficients
 //                                        [48, 116) 68 FAP displacements (model space)
 //                                        [116, 128) jaw, left eye, right eye, head: 3x4 rows
+//   (u_params is a storage texel buffer read with imageLoad, see below)
 //   out_pos    SSBO vec4, head-major     out_pos[h·N + v] for the heads of this batch
 // One invocation handles one vertex for HEADS_PER_INVOCATION heads (workgroup y picks the
 // chunk), so the per-vertex data is fetched once per chunk and only the small per-head block is
@@ -25,22 +28,27 @@
 // - The only branches test per-vertex weights. Neighbouring vertices share them (face vs. scalp,
 //   jaw, eyes), so whole subgroups skip the fetches, which is where the time goes.
 layout(local_size_x_id = 0) in;
-layout(constant_id = 1) const uint HEAD_PARAM_TEXELS = 128;
+layout(constant_id = 1) const uint HEAD_PARAM_TEXELS = QF_HEAD_PARAM_TEXELS;
 layout(constant_id = 2) const uint HEADS_PER_INVOCATION = 8;
 layout(constant_id = 3) const bool USE_FDT = true;
 layout(constant_id = 4) const bool USE_FAP = true;
 layout(constant_id = 5) const bool USE_RIGID = true;
+// The dispatch's vertices all have exactly this many non-zero region slots, first in the vertex's
+// slots (render/gpu_mesh.cpp orders them so at load): no test per slot, no work for empty ones.
+layout(constant_id = 6) const uint FDT_SLOTS = 4;
 
-const uint FDT_TEXEL = 0u;
-const uint FAP_TEXEL = 48u;
-const uint RIGID_TEXEL = 116u;
-const uint PART_EYE_LEFT = 1u;
-const uint PART_EYE_RIGHT = 2u;
+const uint FDT_TEXEL = QF_PARAM_FDT_TEXEL;
+const uint FAP_TEXEL = QF_PARAM_FAP_TEXEL;
+const uint RIGID_TEXEL = QF_PARAM_RIGID_TEXEL;
+const uint PART_EYE_LEFT = QF_PART_EYE_LEFT;
+const uint PART_EYE_RIGHT = QF_PART_EYE_RIGHT;
 
 layout(set = 0, binding = 0) uniform samplerBuffer u_pos;
 layout(set = 0, binding = 1) uniform samplerBuffer u_weights;
 layout(set = 0, binding = 2) uniform usamplerBuffer u_ids;
-layout(set = 0, binding = 3) uniform samplerBuffer u_params;
+// The head blocks through imageLoad: lavapipe turns a texelFetch at a per-lane address into a
+// ~46-instruction gather call, an imageLoad into far less (issue 16).
+layout(set = 0, binding = 3, rgba32f) uniform readonly imageBuffer u_params;
 layout(set = 0, binding = 4) writeonly buffer Deformed { vec4 out_pos[]; };
 
 layout(push_constant) uniform Push {
@@ -49,31 +57,35 @@ layout(push_constant) uniform Push {
     vec4 frame_y;
     vec4 frame_z;
     uint vertex_count;
-    uint head_count;  // heads in this batch
-    uint param_first; // first head of the batch in u_params
+    uint head_count;   // heads in this batch
+    uint param_first;  // first head of the batch in u_params
+    uint vertex_first; // this dispatch's vertices: [vertex_first, vertex_end)
+    uint vertex_end;
 } pc;
+
+vec4 head_texel(uint i) { return imageLoad(u_params, int(i)); }
 
 vec3 apply_rows(uint base, vec3 p) {
     vec4 hp = vec4(p, 1.0);
-    return vec3(dot(texelFetch(u_params, int(base)), hp),
-                dot(texelFetch(u_params, int(base + 1u)), hp),
-                dot(texelFetch(u_params, int(base + 2u)), hp));
+    return vec3(dot(head_texel(base), hp),
+                dot(head_texel(base + 1u), hp),
+                dot(head_texel(base + 2u), hp));
 }
 
 // Region r's displacement map at the monomials m2 = (xx, xy, yy), m1 = (x, y, 1).
 vec2 region(uint base, uint r, vec3 m2, vec3 m1) {
-    vec4 c0 = texelFetch(u_params, int(base + FDT_TEXEL + 3u * r));
-    vec4 c1 = texelFetch(u_params, int(base + FDT_TEXEL + 3u * r + 1u));
-    vec4 c2 = texelFetch(u_params, int(base + FDT_TEXEL + 3u * r + 2u));
+    vec4 c0 = head_texel(base + FDT_TEXEL + 3u * r);
+    vec4 c1 = head_texel(base + FDT_TEXEL + 3u * r + 1u);
+    vec4 c2 = head_texel(base + FDT_TEXEL + 3u * r + 2u);
     return vec2(dot(c0.xyz, m2) + dot(vec3(c0.w, c1.xy), m1),
                 dot(vec3(c1.zw, c2.x), m2) + dot(c2.yzw, m1));
 }
 
-vec3 fap(uint base, uint f) { return texelFetch(u_params, int(base + f)).xyz; }
+vec3 fap(uint base, uint f) { return head_texel(base + f).xyz; }
 
 void main() {
-    uint v = gl_GlobalInvocationID.x;
-    if (v >= pc.vertex_count) return;
+    uint v = pc.vertex_first + gl_GlobalInvocationID.x;
+    if (v >= pc.vertex_end) return;
     uint first = gl_WorkGroupID.y * HEADS_PER_INVOCATION;
 
     vec3 p0 = texelFetch(u_pos, int(v)).xyz;
@@ -94,7 +106,6 @@ void main() {
     uvec4 fb = min(uvec4(ids.z, ids.z >> 8u, ids.z >> 16u, ids.z >> 24u) & 0xffu, uvec4(67u));
     // The face-frame displacement back in model space: p += dx · s·x_axis + dy · s·y_axis.
     vec3 sx = s * pc.frame_x.xyz, sy = s * pc.frame_y.xyz;
-    bool has_region = any(notEqual(rw, vec4(0.0)));
     bool has_fap = any(notEqual(fw0, vec4(0.0))) || any(notEqual(fw1, vec4(0.0)));
     bool is_eye = ids.w == PART_EYE_LEFT || ids.w == PART_EYE_RIGHT;
     uint eye_rows = ids.w == PART_EYE_RIGHT ? 6u : 3u;
@@ -104,12 +115,9 @@ void main() {
         if (h >= pc.head_count) break;
         uint base = (pc.param_first + h) * HEAD_PARAM_TEXELS;
         vec3 p = p0;
-        if (USE_FDT && has_region) {
+        if (USE_FDT && FDT_SLOTS > 0u) {
             vec2 d = vec2(0.0);
-            if (rw.x != 0.0) d += rw.x * region(base, r.x, m2, m1);
-            if (rw.y != 0.0) d += rw.y * region(base, r.y, m2, m1);
-            if (rw.z != 0.0) d += rw.z * region(base, r.z, m2, m1);
-            if (rw.w != 0.0) d += rw.w * region(base, r.w, m2, m1);
+            for (uint j = 0u; j < FDT_SLOTS; ++j) d += rw[j] * region(base, r[j], m2, m1);
             p += d.x * sx + d.y * sy;
         }
         if (USE_FAP && has_fap) {

@@ -1,4 +1,6 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
+#include "quadface/gpu_layout.h" // generated from cmake/GpuLayout.cmake
 // Blinn-Phong with per-part materials and a light rig of three directional lights fixed to the
 // camera (RendererOptions::light; by default a soft key from the front and above plus a low
 // fill). The painted look takes the head's per-vertex albedo for every part; the grey look is
@@ -46,14 +48,14 @@ const vec3 pupil_colour = vec3(0.01, 0.01, 0.01);
 const vec3 clay = vec3(0.50, 0.50, 0.50);
 
 void main() {
-    Material m = materials[min(v_part, 8u)];
+    Material m = materials[min(v_part, QF_PART_HIDDEN)];
     bool painted = asset.look.x != 0u;
-    bool eye = v_part == 1u || v_part == 2u;
+    bool eye = v_part == QF_PART_EYE_LEFT || v_part == QF_PART_EYE_RIGHT;
     vec3 albedo = m.albedo;
     if (!painted) {
         // Clay: no hue anywhere, but each part keeps its lightness, so teeth still read against
         // the mouth and the sclera against the lids.
-        albedo = v_part == 0u ? clay : vec3(dot(m.albedo, vec3(0.2126, 0.7152, 0.0722)));
+        albedo = v_part == QF_PART_SKIN ? clay : vec3(dot(m.albedo, vec3(0.2126, 0.7152, 0.0722)));
     } else if (v_albedo.r >= 0.0) {
         albedo = v_albedo; // painted from the feature points at import (appearance.cpp)
     } else if (eye) {

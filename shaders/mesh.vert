@@ -1,4 +1,6 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
+#include "quadface/gpu_layout.h" // generated from cmake/GpuLayout.cmake
 // Vertex pulling: position and normal of vertex gl_VertexIndex of head `head_base / N` come from
 // the deformed buffers (texel views); the index buffer is the mesh's, shared by every head.
 layout(set = 0, binding = 0) uniform samplerBuffer u_deformed; // heads × N, RGBA32F
@@ -39,7 +41,7 @@ void main() {
     v_albedo = pc.info.y != 0u ? texelFetch(u_albedo, gl_VertexIndex).rgb : vec3(-1.0);
     v_part = part;
     v_eye = vec2(0.0);
-    if (part == 1u || part == 2u) {
+    if (part == QF_PART_EYE_LEFT || part == QF_PART_EYE_RIGHT) {
         // The iris is the front cap of the eyeball in the rest pose; it then turns with the eye.
         vec3 rest = texelFetch(u_rest, gl_VertexIndex).xyz;
         float c = dot(normalize(rest - asset.eye_centre[part - 1u].xyz), asset.face_z.xyz);

@@ -39,7 +39,8 @@ double ms_since(Clock::time_point start) {
 // ---- Frame cost: raster, sheet end to end, encode, turntable (issue 6) ----
 
 struct FrameTimes {
-    double wall_ms = 0, gpu_ms = 0, deform_ms = 0, normals_ms = 0, raster_ms = 0;
+    double wall_ms = 0, gpu_ms = 0, deform_ms = 0, normals_ms = 0, raster_ms = 0, readback_ms = 0,
+           host_readback_ms = 0, cpu_deform_ms = 0, cpu_normals_ms = 0;
 };
 
 // One warm-up frame (lavapipe JIT-compiles shaders and allocates at first use: lavapipe.md §7
@@ -48,7 +49,8 @@ struct FrameTimes {
 FrameTimes time_frames(Renderer& renderer, const std::vector<HeadInstance>& heads,
                        const FrameLayout& layout, int repeats, ImageRGBA8* last) {
     *last = renderer.render(heads, layout);
-    std::vector<double> wall, gpu, deform, normals, raster;
+    std::vector<double> wall, gpu, deform, normals, raster, readback, host_readback, cpu_deform,
+        cpu_normals;
     for (int r = 0; r < repeats; ++r) {
         FrameStats stats;
         const auto start = Clock::now();
@@ -58,9 +60,14 @@ FrameTimes time_frames(Renderer& renderer, const std::vector<HeadInstance>& head
         deform.push_back(stats.deform_ms);
         normals.push_back(stats.normals_ms);
         raster.push_back(stats.raster_ms);
+        readback.push_back(stats.readback_ms);
+        host_readback.push_back(stats.host_readback_ms);
+        cpu_deform.push_back(stats.cpu_deform_ms);
+        cpu_normals.push_back(stats.cpu_normals_ms);
     }
-    return {bench_median(wall), bench_median(gpu), bench_median(deform), bench_median(normals),
-            bench_median(raster)};
+    return {bench_median(wall),          bench_median(gpu),        bench_median(deform),
+            bench_median(normals),       bench_median(raster),     bench_median(readback),
+            bench_median(host_readback), bench_median(cpu_deform), bench_median(cpu_normals)};
 }
 
 std::filesystem::path bench_dir() {
@@ -101,8 +108,8 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
     report["sheet"] = nlohmann::json::array();
     ImageRGBA8 largest;
     if (human) {
-        std::printf("\n%-7s %5s %9s %10s %10s %9s %9s %9s %8s\n", "raster", "heads", "size",
-                    "wall ms", "device ms", "deform", "normals", "raster", "ms/head");
+        std::printf("\n%-7s %5s %9s %10s %10s %9s %9s %9s %9s %8s\n", "frame", "heads", "size",
+                    "wall ms", "device ms", "deform", "normals", "raster", "readback", "ms/head");
     }
     std::unique_ptr<Renderer> turntable_renderer;
     for (const unsigned samples : sample_counts) {
@@ -111,7 +118,13 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
         options.fap_axes = standard_fap_axes(head.fapu);
         apply_look_options(args, options);
         options.samples = samples;
+        options.backend =
+            args.get_or("backend", "gpu") == "cpu" ? DeformBackend::Cpu : DeformBackend::Gpu;
         auto renderer = std::make_unique<Renderer>(head, options);
+        const std::string device = renderer->device_description();
+        const char* backend = backend_name(renderer->backend());
+        if (human)
+            std::printf("(%ux, deform backend %s on %s)\n", samples, backend, device.c_str());
         for (const auto& c : raster_cases) {
             const auto heads = make_bench_heads(c.heads, false, library, neutral);
             ImageRGBA8 image;
@@ -127,14 +140,21 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
                  {"deform_ms", t.deform_ms},
                  {"normals_ms", t.normals_ms},
                  {"raster_ms", t.raster_ms},
-                 {"raster_ms_per_head", t.raster_ms / static_cast<double>(c.heads)}});
+                 {"readback_ms", t.readback_ms},
+                 {"host_readback_ms", t.host_readback_ms},
+                 {"cpu_deform_ms", t.cpu_deform_ms},
+                 {"cpu_normals_ms", t.cpu_normals_ms},
+                 {"raster_ms_per_head", t.raster_ms / static_cast<double>(c.heads)},
+                 {"device", device},
+                 {"backend", backend}});
             if (human) {
                 std::printf(
-                    "%-7s %5zu %9s %10.1f %10.1f %9.2f %9.2f %9.1f %8.2f\n",
+                    "%-7s %5zu %9s %10.1f %10.1f %9.2f %9.2f %9.1f %9.2f %8.2f\n",
                     (std::to_string(samples) + "x").c_str(), c.heads,
                     (std::to_string(image.width) + "x" + std::to_string(image.height)).c_str(),
-                    t.wall_ms, t.gpu_ms, t.deform_ms, t.normals_ms, t.raster_ms,
-                    t.raster_ms / static_cast<double>(c.heads));
+                    t.wall_ms, t.gpu_ms, t.deform_ms + t.cpu_deform_ms,
+                    t.normals_ms + t.cpu_normals_ms, t.raster_ms,
+                    t.readback_ms + t.host_readback_ms, t.raster_ms / static_cast<double>(c.heads));
                 std::fflush(stdout);
             }
             if (image.pixels.size() > largest.pixels.size())
@@ -173,7 +193,9 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
                                    {"height", sheet.height},
                                    {"render_compose_ms", bench_median(render_ms)},
                                    {"png_write_ms", bench_median(write_ms)},
-                                   {"end_to_end_ms", bench_median(total_ms)}});
+                                   {"end_to_end_ms", bench_median(total_ms)},
+                                   {"device", device},
+                                   {"backend", backend}});
         if (human) {
             std::printf("sheet %ux %zu heads (%dx%d png level 1): %.1f ms end to end = %.1f "
                         "render+compose + %.1f png\n",
@@ -206,6 +228,7 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
         }
         const auto bytes = std::filesystem::file_size(path);
         report["encode"].push_back({{"format", e.name},
+                                    {"device", "host CPU, 1 thread"},
                                     {"width", largest.width},
                                     {"height", largest.height},
                                     {"ms", bench_median(wall)},
@@ -333,7 +356,16 @@ int run_bench(const Args& args) {
     }
     const NeutralFace neutral = make_neutral_face(head);
     const std::size_t vertices = head.mesh.vertex_count();
-    auto renderer = make_scene_renderer(head, args);
+    // The deformation section measures deform.comp and normals.comp themselves, so its renderer
+    // uses the GPU backend whatever --backend says (the frame sections follow --backend).
+    auto gpu_renderer = [&](const HeadAsset& h) {
+        RendererOptions options;
+        options.device = args.get_or("device", "");
+        options.fap_axes = standard_fap_axes(h.fapu);
+        options.backend = DeformBackend::Gpu;
+        return std::make_unique<Renderer>(h, options);
+    };
+    auto renderer = gpu_renderer(head);
 
     nlohmann::json report;
     report["device"] = renderer->device_description();
@@ -361,7 +393,7 @@ int run_bench(const Args& args) {
     deform_bench(head, library, *renderer, floors, deform_options, report["deform"]);
     if (auto ict_dir = args.get("ict")) {
         const HeadAsset ict = load_head(*ict_dir);
-        auto ict_renderer = make_scene_renderer(ict, args);
+        auto ict_renderer = gpu_renderer(ict);
         deform_bench(ict, library, *ict_renderer, floors, deform_options, report["deform"]);
     }
 

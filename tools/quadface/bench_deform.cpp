@@ -8,6 +8,8 @@
 #include <chrono>
 #include <cstdio>
 #include <random>
+#include <string>
+#include <thread>
 
 namespace quadface::cli {
 namespace {
@@ -116,11 +118,12 @@ std::vector<HeadInstance> make_bench_heads(std::size_t count, bool fap_path,
 }
 
 void print_deform_header() {
-    std::printf("%-10s %-4s %5s %6s | %9s %6s %6s | %9s %6s %6s | %9s | %7s\n", "head", "path",
-                "heads", "FLOP", "vulkan", "%comp", "%bw", "cpu simd", "%comp", "%bw", "cpu ref",
-                "gpu/cpu");
-    std::printf("%-10s %-4s %5s %6s | %9s %6s %6s | %9s %6s %6s | %9s | %7s\n", "", "", "", "/v·h",
-                "M v·h/s", "floor", "floor", "M v·h/s", "floor", "floor", "M v·h/s", "");
+    std::printf("%-10s %-4s %5s %6s | %9s %6s %6s | %9s | %9s %6s %6s | %9s | %7s\n", "head",
+                "path", "heads", "FLOP", "deform", "%comp", "%bw", "normals", "cpu simd", "%comp",
+                "%bw", "cpu ref", "gpu/cpu");
+    std::printf("%-10s %-4s %5s %6s | %9s %6s %6s | %9s | %9s %6s %6s | %9s | %7s\n", "", "", "",
+                "/v·h", "M v·h/s", "floor", "floor", "M v·h/s", "M v·h/s", "floor", "floor",
+                "M v·h/s", "");
     std::fflush(stdout);
 }
 
@@ -147,11 +150,12 @@ void deform_bench(const HeadAsset& head, const FdtLibrary& library, Renderer& re
             const auto columns = static_cast<std::uint32_t>(std::min<std::size_t>(count, 64));
             const FrameLayout tiny{16, 16, columns};
             renderer.render(heads, tiny);
-            std::vector<double> gpu_ms;
+            std::vector<double> gpu_ms, normals_ms;
             for (int r = 0; r < options.repeats; ++r) {
                 FrameStats stats;
                 renderer.render(heads, tiny, &stats);
                 gpu_ms.push_back(stats.deform_ms);
+                normals_ms.push_back(stats.normals_ms);
             }
             std::vector<float> out(count * vertices * 4);
             const double simd_ms =
@@ -161,13 +165,14 @@ void deform_bench(const HeadAsset& head, const FdtLibrary& library, Renderer& re
 
             const double work = static_cast<double>(count * vertices);
             const double gpu_rate = work / (bench_median(gpu_ms) / 1e3);
+            const double normals_rate = work / (bench_median(normals_ms) / 1e3);
             const double simd_rate = work / (simd_ms / 1e3);
             const double ref_rate = work / (ref_ms / 1e3);
             const double compute_floor = flop > 0 ? floors.fma_gflop_per_s * 1e9 / flop : 0.0;
             const double bandwidth_floor = floors.triad_gb_per_s * 1e9 / bytes_per_vertex_head;
+            auto fraction = [](double rate, double of) { return of > 0 ? rate / of : 0.0; };
             const double floor =
                 compute_floor > 0 ? std::min(compute_floor, bandwidth_floor) : bandwidth_floor;
-            auto fraction = [](double rate, double of) { return of > 0 ? rate / of : 0.0; };
             rows.push_back(
                 {{"head", head.name},
                  {"vertices", vertices},
@@ -177,7 +182,15 @@ void deform_bench(const HeadAsset& head, const FdtLibrary& library, Renderer& re
                   {{"fdt", (stages & stage_fdt) != 0},
                    {"fap", (stages & stage_fap) != 0},
                    {"rigid", (stages & stage_rigid) != 0}}},
+                 {"vulkan_device", renderer.device_description()},
+                 {"vulkan_backend", backend_name(renderer.backend())},
+                 {"cpu_device",
+                  "host CPU, " + std::to_string(std::max(1u, std::thread::hardware_concurrency())) +
+                      " threads"},
                  {"vulkan_vertex_heads_per_s", gpu_rate},
+                 {"vulkan_normals_vertex_heads_per_s", normals_rate},
+                 {"vulkan_normals_fraction_of_bandwidth_floor",
+                  fraction(normals_rate, bandwidth_floor)},
                  {"cpu_vertex_heads_per_s", simd_rate},
                  {"cpu_simd_vertex_heads_per_s", simd_rate},
                  {"cpu_simd_isa", simd_level_name(SimdLevel::Auto)},
@@ -195,14 +208,15 @@ void deform_bench(const HeadAsset& head, const FdtLibrary& library, Renderer& re
                  {"cpu_simd_fraction_of_bandwidth_floor", fraction(simd_rate, bandwidth_floor)},
                  {"cpu_reference_fraction_of_compute_floor", fraction(ref_rate, compute_floor)}});
             if (options.human) {
-                std::printf("%-10.10s %-4s %5zu %6.1f | %9.1f %5.1f%% %5.1f%% | %9.1f %5.1f%% "
-                            "%5.1f%% | %9.1f | %7.2f\n",
-                            head.name.c_str(), fap_path ? "fap" : "fdt", count, flop,
-                            gpu_rate / 1e6, 100 * fraction(gpu_rate, compute_floor),
-                            100 * fraction(gpu_rate, bandwidth_floor), simd_rate / 1e6,
-                            100 * fraction(simd_rate, compute_floor),
-                            100 * fraction(simd_rate, bandwidth_floor), ref_rate / 1e6,
-                            gpu_rate / simd_rate);
+                std::printf(
+                    "%-10.10s %-4s %5zu %6.1f | %9.1f %5.1f%% %5.1f%% | %9.1f | %9.1f %5.1f%% "
+                    "%5.1f%% | %9.1f | %7.2f\n",
+                    head.name.c_str(), fap_path ? "fap" : "fdt", count, flop, gpu_rate / 1e6,
+                    100 * fraction(gpu_rate, compute_floor),
+                    100 * fraction(gpu_rate, bandwidth_floor), normals_rate / 1e6, simd_rate / 1e6,
+                    100 * fraction(simd_rate, compute_floor),
+                    100 * fraction(simd_rate, bandwidth_floor), ref_rate / 1e6,
+                    gpu_rate / simd_rate);
                 std::fflush(stdout);
             }
         }

@@ -16,6 +16,7 @@
 //   p4   = p3 + head_w · (H_h p3 − p3)         head: pitch/yaw/roll about 7.1 (FAPs 48-50)
 // The rotations are 3×4 affine matrices built on the host (pack_head_params).
 #include "quadface/fdt.hpp"
+#include "quadface/gpu_layout.h" // generated: cmake/GpuLayout.cmake
 #include "quadface/head.hpp"
 #include "quadface/mpeg4.hpp"
 
@@ -28,15 +29,16 @@
 namespace quadface {
 
 // ---- per-head parameter block: 128 vec4 (512 floats), shared by the CPU and GPU kernels -------
-inline constexpr std::size_t head_param_texels = 128;
+// The offsets come from the generated quadface/gpu_layout.h, which deform.comp includes too.
+inline constexpr std::size_t head_param_texels = QF_HEAD_PARAM_TEXELS;
 inline constexpr std::size_t head_param_floats = head_param_texels * 4;
 /// 16 regions × 3 texels: (a1 a2 a3 a4−1) (a5 a6 b1 b2) (b3 b4 b5−1 b6). The identity is stored as
 /// exact zeros, so a neutral map yields an exactly zero displacement.
-inline constexpr std::size_t param_fdt_texel = 0;
+inline constexpr std::size_t param_fdt_texel = QF_PARAM_FDT_TEXEL;
 /// 68 texels: xyz = model-space displacement of FAP i+1 at this head's value, w = 0.
-inline constexpr std::size_t param_fap_texel = 48;
+inline constexpr std::size_t param_fap_texel = QF_PARAM_FAP_TEXEL;
 /// 4 matrices × 3 row texels (3×4 affine, row-major): jaw, left eye, right eye, head.
-inline constexpr std::size_t param_rigid_texel = 116;
+inline constexpr std::size_t param_rigid_texel = QF_PARAM_RIGID_TEXEL;
 
 /// Per FAP: the unit direction of its +motion in the face frame, and model units per FAP unit.
 /// (The host's table; fap_table() in mpeg4.hpp with the head's Fapu gives it.)

@@ -40,6 +40,8 @@ enum class DeformBackend {
     Gpu, ///< deform.comp + normals.comp
     Cpu, ///< deform_cpu + compute_normals_cpu, uploaded; the GPU still rasterises
 };
+/// "gpu", "cpu"
+const char* backend_name(DeformBackend backend);
 
 /// How surfaces are coloured: the head's painted albedo (quadface/appearance.hpp; heads without
 /// one fall back to per-part colours), or plain grey clay for looking at the shape alone.
@@ -110,13 +112,20 @@ struct FrameLayout {
     std::uint32_t columns = 1;
 };
 
+/// Where a frame's time went. Device figures come from timestamps around each pass, each one
+/// taken as soon as the pass has finished (frame_ring.hpp says how on lavapipe); host figures are
+/// steady_clock spans of work done on the CPU.
 struct FrameStats {
     double gpu_ms = 0.0;     ///< timestamp span of the whole frame on the device
-    double compute_ms = 0.0; ///< deform + normals (GPU backend: dispatches; CPU: uploads)
-    double deform_ms = 0.0;  ///< deform.comp, summed over the batches (GPU backend)
-    double normals_ms = 0.0; ///< normals.comp (GPU backend) or the copy of CPU results
+    double compute_ms = 0.0; ///< deform_ms + normals_ms
+    double deform_ms = 0.0;  ///< deform pass: deform.comp (GPU backend) or the upload of the
+                             ///< CPU kernel's positions (CPU backend), summed over the batches
+    double normals_ms = 0.0; ///< normals pass: normals.comp, or the upload of the CPU normals
     double raster_ms = 0.0;  ///< the render passes
-    double cpu_deform_ms = 0.0; ///< host deformation (CPU backend)
+    double readback_ms = 0.0; ///< the image copy into the readback buffer (device)
+    double host_readback_ms = 0.0; ///< fence wait after the device finished + memcpy (host)
+    double cpu_deform_ms = 0.0;  ///< host deformation (CPU backend)
+    double cpu_normals_ms = 0.0; ///< host normals (CPU backend)
     std::uint32_t batches = 0;
 };
 
@@ -137,6 +146,8 @@ public:
     /// Validation messages (warnings and errors) so far; 0 when validation is off.
     std::uint64_t validation_messages() const;
     bool validation_enabled() const;
+    /// The deformation backend this renderer uses (chosen once, at construction).
+    DeformBackend backend() const;
     /// Heads per batch for this mesh under the device limits and max_batch_bytes.
     std::uint32_t heads_per_batch() const;
 

@@ -1,0 +1,156 @@
+#include "render/gpu_mesh.hpp"
+
+#include "quadface/error.hpp"
+
+#include <algorithm>
+#include <array>
+
+namespace quadface::render {
+namespace {
+
+template <typename T>
+vk::Buffer make_static(const vk::Context& ctx, std::span<const T> data, VkBufferUsageFlags usage) {
+    vk::Buffer b(ctx, std::max<std::size_t>(data.size_bytes(), 16), usage,
+                 vk::MemoryIntent::Device);
+    ctx.upload(b, data.data(), data.size_bytes());
+    return b;
+}
+
+} // namespace
+
+SlotOrder order_by_region_slots(DeformMesh& mesh) {
+    const std::size_t n = mesh.vertex_count;
+    std::vector<std::uint32_t> count(n, 0);
+    for (std::size_t v = 0; v < n; ++v) {
+        float* w = &mesh.weights[v * 16];
+        std::uint32_t& ids = mesh.indices[v * 4];
+        std::array<float, max_regions_per_vertex> kept_w{};
+        std::uint32_t kept_ids = 0xffffffffu, k = 0;
+        for (std::uint32_t j = 0; j < max_regions_per_vertex; ++j) {
+            const std::uint32_t r = (ids >> (8 * j)) & 0xffu;
+            if (w[j] == 0.0f || r == 0xffu)
+                continue;
+            kept_w[k] = w[j];
+            kept_ids = (kept_ids & ~(0xffu << (8 * k))) | (r << (8 * k));
+            ++k;
+        }
+        // Empty slots: weight 0 and no region (0xff), as make_deform_mesh packs absent ones.
+        for (std::uint32_t j = 0; j < max_regions_per_vertex; ++j)
+            w[j] = kept_w[j];
+        ids = kept_ids;
+        count[v] = k;
+    }
+    SlotOrder out;
+    out.order.resize(n);
+    for (std::uint32_t i = 0; i < n; ++i)
+        out.order[i] = i;
+    std::stable_sort(out.order.begin(), out.order.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return count[a] < count[b]; });
+    out.rank.resize(n);
+    for (std::uint32_t i = 0; i < n; ++i)
+        out.rank[out.order[i]] = i;
+    std::array<std::uint32_t, max_regions_per_vertex + 1> sizes{};
+    for (const auto c : count)
+        ++sizes[c];
+    for (std::size_t k = 0; k <= max_regions_per_vertex; ++k)
+        out.group_begin[k + 1] = out.group_begin[k] + sizes[k];
+    return out;
+}
+
+DeformMesh permuted(const DeformMesh& mesh, std::span<const std::uint32_t> order) {
+    DeformMesh out = mesh;
+    auto gather = [&](auto& dst, const auto& src) {
+        const std::size_t stride = src.size() / mesh.vertex_count;
+        for (std::size_t i = 0; i < order.size(); ++i)
+            std::copy_n(src.begin() + static_cast<std::ptrdiff_t>(order[i] * stride), stride,
+                        dst.begin() + static_cast<std::ptrdiff_t>(i * stride));
+    };
+    gather(out.positions, mesh.positions);
+    gather(out.weights, mesh.weights);
+    gather(out.indices, mesh.indices);
+    return out;
+}
+
+GpuMesh upload_mesh(const vk::Context& ctx, const HeadAsset& head) {
+    GpuMesh g;
+    DeformMesh in_head_order = make_deform_mesh(head);
+    g.slots = order_by_region_slots(in_head_order);
+    g.mesh = permuted(in_head_order, g.slots.order);
+    g.vertex_count = static_cast<std::uint32_t>(g.mesh.vertex_count);
+    // Everything indexed by vertex follows the device order.
+    std::vector<std::uint32_t> triangles(head.mesh.indices.size());
+    for (std::size_t i = 0; i < triangles.size(); ++i)
+        triangles[i] = g.slots.rank[head.mesh.indices[i]];
+    g.adjacency = build_adjacency(triangles, g.mesh.vertex_count);
+    g.has_albedo = head.mesh.albedo.size() == g.mesh.vertex_count;
+    const auto texel = VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+    g.pos = make_static(ctx, std::span<const float>(g.mesh.positions), texel);
+    g.weights = make_static(ctx, std::span<const float>(g.mesh.weights), texel);
+    g.ids = make_static(ctx, std::span<const std::uint32_t>(g.mesh.indices), texel);
+    g.offsets = make_static(ctx, std::span<const std::uint32_t>(g.adjacency.offsets), texel);
+    std::vector<std::uint32_t> others = g.adjacency.others;
+    if (others.empty())
+        others = {0, 0};
+    g.others = make_static(ctx, std::span<const std::uint32_t>(others), texel);
+    std::vector<float> albedo(4, 0.0f);
+    if (g.has_albedo) {
+        albedo.assign(std::size_t{g.vertex_count} * 4, 1.0f);
+        for (std::size_t i = 0; i < g.vertex_count; ++i)
+            for (int c = 0; c < 3; ++c)
+                albedo[i * 4 + static_cast<std::size_t>(c)] = head.mesh.albedo[g.slots.order[i]][c];
+    }
+    g.albedo = make_static(ctx, std::span<const float>(albedo), texel);
+
+    // Triangles touching hidden helper geometry are not drawn.
+    std::vector<std::uint32_t> draw;
+    draw.reserve(head.mesh.indices.size());
+    for (std::size_t t = 0; t + 2 < head.mesh.indices.size(); t += 3) {
+        bool hidden = false;
+        for (std::size_t k = 0; k < 3; ++k) {
+            const auto v = head.mesh.indices[t + k];
+            if (!head.mesh.parts.empty() && head.mesh.parts[v] == Part::Hidden)
+                hidden = true;
+        }
+        if (hidden)
+            continue;
+        for (std::size_t k = 0; k < 3; ++k)
+            draw.push_back(head.mesh.indices[t + k]);
+    }
+    if (draw.empty())
+        throw_input("head '" + head.name + "' has no visible triangles");
+    g.index_count = static_cast<std::uint32_t>(draw.size());
+    g.framing = measure_framing(head, draw);
+    for (auto& v : draw)
+        v = g.slots.rank[v];
+    g.indices =
+        make_static(ctx, std::span<const std::uint32_t>(draw), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+
+    g.pos_view = ctx.texel_view(g.pos, VK_FORMAT_R32G32B32A32_SFLOAT);
+    g.weights_view = ctx.texel_view(g.weights, VK_FORMAT_R32G32B32A32_SFLOAT);
+    g.ids_view = ctx.texel_view(g.ids, VK_FORMAT_R32G32B32A32_UINT);
+    g.offsets_view = ctx.texel_view(g.offsets, VK_FORMAT_R32_UINT);
+    g.others_view = ctx.texel_view(g.others, VK_FORMAT_R32G32_UINT);
+    g.albedo_view = ctx.texel_view(g.albedo, VK_FORMAT_R32G32B32A32_SFLOAT);
+    return g;
+}
+
+bool grow_targets(const vk::Context& ctx, DeformTargets& t, std::uint32_t heads,
+                  std::uint32_t vertex_count) {
+    if (heads <= t.heads)
+        return false;
+    const VkDeviceSize bytes = VkDeviceSize{heads} * vertex_count * 16;
+    const auto usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                       VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
+                       VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
+                       VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    t.positions_view.reset();
+    t.normals_view.reset();
+    t.positions = vk::Buffer(ctx, bytes, usage, vk::MemoryIntent::Device);
+    t.normals = vk::Buffer(ctx, bytes, usage, vk::MemoryIntent::Device);
+    t.positions_view = ctx.texel_view(t.positions, VK_FORMAT_R32G32B32A32_SFLOAT);
+    t.normals_view = ctx.texel_view(t.normals, VK_FORMAT_R32G32B32A32_SFLOAT);
+    t.heads = heads;
+    return true;
+}
+
+} // namespace quadface::render

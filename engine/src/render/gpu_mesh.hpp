@@ -1,0 +1,54 @@
+#pragma once
+// The static, per-asset data on the device, uploaded once: the deformer's per-vertex inputs, the
+// normals adjacency, albedo, the index buffer of the drawn triangles, and the camera framing.
+#include "quadface/deform.hpp"
+#include "quadface/head.hpp"
+#include "render/camera.hpp"
+#include "vk/vk.hpp"
+
+namespace quadface::render {
+
+/// The device's vertex order: vertices sorted by their count of non-zero region weights (the
+/// deform pass runs one dispatch per count), each vertex's non-zero region slots first.
+struct SlotOrder {
+    std::vector<std::uint32_t> order; ///< device vertex i is the head's vertex order[i]
+    std::vector<std::uint32_t> rank;  ///< the inverse: head vertex v is device vertex rank[v]
+    /// Device vertices with k non-zero region slots: [group_begin[k], group_begin[k + 1]).
+    std::array<std::uint32_t, max_regions_per_vertex + 2> group_begin{};
+};
+/// Compacts every vertex's region slots (non-zero weights first, in their order, so a sum over
+/// them is the same sum) and returns the order; `mesh` itself is not reordered.
+SlotOrder order_by_region_slots(DeformMesh& mesh);
+/// `mesh` with its per-vertex arrays in `order`.
+DeformMesh permuted(const DeformMesh& mesh, std::span<const std::uint32_t> order);
+
+struct GpuMesh {
+    DeformMesh mesh; ///< in device order (SlotOrder): what both backends deform
+    SlotOrder slots;
+    VertexAdjacency adjacency;
+    std::uint32_t vertex_count = 0;
+    std::uint32_t index_count = 0; ///< of the drawn triangles (hidden parts left out)
+    bool has_albedo = false;
+    CameraFraming framing;
+
+    vk::Buffer pos, weights, ids, offsets, others, albedo, indices;
+    vk::BufferViewHandle pos_view, weights_view, ids_view, offsets_view, others_view, albedo_view;
+};
+
+/// Throws Error(Input) when the head has no visible triangle.
+GpuMesh upload_mesh(const vk::Context& ctx, const HeadAsset& head);
+
+/// The deformed positions and normals of one batch of heads (head-major, vec4 per vertex): the
+/// deform and normals passes write them, the mesh pass reads them.
+struct DeformTargets {
+    vk::Buffer positions, normals;
+    vk::BufferViewHandle positions_view, normals_view;
+    std::uint32_t heads = 0; ///< capacity
+};
+
+/// Grows `targets` to `heads` heads of `vertex_count` vertices; false when it already fits.
+/// The caller must have waited for every use of the old buffers.
+bool grow_targets(const vk::Context& ctx, DeformTargets& targets, std::uint32_t heads,
+                  std::uint32_t vertex_count);
+
+} // namespace quadface::render

@@ -1,0 +1,50 @@
+#pragma once
+// The raster pass: one render pass per batch into the frame's colour image (cleared by the first
+// batch, loaded by later ones), one viewport and scissor per head's tile, mesh.vert/mesh.frag.
+// Owns the attachments (MSAA colour, depth, single-sampled resolve that the readback copies).
+#include "quadface/renderer.hpp"
+#include "render/camera.hpp"
+#include "render/gpu_mesh.hpp"
+#include "vk/descriptors.hpp"
+
+namespace quadface::render {
+
+class MeshPass {
+public:
+    /// Throws Error(Usage) for bad samples or lights.
+    MeshPass(const vk::Context& ctx, const GpuMesh& mesh, const RendererOptions& options);
+    void bind(const DeformTargets& targets);
+    /// (Re)creates the attachments for a frame of extent `e`; waits for the queue when they change.
+    void ensure_targets(VkExtent2D e);
+    /// One batch: heads [first, first + count) of the frame, cameras[i] for head first + i;
+    /// their deformed vertices start at element 0 of the targets.
+    void record(VkCommandBuffer cmd, bool first_batch, std::uint32_t first, std::uint32_t count,
+                const FrameLayout& layout, std::span<const CameraMatrices> cameras) const;
+    /// The single-sampled image the readback copies (TRANSFER_SRC after record()).
+    VkImage resolved() const { return resolve_.get(); }
+    VkExtent2D extent() const { return extent_; }
+
+private:
+    void create_pipeline();
+    vk::RenderPass make_render_pass(bool clear) const;
+
+    const vk::Context& ctx_;
+    const GpuMesh& mesh_;
+    glm::vec3 background_;
+    VkFormat color_format_ = VK_FORMAT_R8G8B8A8_SRGB, depth_format_ = VK_FORMAT_D32_SFLOAT;
+    // 1 sample: the colour attachment is `resolve_` itself (no msaa image, no resolve step).
+    VkSampleCountFlagBits samples_ = VK_SAMPLE_COUNT_4_BIT;
+    std::uint32_t lit_lights_ = 3; // mesh.frag's light_count specialisation
+    vk::Buffer asset_ubo_;
+    vk::DescriptorSetLayout layout_;
+    vk::PipelineLayout pipeline_layout_;
+    vk::Pipeline pipeline_;
+    vk::DescriptorAllocator descriptors_;
+    VkDescriptorSet set_ = VK_NULL_HANDLE;
+    vk::RenderPass pass_clear_, pass_load_;
+    vk::Image msaa_, depth_, resolve_;
+    vk::Framebuffer framebuffer_;
+    VkExtent2D extent_{0, 0};
+};
+
+} // namespace quadface::render

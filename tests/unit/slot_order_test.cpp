@@ -1,0 +1,75 @@
+// The deform pass's vertex order (render/gpu_mesh.hpp SlotOrder): vertices grouped by their count
+// of non-zero region slots, those slots moved first. Deforming the reordered mesh must give the
+// same positions, bit for bit, as the head's own order; the GPU twin relies on it.
+#include "quadface/deform.hpp"
+#include "render/gpu_mesh.hpp"
+#include "support/synthetic_head.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+namespace qf = quadface;
+
+namespace {
+
+TEST(SlotOrder, GroupsByNonZeroSlotsAndDeformsBitIdentically) {
+    auto head = qf::testing::make_synthetic_head({.rings = 20, .segments = 24, .seed = 3});
+    // Punch holes into some vertices' slots (zero weights between non-zero ones), so every
+    // count 0-4 occurs and compaction has to move slots.
+    std::mt19937 rng(5);
+    std::size_t holes = 0;
+    for (auto& r : head.regions) {
+        if (r.weight[0] == 0.0f)
+            continue;
+        for (std::size_t j = 0; j < 4; ++j)
+            if (rng() % 3 == 0) {
+                r.weight[j] = 0.0f;
+                ++holes;
+            }
+    }
+    ASSERT_GT(holes, 10u);
+    const qf::DeformMesh original = qf::make_deform_mesh(head);
+    qf::DeformMesh compacted = original;
+    const auto slots = qf::render::order_by_region_slots(compacted);
+    const qf::DeformMesh device = qf::render::permuted(compacted, slots.order);
+    const std::size_t n = original.vertex_count;
+
+    ASSERT_EQ(slots.group_begin.front(), 0u);
+    ASSERT_EQ(slots.group_begin.back(), n);
+    for (std::size_t k = 0; k <= 4; ++k) {
+        EXPECT_LT(slots.group_begin[k], slots.group_begin[k + 1]) << "no vertex with " << k;
+        for (std::uint32_t i = slots.group_begin[k]; i < slots.group_begin[k + 1]; ++i) {
+            const float* w = &device.weights[i * 16];
+            const std::uint32_t ids = device.indices[i * 4];
+            for (std::size_t j = 0; j < 4; ++j) {
+                EXPECT_EQ(w[j] != 0.0f, j < k) << "vertex " << i << " slot " << j;
+                EXPECT_EQ(((ids >> (8 * j)) & 0xffu) == 0xffu, j >= k);
+            }
+        }
+    }
+    for (std::size_t v = 0; v < n; ++v)
+        EXPECT_EQ(slots.order[slots.rank[v]], v);
+
+    std::vector<float> params(3 * qf::head_param_floats);
+    const auto axes = qf::standard_fap_axes(head.fapu);
+    for (std::size_t h = 0; h < 3; ++h)
+        qf::pack_head_params(
+            original, qf::testing::random_fdt(rng, 0.1), {}, axes,
+            std::span(params).subspan(h * qf::head_param_floats, qf::head_param_floats));
+    std::vector<float> a(3 * n * 4), b(a.size());
+    qf::deform_cpu(original, params, a, 1);
+    qf::deform_cpu(device, params, b, 1);
+    bool moved = false;
+    for (std::size_t h = 0; h < 3; ++h)
+        for (std::size_t i = 0; i < n; ++i) {
+            const float* want = &a[(h * n + slots.order[i]) * 4];
+            const float* got = &b[(h * n + i) * 4];
+            EXPECT_EQ(std::memcmp(want, got, 16), 0) << "head " << h << " vertex " << i;
+            moved = moved || want[0] != original.positions[slots.order[i] * 4];
+        }
+    EXPECT_TRUE(moved);
+}
+
+} // namespace
