@@ -1,14 +1,22 @@
 #version 450
-// Vertex normals of the deformed heads, by gathering each vertex's incident triangles from a CSR
-// adjacency built at load (no float atomics; deterministic). CPU twin: compute_normals_cpu.
-//   u_offsets  R32UI, N+1 texels     incident triangles of v: entries offsets[v] .. offsets[v+1]-1
-//   u_others   RG32UI, 1 per entry   the triangle's other two vertices (b, c) in winding order
-//   u_deformed RGBA32F, heads × N    the output of deform.comp (a texel view of its buffer)
+// Vertex normals of the deformed heads, by gathering each vertex's incident triangles as fans of
+// neighbours built at load (render/fan_adjacency.hpp; no float atomics; deterministic). CPU twin:
+// compute_normals_cpu (the same area-weighted sum over the same triangles, in another order).
+//   u_offsets  R32UI, N+1 texels     fan entries of v: offsets[v] .. offsets[v+1]-1
+//   u_fans     R32UI, 1 per entry    neighbour index; bit 31 starts a fan: u0 u1 … uk stands
+//                                    for the triangles (v, u0, u1) … (v, uk-1, uk)
+//   u_deformed RGBA32F, heads × N    the output of deform.comp (a texel view of its buffer); on
+//                                    lavapipe each read at a per-lane address is a long gather,
+//                                    which is why the fans read each neighbour once
 //   out_normal SSBO vec4, heads × N  unit normal, w = 0
+// One invocation handles one vertex for HEADS_PER_INVOCATION heads (the renderer uses 1: 8 heads
+// per invocation, the adjacency read once for all, measured no faster on lavapipe).
 layout(local_size_x_id = 0) in;
+layout(constant_id = 1) const uint HEADS_PER_INVOCATION = 8;
+const uint FAN_START = 0x80000000u;
 
 layout(set = 0, binding = 0) uniform usamplerBuffer u_offsets;
-layout(set = 0, binding = 1) uniform usamplerBuffer u_others;
+layout(set = 0, binding = 1) uniform usamplerBuffer u_fans;
 layout(set = 0, binding = 2) uniform samplerBuffer u_deformed;
 layout(set = 0, binding = 3) writeonly buffer Normals { vec4 out_normal[]; };
 
@@ -19,20 +27,37 @@ layout(push_constant) uniform Push {
 
 void main() {
     uint v = gl_GlobalInvocationID.x;
-    uint h = gl_WorkGroupID.y;
-    if (v >= pc.vertex_count || h >= pc.head_count) return;
-    int base = int(h * pc.vertex_count);
-    vec3 pv = texelFetch(u_deformed, base + int(v)).xyz;
+    if (v >= pc.vertex_count) return;
+    uint first = gl_WorkGroupID.y * HEADS_PER_INVOCATION;
+    uint heads = min(HEADS_PER_INVOCATION, pc.head_count - first);
     uint begin = texelFetch(u_offsets, int(v)).x;
     uint end = texelFetch(u_offsets, int(v) + 1).x;
-    vec3 sum = vec3(0.0);
-    for (uint e = begin; e < end; ++e) {
-        uvec2 bc = texelFetch(u_others, int(e)).xy;
-        vec3 u = texelFetch(u_deformed, base + int(bc.x)).xyz - pv;
-        vec3 w = texelFetch(u_deformed, base + int(bc.y)).xyz - pv;
-        sum += vec3(u.y * w.z - u.z * w.y, u.z * w.x - u.x * w.z, u.x * w.y - u.y * w.x);
+    vec3 pv[HEADS_PER_INVOCATION];
+    vec3 prev[HEADS_PER_INVOCATION];
+    vec3 sum[HEADS_PER_INVOCATION];
+    for (uint i = 0u; i < HEADS_PER_INVOCATION; ++i) {
+        pv[i] = i < heads ? texelFetch(u_deformed, int((first + i) * pc.vertex_count + v)).xyz
+                          : vec3(0.0);
+        prev[i] = vec3(0.0);
+        sum[i] = vec3(0.0);
     }
-    float len2 = dot(sum, sum);
-    vec3 n = len2 > 1e-30 ? sum * (1.0 / sqrt(len2)) : vec3(0.0, 0.0, 1.0);
-    out_normal[uint(base) + v] = vec4(n, 0.0);
+    for (uint e = begin; e < end; ++e) {
+        uint word = texelFetch(u_fans, int(e)).x;
+        bool starts = (word & FAN_START) != 0u;
+        int u = int(word & ~FAN_START);
+        for (uint i = 0u; i < HEADS_PER_INVOCATION; ++i) {
+            if (i >= heads) break;
+            vec3 q = texelFetch(u_deformed, int((first + i) * pc.vertex_count) + u).xyz - pv[i];
+            vec3 a = prev[i];
+            if (!starts)
+                sum[i] += vec3(a.y * q.z - a.z * q.y, a.z * q.x - a.x * q.z, a.x * q.y - a.y * q.x);
+            prev[i] = q;
+        }
+    }
+    for (uint i = 0u; i < HEADS_PER_INVOCATION; ++i) {
+        if (i >= heads) break;
+        float len2 = dot(sum[i], sum[i]);
+        vec3 n = len2 > 1e-30 ? sum[i] * (1.0 / sqrt(len2)) : vec3(0.0, 0.0, 1.0);
+        out_normal[(first + i) * pc.vertex_count + v] = vec4(n, 0.0);
+    }
 }

@@ -16,6 +16,7 @@ namespace {
 
 constexpr std::uint32_t compute_workgroup = 128;  // reference/lavapipe.md §3a: 64-512 are all fine
 constexpr std::uint32_t heads_per_invocation = 8; // per-vertex fetches amortised over 8 heads
+constexpr std::uint32_t normals_heads_per_invocation = 1;
 
 // deform.comp's optional stages (its USE_FDT, USE_FAP, USE_RIGID specialisation constants): a batch
 // whose parameters leave a stage exactly zero (or the identity) runs a pipeline without it.
@@ -71,12 +72,13 @@ public:
         deform_module_ = ctx.shader(shaders::spv_deform_comp);
         {
             auto module = ctx.shader(shaders::spv_normals_comp);
-            const std::array<std::uint32_t, 1> spec{compute_workgroup};
+            const std::array<std::uint32_t, 2> spec{compute_workgroup,
+                                                    normals_heads_per_invocation};
             normals_pipe_ = ctx.compute_pipeline(normals_pl_.get(), module, spec);
         }
-        const std::array<VkDescriptorPoolSize, 3> sizes{VkDescriptorPoolSize{texel, 3 * slots + 4},
-                                                        VkDescriptorPoolSize{storage, slots + 1},
-                                                        VkDescriptorPoolSize{storage_texel, slots}};
+        const std::array<VkDescriptorPoolSize, 3> sizes{
+            VkDescriptorPoolSize{texel, 3 * slots + 2}, VkDescriptorPoolSize{storage, slots + 1},
+            VkDescriptorPoolSize{storage_texel, slots + 1}};
         descriptors_ = vk::DescriptorAllocator(ctx, sizes, slots + 1);
         const VkDevice dev = ctx.device();
         for (std::uint32_t i = 0; i < slots; ++i) {
@@ -169,7 +171,8 @@ public:
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, normals_pl_.get(), 0, 1,
                                 &normals_set_, 0, nullptr);
         vkCmdPushConstants(cmd, normals_pl_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(np), &np);
-        vkCmdDispatch(cmd, groups_x(), count, 1);
+        vkCmdDispatch(cmd, groups_x(),
+                      (count + normals_heads_per_invocation - 1) / normals_heads_per_invocation, 1);
         barrier_targets_to_vertex(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                                   VK_ACCESS_SHADER_WRITE_BIT);
     }

@@ -1,6 +1,7 @@
 #include "render/gpu_mesh.hpp"
 
 #include "quadface/error.hpp"
+#include "render/fan_adjacency.hpp"
 
 #include <algorithm>
 #include <array>
@@ -87,11 +88,10 @@ GpuMesh upload_mesh(const vk::Context& ctx, const HeadAsset& head) {
     g.pos = make_static(ctx, std::span<const float>(g.mesh.positions), texel);
     g.weights = make_static(ctx, std::span<const float>(g.mesh.weights), texel);
     g.ids = make_static(ctx, std::span<const std::uint32_t>(g.mesh.indices), texel);
-    g.offsets = make_static(ctx, std::span<const std::uint32_t>(g.adjacency.offsets), texel);
-    std::vector<std::uint32_t> others = g.adjacency.others;
-    if (others.empty())
-        others = {0, 0};
-    g.others = make_static(ctx, std::span<const std::uint32_t>(others), texel);
+    // normals.comp reads the fans (fan_adjacency.hpp); the CPU backend the triangle list.
+    const FanAdjacency fans = build_fans(g.adjacency, g.vertex_count);
+    g.offsets = make_static(ctx, std::span<const std::uint32_t>(fans.offsets), texel);
+    g.others = make_static(ctx, std::span<const std::uint32_t>(fans.entries), texel);
     std::vector<float> albedo(4, 0.0f);
     if (g.has_albedo) {
         albedo.assign(std::size_t{g.vertex_count} * 4, 1.0f);
@@ -129,7 +129,7 @@ GpuMesh upload_mesh(const vk::Context& ctx, const HeadAsset& head) {
     g.weights_view = ctx.texel_view(g.weights, VK_FORMAT_R32G32B32A32_SFLOAT);
     g.ids_view = ctx.texel_view(g.ids, VK_FORMAT_R32G32B32A32_UINT);
     g.offsets_view = ctx.texel_view(g.offsets, VK_FORMAT_R32_UINT);
-    g.others_view = ctx.texel_view(g.others, VK_FORMAT_R32G32_UINT);
+    g.others_view = ctx.texel_view(g.others, VK_FORMAT_R32_UINT);
     g.albedo_view = ctx.texel_view(g.albedo, VK_FORMAT_R32G32B32A32_SFLOAT);
     return g;
 }

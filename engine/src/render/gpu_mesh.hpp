@@ -31,7 +31,8 @@ struct GpuMesh {
     bool has_albedo = false;
     CameraFraming framing;
 
-    vk::Buffer pos, weights, ids, offsets, others, albedo, indices;
+    vk::Buffer pos, weights, ids, albedo, indices;
+    vk::Buffer offsets, others; ///< the normals fans (fan_adjacency.hpp): offsets, entries
     vk::BufferViewHandle pos_view, weights_view, ids_view, offsets_view, others_view, albedo_view;
 };
 

@@ -1,0 +1,58 @@
+#include "render/fan_adjacency.hpp"
+
+#include "quadface/error.hpp"
+
+namespace quadface::render {
+
+FanAdjacency build_fans(const VertexAdjacency& adjacency, std::size_t vertex_count) {
+    if (vertex_count >= fan_start)
+        throw_input("too many vertices for the normals adjacency");
+    FanAdjacency out;
+    out.offsets.reserve(vertex_count + 1);
+    out.offsets.push_back(0);
+    out.entries.reserve(adjacency.others.size());
+    std::vector<std::uint32_t> b, c;
+    std::vector<bool> used;
+    for (std::size_t v = 0; v < vertex_count; ++v) {
+        b.clear();
+        c.clear();
+        for (std::uint32_t e = adjacency.offsets[v]; e < adjacency.offsets[v + 1]; ++e) {
+            b.push_back(adjacency.others[std::size_t{e} * 2]);
+            c.push_back(adjacency.others[std::size_t{e} * 2 + 1]);
+        }
+        const std::size_t k = b.size();
+        used.assign(k, false);
+        for (std::size_t done = 0; done < k;) {
+            // Start where no unused triangle leads in (an open fan's end), else anywhere (closed).
+            std::size_t start = k;
+            for (std::size_t t = 0; t < k && start == k; ++t) {
+                if (used[t])
+                    continue;
+                bool led_into = false;
+                for (std::size_t s = 0; s < k && !led_into; ++s)
+                    led_into = !used[s] && s != t && c[s] == b[t];
+                if (!led_into)
+                    start = t;
+            }
+            if (start == k)
+                for (std::size_t t = 0; t < k && start == k; ++t)
+                    if (!used[t])
+                        start = t;
+            out.entries.push_back(b[start] | fan_start);
+            for (std::size_t t = start; t != k;) {
+                used[t] = true;
+                ++done;
+                out.entries.push_back(c[t]);
+                std::size_t next = k;
+                for (std::size_t s = 0; s < k && next == k; ++s)
+                    if (!used[s] && b[s] == c[t])
+                        next = s;
+                t = next;
+            }
+        }
+        out.offsets.push_back(static_cast<std::uint32_t>(out.entries.size()));
+    }
+    return out;
+}
+
+} // namespace quadface::render

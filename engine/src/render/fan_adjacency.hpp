@@ -1,0 +1,27 @@
+#pragma once
+// The normals pass's adjacency: each vertex's incident triangles as fans of neighbours, so that a
+// neighbour shared by two consecutive triangles is read once. A fan u0, u1, …, uk stands for the
+// triangles (v, u0, u1), (v, u1, u2), …, (v, uk−1, uk) in winding order; a closed fan repeats u0
+// at its end. On lavapipe every neighbour read is a gather, so ~7 reads per vertex replace the
+// 12 of the triangle list (valence 6). No Vulkan types: tested on the CPU.
+#include "quadface/deform.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace quadface::render {
+
+inline constexpr std::uint32_t fan_start = 1u << 31; ///< this entry begins a new fan
+inline constexpr std::uint32_t fan_index_mask = fan_start - 1;
+
+struct FanAdjacency {
+    std::vector<std::uint32_t>
+        offsets; ///< vertex_count + 1: entries of v are [offsets[v], offsets[v+1])
+    std::vector<std::uint32_t> entries; ///< neighbour index, | fan_start on each fan's first
+};
+
+/// Chains every vertex's triangles (adjacency.others pairs) into fans; every triangle lands in
+/// exactly one fan. Throws Error(Input) for meshes of 2^31 vertices or more.
+FanAdjacency build_fans(const VertexAdjacency& adjacency, std::size_t vertex_count);
+
+} // namespace quadface::render
