@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package that quadface's build, tests and main job use.
+# Installs every Debian 12 package that quadface's build, tests and main job use. Run it as root
+# or as a user with sudo: it elevates only apt-get itself (a root-only machine such as a container
+# has no sudo, so the README does not put one in front).
 # Non-interactive and idempotent: packages already present are left as they are.
 set -euo pipefail
 
@@ -15,6 +17,9 @@ packages=(
   # maths, formats, images, video
   libglm-dev libeigen3-dev nlohmann-json3-dev libtinygltf-dev
   libopenimageio-dev openimageio-tools ffmpeg fonts-dejavu-core
+  # meshes: simplified LODs and vertex-cache order (issue 16), the OBJ reader of the ICT importer
+  # (issue 17)
+  libmeshoptimizer-dev libtinyobjloader-dev
   # heads: the embedded MakeHuman head and its importer
   assimp-testmodels libassimp-dev
   # tests and benchmarks
@@ -23,6 +28,12 @@ packages=(
   # playwright-core from npm with the machine's Node.js; tests/e2e/run.sh installs it)
   libcpp-httplib-dev chromium
 )
+# Node.js and npm: the browser test and the glTF Validator test (tests/gltf) install their npm
+# packages at test time from committed lock files. Debian's nodejs 18 + npm 9 do; a machine that
+# already has a node and an npm (NodeSource's nodejs bundles npm, and conflicts with Debian's npm
+# package) keeps them.
+command -v node > /dev/null || packages+=(nodejs)
+command -v npm > /dev/null || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -32,9 +43,16 @@ for p in "${packages[@]}"; do
 done
 
 if ((${#missing[@]})); then
-  sudo_cmd=()
-  if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
-  export DEBIAN_FRONTEND=noninteractive
-  "${sudo_cmd[@]}" apt-get update -q
-  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+  as_root=()
+  if [[ $(id -u) -ne 0 ]]; then
+    if ! command -v sudo > /dev/null; then
+      echo "install-deps.sh: needs root to install ${missing[*]}: run it as root, or install sudo" >&2
+      exit 1
+    fi
+    as_root=(sudo)
+  fi
+  # The lists are fetched every time packages are missing: a fresh machine or image has none.
+  "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -q
+  "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive \
+    apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
