@@ -69,3 +69,12 @@ add_test(NAME serve_e2e_chromium
         ${PROJECT_BINARY_DIR}/e2e)
 set_tests_properties(serve_e2e_chromium PROPERTIES LABELS "e2e;vulkan" TIMEOUT 300
     RUN_SERIAL TRUE)
+
+# Every head asset the importers write is valid glTF (issue 13): the Khronos glTF Validator from
+# npm (tests/gltf/package-lock.json, installed by the script into the build tree) over the
+# MakeHuman head of the build and an ICT head the script imports from ../shared/heads.
+add_test(NAME head_assets_gltf_valid
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gltf/run.sh $<TARGET_FILE:quadface>
+        ${PROJECT_BINARY_DIR}/gltf ${PROJECT_BINARY_DIR}/heads/makehuman
+        ${PROJECT_SOURCE_DIR}/../shared/heads/ict-facekit-light.tar.xz)
+set_tests_properties(head_assets_gltf_valid PROPERTIES LABELS "gltf;import" TIMEOUT 600)

@@ -27,9 +27,11 @@ def read_head_glb(path):
         acc = doc["accessors"][index]
         view = doc["bufferViews"][acc["bufferView"]]
         start = view.get("byteOffset", 0) + acc.get("byteOffset", 0)
-        size = struct.calcsize(fmt)
-        flat = struct.unpack_from("<%d%s" % (acc["count"] * width, fmt), binary, start)
-        return [flat[i:i + width] for i in range(0, len(flat), width)] if width > 1 else list(flat)
+        element = "<%d%s" % (width, fmt)
+        # Small elements (the one-byte _PART) are padded to 4 bytes with a byteStride (glTF 3.6.2.4).
+        stride = view.get("byteStride", struct.calcsize(element))
+        rows = [struct.unpack_from(element, binary, start + i * stride) for i in range(acc["count"])]
+        return rows if width > 1 else [r[0] for r in rows]
 
     pos = accessor(prim["attributes"]["POSITION"], "f", 3)
     idx = accessor(prim["indices"], "I", 1)

@@ -5,6 +5,7 @@
 #include "quadface/error.hpp"
 #include "quadface/head.hpp"
 
+#include "head/vertex_attributes.hpp"
 #include "io/json_file.hpp"
 
 #include <tiny_gltf.h>
@@ -25,6 +26,17 @@ namespace {
 
 constexpr int head_schema_version = 1;
 
+std::size_t scalar_bytes(head_file::Scalar s) { return s == head_file::Scalar::U8 ? 1 : 4; }
+int component_of(head_file::Scalar s) {
+    return s == head_file::Scalar::U8 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE
+                                      : TINYGLTF_COMPONENT_TYPE_FLOAT;
+}
+int type_of(std::size_t components) {
+    constexpr int types[] = {TINYGLTF_TYPE_SCALAR, TINYGLTF_TYPE_VEC2, TINYGLTF_TYPE_VEC3,
+                             TINYGLTF_TYPE_VEC4};
+    return types[components - 1];
+}
+
 class GlbWriter {
 public:
     explicit GlbWriter(tinygltf::Model& model) : model_(model) {
@@ -32,7 +44,7 @@ public:
     }
 
     int add(const void* data, std::size_t bytes, std::size_t count, int component, int type,
-            int target) {
+            int target, std::size_t stride = 0) {
         auto& buffer = model_.buffers[0].data;
         while (buffer.size() % 4 != 0) {
             buffer.push_back(0);
@@ -41,6 +53,7 @@ public:
         view.buffer = 0;
         view.byteOffset = buffer.size();
         view.byteLength = bytes;
+        view.byteStride = stride;
         view.target = target;
         const auto* p = static_cast<const unsigned char*>(data);
         buffer.insert(buffer.end(), p, p + bytes);
@@ -54,15 +67,31 @@ public:
         return static_cast<int>(model_.accessors.size() - 1);
     }
 
+    // One table row for `n` vertices. glTF 2.0 §3.6.2.4: every element of a vertex attribute
+    // starts on a 4-byte boundary, so elements smaller than that (a one-byte part id) are padded
+    // out with a byteStride; the Khronos validator rejects them packed.
+    int add(const head_file::VertexAttribute& a, const HeadAsset& head, std::size_t n) {
+        const std::size_t scalar = scalar_bytes(a.scalar);
+        const std::size_t element = a.components * scalar;
+        const std::size_t stride = (element + 3) / 4 * 4;
+        std::vector<unsigned char> bytes(n * stride, 0);
+        for (std::size_t v = 0; v < n; ++v) {
+            for (std::size_t k = 0; k < a.components; ++k) {
+                unsigned char* out = bytes.data() + v * stride + k * scalar;
+                const float value = a.get(head, v, k);
+                if (a.scalar == head_file::Scalar::U8) {
+                    *out = static_cast<std::uint8_t>(value);
+                } else {
+                    std::memcpy(out, &value, sizeof value);
+                }
+            }
+        }
+        return add(bytes.data(), bytes.size(), n, component_of(a.scalar), type_of(a.components),
+                   TINYGLTF_TARGET_ARRAY_BUFFER, stride == element ? 0 : stride);
+    }
+
 private:
     tinygltf::Model& model_;
-};
-
-template <typename T> struct Attr {
-    static constexpr int component = TINYGLTF_COMPONENT_TYPE_FLOAT;
-};
-template <> struct Attr<std::uint8_t> {
-    static constexpr int component = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
 };
 
 std::string part_key(Part p) { return std::string(part_name(p)); }
@@ -76,52 +105,67 @@ struct GlbReader {
     const tinygltf::Model& model;
     const std::string& file;
 
-    // The accessor's `count` elements of `components` scalars each, after checking its type,
-    // component type, count and bounds. Data written by save_head is tightly packed.
-    template <typename T>
-    std::vector<T> read(int index, int type, std::size_t components, std::size_t count,
-                        const char* what) const {
+    // Reads one table row from accessor `index` into `head` after checking the accessor's type,
+    // component type, count and bounds, and every value. Packed views (the old writer's) and
+    // strided ones (4-byte aligned elements, glTF §3.6.2.4) are both read.
+    void read(const head_file::VertexAttribute& a, int index, std::size_t count,
+              HeadAsset& head) const {
+        const std::string what = file + ": " + a.name;
         if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size()) {
-            throw_input(file + ": " + what + " accessor is missing");
+            throw_input(what + " accessor is missing");
         }
-        const auto& a = model.accessors[static_cast<std::size_t>(index)];
-        if (a.type != type || a.componentType != Attr<T>::component || a.count != count ||
-            a.bufferView < 0 || static_cast<std::size_t>(a.bufferView) >= model.bufferViews.size()) {
-            throw_input(file + ": " + what + " accessor has the wrong type or count");
+        const auto& acc = model.accessors[static_cast<std::size_t>(index)];
+        if (acc.type != type_of(a.components) || acc.componentType != component_of(a.scalar) ||
+            acc.count != count || acc.bufferView < 0 ||
+            static_cast<std::size_t>(acc.bufferView) >= model.bufferViews.size()) {
+            throw_input(what + " accessor has the wrong type or count");
         }
-        const auto& view = model.bufferViews[static_cast<std::size_t>(a.bufferView)];
+        const auto& view = model.bufferViews[static_cast<std::size_t>(acc.bufferView)];
         if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model.buffers.size()) {
-            throw_input(file + ": " + what + " names a missing buffer");
+            throw_input(what + " names a missing buffer");
         }
         const auto& buffer = model.buffers[static_cast<std::size_t>(view.buffer)].data;
-        // Bound every term by the buffer size first, so the sums and products below cannot wrap
-        // (a huge vertex_count or byteOffset would otherwise pass the end check).
-        if (count > buffer.size() / (components * sizeof(T)) || view.byteOffset > buffer.size() ||
-            a.byteOffset > buffer.size()) {
-            throw_input(file + ": " + what + " runs past the end of its buffer");
+        const std::size_t scalar = scalar_bytes(a.scalar);
+        const std::size_t element = a.components * scalar;
+        const std::size_t stride = view.byteStride != 0 ? view.byteStride : element;
+        // glTF caps byteStride at 252; with that and every term bounded by the buffer size the
+        // sums and products below cannot wrap (a huge count or byteOffset would pass the check).
+        if (stride < element || stride > 252) {
+            throw_input(what + " has a byteStride of " + std::to_string(view.byteStride) +
+                        " for " + std::to_string(element) + "-byte elements");
         }
-        const std::size_t bytes = count * components * sizeof(T);
-        const std::size_t begin = view.byteOffset + a.byteOffset;
-        if (view.byteStride != 0 && view.byteStride != components * sizeof(T)) {
-            throw_input(file + ": " + what + " is interleaved; quadface writes packed data");
+        if (count > buffer.size() || view.byteOffset > buffer.size() ||
+            acc.byteOffset > buffer.size()) {
+            throw_input(what + " runs past the end of its buffer");
         }
-        if (begin + bytes > buffer.size() || a.byteOffset + bytes > view.byteLength) {
-            throw_input(file + ": " + what + " runs past the end of its buffer");
+        const std::size_t span = count == 0 ? 0 : (count - 1) * stride + element;
+        const std::size_t begin = view.byteOffset + acc.byteOffset;
+        if (begin + span > buffer.size() || acc.byteOffset + span > view.byteLength) {
+            throw_input(what + " runs past the end of its buffer");
         }
-        std::vector<T> flat(count * components);
-        std::memcpy(flat.data(), buffer.data() + begin, bytes);
-        return flat;
-    }
-    template <typename V> void read_vectors(int index, int type, std::size_t count,
-                                            std::vector<V>& out, const char* what) const {
-        constexpr auto c = static_cast<std::size_t>(V::length());
-        const auto flat = read<float>(index, type, c, count, what);
-        out.resize(count);
-        for (std::size_t i = 0; i < count; ++i) {
-            for (std::size_t k = 0; k < c; ++k) {
-                out[i][static_cast<glm::length_t>(k)] = flat[i * c + k];
+        a.resize(head, count);
+        for (std::size_t v = 0; v < count; ++v) {
+            for (std::size_t k = 0; k < a.components; ++k) {
+                const unsigned char* in = buffer.data() + begin + v * stride + k * scalar;
+                float value = 0.0f;
+                if (a.scalar == head_file::Scalar::U8) {
+                    value = static_cast<float>(*in);
+                } else {
+                    std::memcpy(&value, in, sizeof value);
+                }
+                if (const char* problem = a.check(value)) {
+                    throw_input(what + " " + problem + " (" + format_value(value) +
+                                " at vertex " + std::to_string(v) + ")");
+                }
+                a.set(head, v, k, value);
             }
         }
+    }
+
+    static std::string format_value(float value) {
+        std::ostringstream out;
+        out << value;
+        return out.str();
     }
 };
 
@@ -151,16 +195,24 @@ double read_positive(const nlohmann::json& obj, const char* key, const std::stri
 } // namespace
 
 void save_head(const HeadAsset& head, const std::string& dir) {
+    using head_file::Presence;
     const HeadMesh& mesh = head.mesh;
     const std::size_t n = mesh.vertex_count();
-    if (n == 0 || mesh.indices.empty() || mesh.parts.size() != n || mesh.normals.size() != n) {
-        throw Error(ErrorKind::Runtime, dir + ": head '" + head.name +
-                                            "' has an incomplete mesh (positions, normals, parts)");
-    }
     const bool derived = !head.regions.empty();
-    if (derived && (head.regions.size() != n || head.influences.size() != n ||
-                    head.rigid.jaw_weight.size() != n || head.rigid.head_weight.size() != n)) {
-        throw Error(ErrorKind::Runtime, dir + ": derived per-vertex data does not match the mesh");
+    for (const auto& a : head_file::vertex_attributes()) {
+        const std::size_t size = a.size(head);
+        if (a.presence == Presence::Mesh && (n == 0 || size != n)) {
+            throw Error(ErrorKind::Runtime, dir + ": head '" + head.name +
+                                                "' has an incomplete mesh (" + a.name + ")");
+        }
+        if (a.presence == Presence::Derived && derived && size != n) {
+            throw Error(ErrorKind::Runtime, dir + ": derived per-vertex data " + a.name +
+                                                " does not match the mesh");
+        }
+    }
+    if (mesh.indices.empty()) {
+        throw Error(ErrorKind::Runtime,
+                    dir + ": head '" + head.name + "' has an incomplete mesh (no triangles)");
     }
     std::error_code ec;
     fs::create_directories(dir, ec);
@@ -174,64 +226,23 @@ void save_head(const HeadAsset& head, const std::string& dir) {
     GlbWriter w(model);
     tinygltf::Primitive prim;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
-    const int array = TINYGLTF_TARGET_ARRAY_BUFFER;
-    const int pos = w.add(mesh.positions.data(), n * 12, n, TINYGLTF_COMPONENT_TYPE_FLOAT,
-                          TINYGLTF_TYPE_VEC3, array);
+    for (const auto& a : head_file::vertex_attributes()) {
+        const bool write = a.presence == Presence::Mesh ||
+                           (a.presence == Presence::Optional && a.size(head) == n) ||
+                           (a.presence == Presence::Derived && derived);
+        if (write) {
+            prim.attributes[a.name] = w.add(a, head, n);
+        }
+    }
+    // glTF requires the bounds of POSITION (§3.7.2.1).
     glm::vec3 lo(1e30f), hi(-1e30f);
     for (const auto& p : mesh.positions) {
         lo = glm::min(lo, p);
         hi = glm::max(hi, p);
     }
-    model.accessors[static_cast<std::size_t>(pos)].minValues = {lo.x, lo.y, lo.z};
-    model.accessors[static_cast<std::size_t>(pos)].maxValues = {hi.x, hi.y, hi.z};
-    prim.attributes["POSITION"] = pos;
-    prim.attributes["NORMAL"] = w.add(mesh.normals.data(), n * 12, n,
-                                      TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, array);
-    if (mesh.uvs.size() == n) {
-        prim.attributes["TEXCOORD_0"] = w.add(mesh.uvs.data(), n * 8, n,
-                                              TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2,
-                                              array);
-    }
-    if (mesh.albedo.size() == n) {
-        prim.attributes["COLOR_0"] = w.add(mesh.albedo.data(), n * 12, n,
-                                           TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3,
-                                           array);
-    }
-    std::vector<std::uint8_t> parts(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        parts[i] = static_cast<std::uint8_t>(mesh.parts[i]);
-    }
-    prim.attributes["_PART"] = w.add(parts.data(), n, n, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                                     TINYGLTF_TYPE_SCALAR, array);
-    if (derived) {
-        std::vector<std::uint8_t> rid(n * 4), fid(n * 8);
-        std::vector<float> rw(n * 4), fw(n * 8);
-        for (std::size_t i = 0; i < n; ++i) {
-            for (std::size_t k = 0; k < 4; ++k) {
-                rid[i * 4 + k] = head.regions[i].region[k];
-                rw[i * 4 + k] = head.regions[i].weight[k];
-            }
-            for (std::size_t k = 0; k < 8; ++k) {
-                fid[(k / 4) * n * 4 + i * 4 + k % 4] = head.influences[i].fap[k];
-                fw[(k / 4) * n * 4 + i * 4 + k % 4] = head.influences[i].weight[k];
-            }
-        }
-        const int ub = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, fl = TINYGLTF_COMPONENT_TYPE_FLOAT;
-        prim.attributes["_REGION_IDS"] = w.add(rid.data(), n * 4, n, ub, TINYGLTF_TYPE_VEC4, array);
-        prim.attributes["_REGION_WEIGHTS"] =
-            w.add(rw.data(), n * 16, n, fl, TINYGLTF_TYPE_VEC4, array);
-        prim.attributes["_FAP_IDS_0"] = w.add(fid.data(), n * 4, n, ub, TINYGLTF_TYPE_VEC4, array);
-        prim.attributes["_FAP_IDS_1"] =
-            w.add(fid.data() + n * 4, n * 4, n, ub, TINYGLTF_TYPE_VEC4, array);
-        prim.attributes["_FAP_WEIGHTS_0"] =
-            w.add(fw.data(), n * 16, n, fl, TINYGLTF_TYPE_VEC4, array);
-        prim.attributes["_FAP_WEIGHTS_1"] =
-            w.add(fw.data() + n * 4, n * 16, n, fl, TINYGLTF_TYPE_VEC4, array);
-        prim.attributes["_JAW_WEIGHT"] = w.add(head.rigid.jaw_weight.data(), n * 4, n, fl,
-                                               TINYGLTF_TYPE_SCALAR, array);
-        prim.attributes["_HEAD_WEIGHT"] = w.add(head.rigid.head_weight.data(), n * 4, n, fl,
-                                                TINYGLTF_TYPE_SCALAR, array);
-    }
+    auto& position = model.accessors[static_cast<std::size_t>(prim.attributes.at("POSITION"))];
+    position.minValues = {lo.x, lo.y, lo.z};
+    position.maxValues = {hi.x, hi.y, hi.z};
     prim.indices = w.add(mesh.indices.data(), mesh.indices.size() * 4, mesh.indices.size(),
                          TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
                          TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
@@ -348,26 +359,18 @@ HeadAsset load_head(const std::string& dir) {
         return it == prim.attributes.end() ? -1 : it->second;
     };
     HeadMesh& mesh = head.mesh;
-    r.read_vectors(attr("POSITION"), TINYGLTF_TYPE_VEC3, n, mesh.positions, "POSITION");
-    r.read_vectors(attr("NORMAL"), TINYGLTF_TYPE_VEC3, n, mesh.normals, "NORMAL");
-    if (attr("TEXCOORD_0") >= 0) {
-        r.read_vectors(attr("TEXCOORD_0"), TINYGLTF_TYPE_VEC2, n, mesh.uvs, "TEXCOORD_0");
-    }
-    if (attr("COLOR_0") >= 0) {
-        r.read_vectors(attr("COLOR_0"), TINYGLTF_TYPE_VEC3, n, mesh.albedo, "COLOR_0");
-    }
-    for (const auto& p : mesh.positions) {
-        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-            throw_input(glb_file + ": POSITION holds a non-finite value");
+    using head_file::Presence;
+    // The mesh rows now; the derived ones once the feature points are known to be there.
+    const auto read_rows = [&](bool derived_rows) {
+        for (const auto& a : head_file::vertex_attributes()) {
+            if ((a.presence == Presence::Derived) != derived_rows ||
+                (a.presence == Presence::Optional && attr(a.name.c_str()) < 0)) {
+                continue;
+            }
+            r.read(a, attr(a.name.c_str()), n, head);
         }
-    }
-    const auto parts = r.read<std::uint8_t>(attr("_PART"), TINYGLTF_TYPE_SCALAR, 1, n, "_PART");
-    for (const auto p : parts) {
-        if (p >= part_count) {
-            throw_input(glb_file + ": _PART holds an unknown part " + std::to_string(p));
-        }
-        mesh.parts.push_back(static_cast<Part>(p));
-    }
+    };
+    read_rows(false);
     if (prim.indices < 0 ||
         static_cast<std::size_t>(prim.indices) >= model.accessors.size()) {
         throw_input(glb_file + ": the mesh has no index accessor");
@@ -481,53 +484,16 @@ HeadAsset load_head(const std::string& dir) {
     head.rigid.eye_centre[1] = glm::vec3(at(rg, "eye_centre_right", dw + ".rigid"));
     head.rigid.head_pivot = glm::vec3(at(rg, "head_pivot", dw + ".rigid"));
 
-    const int v4 = TINYGLTF_TYPE_VEC4, sc = TINYGLTF_TYPE_SCALAR;
-    const auto rid = r.read<std::uint8_t>(attr("_REGION_IDS"), v4, 4, n, "_REGION_IDS");
-    const auto rw = r.read<float>(attr("_REGION_WEIGHTS"), v4, 4, n, "_REGION_WEIGHTS");
-    const auto fid0 = r.read<std::uint8_t>(attr("_FAP_IDS_0"), v4, 4, n, "_FAP_IDS_0");
-    const auto fid1 = r.read<std::uint8_t>(attr("_FAP_IDS_1"), v4, 4, n, "_FAP_IDS_1");
-    const auto fw0 = r.read<float>(attr("_FAP_WEIGHTS_0"), v4, 4, n, "_FAP_WEIGHTS_0");
-    const auto fw1 = r.read<float>(attr("_FAP_WEIGHTS_1"), v4, 4, n, "_FAP_WEIGHTS_1");
-    const auto jw = r.read<float>(attr("_JAW_WEIGHT"), sc, 1, n, "_JAW_WEIGHT");
-    const auto hw = r.read<float>(attr("_HEAD_WEIGHT"), sc, 1, n, "_HEAD_WEIGHT");
-    head.regions.resize(n);
-    head.influences.resize(n);
-    head.rigid.jaw_weight.resize(n);
-    head.rigid.head_weight.resize(n);
-    auto unit_weight = [&](float w, const char* what) {
-        if (!std::isfinite(w) || w < 0.0f || w > 1.0f + 1e-5f) {
-            throw_input(glb_file + ": " + what + " holds a weight outside [0, 1]");
-        }
-        return w;
-    };
+    read_rows(true);
     for (std::size_t i = 0; i < n; ++i) {
         float sum = 0.0f;
-        for (std::size_t k = 0; k < 4; ++k) {
-            const auto id = rid[i * 4 + k];
-            if (id != no_region && id >= region_count) {
-                throw_input(glb_file + ": _REGION_IDS holds an unknown region");
-            }
-            head.regions[i].region[k] = id;
-            head.regions[i].weight[k] =
-                unit_weight(rw[i * 4 + k], "_REGION_WEIGHTS");
-            sum += head.regions[i].weight[k];
+        for (const float w : head.regions[i].weight) {
+            sum += w;
         }
         if (sum > 1.0f + 1e-4f) {
             throw_input(glb_file + ": region weights of vertex " + std::to_string(i) +
                         " sum to more than 1");
         }
-        for (std::size_t k = 0; k < 8; ++k) {
-            const auto id = (k < 4 ? fid0 : fid1)[i * 4 + k % 4];
-            const float weight = (k < 4 ? fw0 : fw1)[i * 4 + k % 4];
-            if (id != no_fap && id >= fap_count) {
-                throw_input(glb_file + ": _FAP_IDS holds an unknown FAP");
-            }
-            head.influences[i].fap[k] = id;
-            head.influences[i].weight[k] =
-                unit_weight(weight, "_FAP_WEIGHTS");
-        }
-        head.rigid.jaw_weight[i] = unit_weight(jw[i], "_JAW_WEIGHT");
-        head.rigid.head_weight[i] = unit_weight(hw[i], "_HEAD_WEIGHT");
     }
     return head;
 }
