@@ -375,8 +375,8 @@ std::vector<Case> catalogue() {
         // -- outputs --
         {"OutputIsADirectory", {{"c.json", corr}, {"out/keep.txt", "x"}}, "fit c.json -o out", 2,
          {"out", "is a directory"}},
-        {"OutputDirectoryMissing", {{"c.json", corr}}, "fit c.json -o nodir/out.json", 2,
-         {"nodir/out.json", "does not exist"}},
+        {"OutputFolderUnderAFile", {{"c.json", corr}}, "fit c.json -o c.json/nodir/out.json", 2,
+         {"c.json/nodir/out.json", "c.json is not a directory"}},
         {"OutputParentIsAFile", {{"c.json", corr}}, "fit c.json -o c.json/out.json", 2,
          {"c.json/out.json"}},
         // Root may write anywhere on a normal file system, but not into /proc.
@@ -401,7 +401,9 @@ std::vector<Case> catalogue() {
          2, {"out/head.json", "is a directory"}},
 
         // -- info: head directories --
-        {"InfoNoHead", {}, "info", 2, {"expected one head directory"}},
+        // `info` alone describes the embedded head (newcomer_test.cpp).
+        {"InfoTwoHeads", {}, "info a b", 2, {"at most one head directory"}},
+        {"InfoHeadTwice", {}, "info a --head b", 2, {"not both"}},
         {"InfoNotADirectory", {}, "info nothere", 2, {"nothere", "not a head directory"}},
         {"InfoEmptyDirectory", {{"h/readme.txt", "x"}}, "info h", 2,
          {"h/head.json", "not found"}},

@@ -108,8 +108,10 @@ TEST_F(FapCli, BadInputIsOneLineAndLeavesNoFile) {
     EXPECT_NE(err.find("'grumpy' is not an expression"), std::string::npos) << err;
     EXPECT_EQ(run("fap smile --t -1 -o " + out.string(), &err), 2);
     EXPECT_EQ(run("fap smile --t nan -o " + out.string(), &err), 2);
-    EXPECT_EQ(run("fap smile -o " + (dir_ / "missing" / "x.fap").string(), &err), 2);
-    EXPECT_NE(err.find("does not exist"), std::string::npos) << err;
+    // A folder cannot be made under a file (missing folders are made, issue 13).
+    std::ofstream(dir_ / "a_file") << "x";
+    EXPECT_EQ(run("fap smile -o " + (dir_ / "a_file" / "missing" / "x.fap").string(), &err), 2);
+    EXPECT_NE(err.find("is not a directory"), std::string::npos) << err;
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1);
     EXPECT_FALSE(fs::exists(out));
 }

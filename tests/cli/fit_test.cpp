@@ -269,7 +269,8 @@ TEST_F(FitCli, BadInputsExitTwoNamingFileAndProblem) {
     expect_bad("dims.json -o out.json", {"dims.json", "points[12].neutral", "2 numbers"});
 
     write(dir_ / "c.json", good_json());
-    expect_bad("c.json -o nowhere/out.json", {"nowhere/out.json", "does not exist"}, "");
+    expect_bad("c.json -o c.json/nowhere/out.json", {"c.json/nowhere/out.json", "not a directory"},
+               "");
     fs::create_directory(dir_ / "locked");
     fs::permissions(dir_ / "locked", fs::perms::owner_read | fs::perms::owner_exec);
     if (::geteuid() != 0) { // root writes anywhere

@@ -34,6 +34,7 @@ Result run(const std::string& args, const std::string& env = "") {
 TEST(JobsCli, BadArgumentsFailBeforeRenderingAndLeaveNothing) {
     const auto dir = fresh_dir("badargs");
     const std::string d = dir.string();
+    std::ofstream(dir / "a_file") << "x"; // no folder can be made under it
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"turntable -o " + d + "/t.png", "####"},                    // no placeholder
         {"turntable -o " + d + "/t_##_##.png", "more than one"},     // two placeholders
@@ -41,7 +42,7 @@ TEST(JobsCli, BadArgumentsFailBeforeRenderingAndLeaveNothing) {
         {"turntable -o " + d + "/t_####.png --frames -3", ">= 0"},
         {"turntable -o " + d + "/t_####.png --frame-count 10 --frames 1-11", "outside"},
         {"turntable -o " + d + "/t_####.gifx", "extension"},
-        {"turntable -o " + d + "/nodir/t_####.png", "does not exist"},
+        {"turntable -o " + d + "/a_file/t_####.png", "is not a directory"},
         {"turntable --video " + d + "/t.avi", "video extension"},
         {"turntable", "no output"},
         {"turntable -o " + d + "/t_####.png --motion spin", "--motion"},
@@ -59,6 +60,7 @@ TEST(JobsCli, BadArgumentsFailBeforeRenderingAndLeaveNothing) {
         EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
         EXPECT_NE(r.out.find(expected), std::string::npos) << args << "\n" << r.out;
     }
+    fs::remove(dir / "a_file");
     EXPECT_TRUE(fs::is_empty(dir));
     fs::remove_all(dir);
 }

@@ -223,8 +223,11 @@ TEST(FapStreamDialects, HeaderlessStream) {
     const FapStream s = parse_fap_stream(text, "dir/example2.fap");
     EXPECT_EQ(s.name, "example2");
     EXPECT_EQ(s.fps, 25.0);
+    EXPECT_TRUE(s.fps_assumed) << "the 25 fps is assumed, not read";
     ASSERT_EQ(s.frames.size(), 2u);
     EXPECT_EQ(value_of(s.frames[1], 48), 200);
+    EXPECT_FALSE(parse_fap_stream("2.1 x 25 1\n" + mask_line({48}) + "\n0 100\n", "h.fap")
+                     .fps_assumed);
 }
 
 TEST(FapStreamDialects, DecimalValuesAndAbsoluteFrameNumbers) {

@@ -2,6 +2,7 @@
 // feature points over a flat-shaded front and profile view (a CPU rasteriser, for checking FDPs
 // by eye; the real renderer is the Vulkan one).
 #include "cli.hpp"
+#include "scene.hpp"
 
 #include "quadface/error.hpp"
 #include "quadface/head.hpp"
@@ -159,12 +160,21 @@ void write_overlay(const HeadAsset& head, const std::string& path, int size) {
 }
 
 int run_info(const Args& args) {
-    if (args.positional().size() != 1) {
-        throw_usage("expected one head directory (made by 'quadface import')");
+    if (args.positional().size() > 1) {
+        throw_usage("expected at most one head directory (made by 'quadface import')");
     }
-    const std::string dir = args.positional()[0];
-    if (!fs::is_directory(dir)) {
-        throw_input(dir + ": not a head directory");
+    if (args.positional().size() == 1 && args.has("head")) {
+        throw_usage("give the head directory once: as HEAD_DIR or as --head, not both");
+    }
+    // Like every other command: the named head, else --head, $QUADFACE_HEAD or the embedded one.
+    std::string dir;
+    if (args.positional().size() == 1) {
+        dir = args.positional()[0];
+        if (!fs::is_directory(dir)) {
+            throw_input(dir + ": not a head directory");
+        }
+    } else {
+        dir = scene_head_dir(args);
     }
     const HeadAsset head = load_head(dir);
     const auto& mesh = head.mesh;
@@ -253,8 +263,10 @@ int run_info(const Args& args) {
 const Registrar info_command{Command{
     "info",
     "describe a head asset: counts, parts, FAPUs, FDP coverage (--overlay draws the FDPs)",
-    "quadface info HEAD_DIR [--json] [--overlay out.png] [--overlay-size N]",
+    "quadface info [HEAD_DIR | --head DIR] [--json] [--overlay out.png] [--overlay-size N] "
+    "(default: $QUADFACE_HEAD, else the embedded MakeHuman head)",
     {
+        {"head", true, "head directory (the same as HEAD_DIR)"},
         {"overlay", true, "write a labelled front + profile view of the feature points"},
         {"overlay-size", true, "pixels per view (default 900)"},
     },

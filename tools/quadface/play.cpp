@@ -19,9 +19,15 @@ int run_play(const Args& args) {
     if (args.positional().size() != 1) {
         throw_usage("expected one FAP stream (IN.fap)");
     }
-    const FapStream stream = read_fap_stream(args.positional().front());
+    const std::string& input = args.positional().front();
+    const FapStream stream = read_fap_stream(input);
     if (stream.frames.empty()) {
-        throw_input(args.positional().front() + ": the stream has no frames");
+        throw_input(input + ": the stream has no frames");
+    }
+    if (stream.fps_assumed && !args.has("quiet")) {
+        // A headerless stream (SEMAINE's) gives no rate: 25 fps is a guess the user should know.
+        std::fprintf(stderr, "play: %s has no header line; its frame rate is assumed to be %g fps\n",
+                     input.c_str(), stream.fps);
     }
     const auto width = static_cast<std::uint32_t>(args.get_int("width", 512, 16, 8192));
     const auto height = static_cast<std::uint32_t>(args.get_int("height", width, 16, 8192));
@@ -71,8 +77,9 @@ int run_play(const Args& args) {
         write_fap_values(*values_path, stream.fps, played);
     }
     print_summary(args, "play", report,
-                  {{"input", args.positional().front()},
+                  {{"input", input},
                    {"stream_fps", stream.fps},
+                   {"fps_assumed", stream.fps_assumed},
                    {"ignored_faps", dropped}});
     return 0;
 }

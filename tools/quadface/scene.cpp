@@ -58,7 +58,7 @@ void apply_look_options(const Args& args, RendererOptions& options,
     options.samples = static_cast<unsigned>(samples);
 }
 
-HeadAsset load_scene_head(const Args& args) {
+std::string scene_head_dir(const Args& args) {
     std::string dir;
     if (auto given = args.get("head")) {
         dir = *given;
@@ -76,8 +76,10 @@ HeadAsset load_scene_head(const Args& args) {
     if (!fs::is_directory(dir)) {
         throw_input(dir + ": not a head directory (make one with 'quadface import')");
     }
-    return load_head(dir);
+    return dir;
 }
+
+HeadAsset load_scene_head(const Args& args) { return load_head(scene_head_dir(args)); }
 
 FdtLibrary load_scene_library(const Args& args) {
     if (auto given = args.get("fdt")) {

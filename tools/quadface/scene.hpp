@@ -26,6 +26,8 @@ void apply_look_options(const Args& args, RendererOptions& options,
 /// (<build>/heads/makehuman).
 /// Error(Input) telling how to make one when there is none.
 HeadAsset load_scene_head(const Args& args);
+/// The directory load_scene_head reads, checked to be a directory.
+std::string scene_head_dir(const Args& args);
 /// --fdt (a file or a directory of FDT files), else scenes/fdt when it exists, else empty (only
 /// "neutral" is then known).
 FdtLibrary load_scene_library(const Args& args);

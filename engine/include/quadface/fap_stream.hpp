@@ -13,6 +13,9 @@ namespace quadface {
 struct FapStream {
     std::string name = "quadface"; ///< header name field
     double fps = 25.0;
+    /// True when the stream had no header line (SEMAINE's files): `fps` is then the assumed 25,
+    /// not a rate the file gave, and a player should say so.
+    bool fps_assumed = false;
     std::vector<FapFrame> frames;  ///< values are integers in FAP units
 };
 

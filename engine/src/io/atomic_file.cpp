@@ -32,34 +32,62 @@ void check_output_path(const fs::path& path) {
     if (fs::is_directory(path, ec)) {
         throw Error(ErrorKind::Output, path.string() + ": output path is a directory");
     }
+    // Missing folders are made when the first file is written (create_output_parent), as batch
+    // renderers do; here only the nearest folder that exists must be one and take new entries.
+    // Nothing is created yet, so a run that fails on bad input before rendering leaves nothing.
     fs::path dir = path.parent_path();
     if (dir.empty()) {
         dir = ".";
     }
-    if (!fs::is_directory(dir, ec)) {
-        throw Error(ErrorKind::Output,
-                    path.string() + ": output directory " + dir.string() + " does not exist");
+    fs::path existing = dir;
+    while (!fs::exists(fs::symlink_status(existing, ec))) {
+        const fs::path up = existing.parent_path();
+        if (up.empty() || up == existing) {
+            existing = "."; // a relative path whose first folder is missing
+            break;
+        }
+        existing = up;
     }
-    if (::access(dir.c_str(), W_OK) != 0) {
+    if (!fs::is_directory(existing, ec)) {
+        throw Error(ErrorKind::Output, path.string() + ": " + existing.string() +
+                                           " is not a directory, so the output cannot go under it");
+    }
+    if (::access(existing.c_str(), W_OK) != 0) {
         throw Error(ErrorKind::Output,
-                    path.string() + ": output directory " + dir.string() + " is not writable");
+                    path.string() + ": output directory " + existing.string() + " is not writable");
     }
     // access() says yes to root for every directory, /proc and read-only mounts included; only
     // creating a file tells, and it must be known before minutes of rendering, not after.
-    const fs::path probe = temporary_sibling(path);
+    const fs::path probe =
+        existing == dir ? temporary_sibling(path) : temporary_sibling(existing / ".quadface-probe");
     const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
     if (fd < 0) {
         const int error = errno;
         throw Error(ErrorKind::Output, path.string() + ": cannot create files in output directory " +
-                                           dir.string() + ": " + std::strerror(error));
+                                           existing.string() + ": " + std::strerror(error));
     }
     ::close(fd);
     ::unlink(probe.c_str());
 }
 
+void create_output_parent(const fs::path& path) {
+    const fs::path dir = path.parent_path();
+    if (dir.empty()) {
+        return;
+    }
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    // Another encoder thread may have made it meanwhile: what counts is that it is there now.
+    if (!fs::is_directory(dir)) {
+        throw Error(ErrorKind::Output, path.string() + ": cannot create output directory " +
+                                           dir.string() + ": " + ec.message());
+    }
+}
+
 void write_atomically_via(const fs::path& path,
                           const std::function<void(const fs::path&)>& write) {
     check_output_path(path);
+    create_output_parent(path);
     const fs::path temp = temporary_sibling(path);
     try {
         write(temp);

@@ -98,6 +98,7 @@ VideoWriter::VideoWriter(fs::path path, int width, int height, VideoOptions opti
     const std::string muxer = muxer_for(path_);
     check_video_output(path_);
     const std::string ffmpeg = find_on_path("ffmpeg");
+    create_output_parent(path_); // only now that a first frame exists (atomic_file.hpp)
     temp_ = path_;
     temp_ += ".tmp-" + std::to_string(::getpid());
     // The log lives outside the output folder, so that folder only ever holds finished files

@@ -322,7 +322,8 @@ FapStream parse_fap_stream(std::string_view text, std::string_view source) {
     std::size_t index = 0;
     std::size_t header_line = 0;
     if (FapReader::is_mask_line(lines[0])) {
-        // Headerless (SEMAINE): name the stream after the file.
+        // Headerless (SEMAINE): name the stream after the file; the rate is the default's.
+        stream.fps_assumed = true;
         stream.name = std::filesystem::path(std::string(source)).stem().string();
         if (stream.name.empty()) {
             stream.name = "quadface";
