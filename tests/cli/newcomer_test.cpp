@@ -54,6 +54,7 @@ TEST(Newcomer, InfoWithoutAHeadDescribesTheEmbeddedOne) {
     const CliResult both = run_quadface("info a --head b");
     EXPECT_EQ(both.code, 2) << both.out;
     EXPECT_NE(both.out.find("not both"), std::string::npos) << both.out;
+    fs::remove_all(bare);
 }
 
 // Headerless (SEMAINE) stream: a mask line first. Two frames moving FAP 3 (open_jaw).
@@ -101,6 +102,7 @@ TEST(Newcomer, MissingOutputFoldersAreCreated) {
         EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
         EXPECT_EQ(entry.path().string().find("probe"), std::string::npos) << entry.path();
     }
+    fs::remove_all(dir);
 }
 
 TEST(Newcomer, ARunThatFailsOnBadInputCreatesNoFolder) {
@@ -131,6 +133,7 @@ TEST(Newcomer, ARunThatFailsOnBadInputCreatesNoFolder) {
     }
     std::sort(left.begin(), left.end());
     EXPECT_EQ(left, (std::vector<std::string>{"broken.fap"})) << "a failed run made a folder";
+    fs::remove_all(dir);
 }
 
 TEST(Newcomer, OutputPlacesThatCannotBeFoldersAreRefused) {
@@ -173,6 +176,7 @@ TEST(Newcomer, OutputPlacesThatCannotBeFoldersAreRefused) {
         EXPECT_NE(r.out.find("not writable"), std::string::npos) << r.out;
         EXPECT_FALSE(fs::exists(dir / "locked" / "new"));
     }
+    fs::remove_all(dir);
 }
 
 TEST(Newcomer, AHeaderlessStreamSaysItsFrameRateIsAssumed) {
@@ -215,6 +219,7 @@ TEST(Newcomer, AHeaderlessStreamSaysItsFrameRateIsAssumed) {
             .out);
     EXPECT_EQ(given_json["fps_assumed"], false);
     EXPECT_EQ(given_json["stream_fps"], 10.0);
+    fs::remove_all(dir);
 }
 
 } // namespace

@@ -154,6 +154,22 @@ TEST(HeadFile, AssetsWithPackedPartsStillLoad) {
     const HeadAsset back = load_head(again.string());
     EXPECT_EQ(back.mesh.parts, head.mesh.parts);
     EXPECT_EQ(back.mesh.positions, head.mesh.positions);
+
+    // An asset from before a row existed (here: one without _JAW_WEIGHT) says what to do.
+    std::string older = glb;
+    const auto name = older.find("\"_JAW_WEIGHT\"");
+    ASSERT_NE(name, std::string::npos);
+    older.replace(name, 13, "\"_JAW_WEIGHX\"");
+    std::ofstream(dir / "head.glb", std::ios::binary | std::ios::trunc) << older;
+    try {
+        (void)load_head(dir.string());
+        ADD_FAILURE() << "an asset without _JAW_WEIGHT loaded";
+    } catch (const Error& e) {
+        EXPECT_NE(
+            std::string(e.what()).find("_JAW_WEIGHT accessor is missing (re-run 'quadface import'"),
+            std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(HeadFile, BadValuesNameTheAttributeAndTheVertex) {

@@ -112,7 +112,9 @@ struct GlbReader {
               HeadAsset& head) const {
         const std::string what = file + ": " + a.name;
         if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size()) {
-            throw_input(what + " accessor is missing");
+            // Also what an asset written before a row was added says.
+            throw_input(what + " accessor is missing (re-run 'quadface import' to rewrite " +
+                        "the head)");
         }
         const auto& acc = model.accessors[static_cast<std::size_t>(index)];
         if (acc.type != type_of(a.components) || acc.componentType != component_of(a.scalar) ||

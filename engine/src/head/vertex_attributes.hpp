@@ -1,7 +1,9 @@
 #pragma once
 // The per-vertex attributes of head.glb as ONE table: save_head writes every row and load_head
 // reads every row, so the two cannot drift apart. A new per-vertex attribute is one row in
-// vertex_attributes.cpp (and its field in HeadAsset); nothing in head_io.cpp changes.
+// vertex_attributes.cpp (and its field in HeadAsset); nothing in head_io.cpp changes. Assets
+// written before a row existed lack it: a Mesh or Derived row then fails to load with "accessor
+// is missing (re-run 'quadface import')", an Optional row loads as empty.
 #include "quadface/head.hpp"
 
 #include <cstddef>
