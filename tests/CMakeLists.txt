@@ -55,8 +55,10 @@ if(QUADFACE_SERVE_TESTS)
         GTest::gtest_main)
     target_compile_definitions(quadface_serve_tests PRIVATE
         QUADFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        QUADFACE_BINARY="$<TARGET_FILE:quadface>"
         QUADFACE_MAKEHUMAN_HEAD_DIR="${PROJECT_BINARY_DIR}/heads/makehuman")
-    add_dependencies(quadface_serve_tests quadface_default_head)
+    # The agreement test runs the quadface binary beside the in-process ServeApp.
+    add_dependencies(quadface_serve_tests quadface quadface_default_head)
     quadface_warnings(quadface_serve_tests)
     gtest_discover_tests(quadface_serve_tests PROPERTIES LABELS "vulkan;serve"
         DISCOVERY_TIMEOUT 60)

@@ -122,8 +122,9 @@ ServeApp::ServeApp(const ServeOptions& options) : options_(options), queue_(opti
             name = base + "-" + std::to_string(k);
         }
         state->name = name;
-        state->neutral =
-            make_neutral_face(state->asset.fdp_positions, state->asset.frame, state->asset.fapu);
+        // With each feature point's region weights, as quadface fap and check build it:
+        // fdt_to_fap and the conformity check branch on them.
+        state->neutral = make_neutral_face(state->asset);
         state->renderer_options = options_.renderer;
         state->renderer_options.fap_axes = standard_fap_axes(state->asset.fapu);
         heads_.push_back(std::move(state));
