@@ -1,6 +1,8 @@
 # Every module of the engine lives in engine/src/<module>/; sources are picked up by glob so that
 # adding a file to a module needs no edit here.
 file(GLOB_RECURSE QUADFACE_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# src/app/ is the application layer above the engine: a library of its own (src/app/CMakeLists.txt).
+list(FILTER QUADFACE_ENGINE_SOURCES EXCLUDE REGEX "/src/app/")
 
 add_library(quadface_engine STATIC ${QUADFACE_ENGINE_SOURCES})
 target_include_directories(quadface_engine
@@ -27,3 +29,7 @@ quadface_embed_shaders(quadface_engine
 # reference within a tolerance); everything else keeps ISO C++'s -ffp-contract=off.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/deform/deform_simd.cpp
     PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast" SKIP_UNITY_BUILD_INCLUSION ON)
+
+# The application layer: the scene, name -> blend, reports, job files, frame patterns, progress,
+# sequences and the user jobs, shared by the command line and serve (issue 17).
+add_subdirectory(src/app)

@@ -4,7 +4,7 @@ include(GoogleTest)
 # Unit tests: no device needed. One executable for all of tests/unit/*_test.cpp.
 file(GLOB QUADFACE_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
 add_executable(quadface_unit_tests ${QUADFACE_UNIT_TESTS})
-target_link_libraries(quadface_unit_tests PRIVATE quadface_engine quadface_import
+target_link_libraries(quadface_unit_tests PRIVATE quadface_app quadface_import
     nlohmann_json::nlohmann_json
     Eigen3::Eigen GTest::gtest GTest::gtest_main)
 target_include_directories(quadface_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src
@@ -36,7 +36,7 @@ endif()
 file(GLOB QUADFACE_GPU_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*_test.cpp)
 if(QUADFACE_GPU_TESTS)
     add_executable(quadface_gpu_tests ${QUADFACE_GPU_TESTS})
-    target_link_libraries(quadface_gpu_tests PRIVATE quadface_engine GTest::gtest GTest::gtest_main)
+    target_link_libraries(quadface_gpu_tests PRIVATE quadface_app GTest::gtest GTest::gtest_main)
     target_include_directories(quadface_gpu_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
     target_compile_definitions(quadface_gpu_tests PRIVATE
         QUADFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

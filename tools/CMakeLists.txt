@@ -15,7 +15,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 file(GLOB QUADFACE_SERVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/serve/*.cpp)
 add_library(quadface_serve STATIC ${QUADFACE_SERVE_SOURCES})
 target_include_directories(quadface_serve PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/serve)
-target_link_libraries(quadface_serve PUBLIC quadface_engine nlohmann_json::nlohmann_json
+target_link_libraries(quadface_serve PUBLIC quadface_app nlohmann_json::nlohmann_json
     PkgConfig::HTTPLIB PRIVATE OpenImageIO::OpenImageIO)
 quadface_warnings(quadface_serve)
 set_target_properties(quadface_serve PROPERTIES UNITY_BUILD ${QUADFACE_UNITY_BUILD})
@@ -23,7 +23,7 @@ set_target_properties(quadface_serve PROPERTIES UNITY_BUILD ${QUADFACE_UNITY_BUI
 # One file per subcommand in tools/quadface/; each registers itself with the dispatcher.
 file(GLOB QUADFACE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/quadface/*.cpp)
 add_executable(quadface ${QUADFACE_CLI_SOURCES})
-target_link_libraries(quadface PRIVATE quadface_engine quadface_import quadface_serve
+target_link_libraries(quadface PRIVATE quadface_app quadface_import quadface_serve
     nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
 # libtinygltf must be loaded before libdraco (which assimp pulls in): draco carries a tinygltf of
 # its own with another layout, and the first library in load order wins the symbols at run time;
