@@ -8,12 +8,13 @@
 #include "quadface/fdt.hpp"
 #include "quadface/fdt_to_fap.hpp"
 #include "quadface/mpeg4.hpp"
+#include "quadface/reports.hpp"
+#include "quadface/scene.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 
 namespace quadface::cli {
@@ -27,28 +28,10 @@ struct Checked {
 };
 
 std::vector<std::string> fdt_files(const std::vector<std::string>& paths) {
-    namespace fs = std::filesystem;
     std::vector<std::string> files;
     for (const auto& path : paths) {
-        std::error_code ec;
-        if (fs::is_directory(path, ec)) {
-            std::vector<std::string> found;
-            for (const auto& entry : fs::directory_iterator(path, ec)) {
-                if (entry.is_regular_file() && entry.path().extension() == ".json") {
-                    found.push_back(entry.path().string());
-                }
-            }
-            if (ec) {
-                throw_input(path + ": cannot list directory (" + ec.message() + ")");
-            }
-            if (found.empty()) {
-                throw_input(path + ": no FDT files (*.json) in directory");
-            }
-            std::sort(found.begin(), found.end());
-            files.insert(files.end(), found.begin(), found.end());
-        } else {
-            files.push_back(path);
-        }
+        const auto found = list_fdt_files(path);
+        files.insert(files.end(), found.begin(), found.end());
     }
     return files;
 }
@@ -131,35 +114,15 @@ nlohmann::json to_json(const std::vector<Checked>& all, const std::string& neutr
     json doc;
     doc["neutral"] = neutral;
     doc["tolerance"] = tolerance;
-    doc["displacement_unit"] = "ES0 (face frame: x = face's left, y = up)";
+    doc["displacement_unit"] = displacement_unit;
     bool passed = true;
     json expressions = json::array();
     for (const auto& c : all) {
-        json e;
+        json e = conformity_json(c.report);
         e["file"] = c.file;
-        e["expression"] = c.report.expression;
         e["fdt_expression"] = c.fdt_expression;
-        e["passed"] = c.report.passed();
-        e["unchecked_aus"] = c.report.unchecked_aus;
-        json rules = json::array();
-        for (const auto& r : c.report.results) {
-            json rule;
-            rule["au"] = r.rule.au;
-            rule["rule"] = r.rule.text();
-            rule["fdp"] = r.rule.fdp.to_string();
-            rule["axis"] = r.rule.axis == Axis::X ? "x" : "y";
-            rule["sign"] = r.rule.sign;
-            rule["displacement"] = r.displacement;
-            rule["status"] = std::string(rule_status_name(r.status));
-            if (r.waiver) {
-                rule["waived_by_au"] = r.waiver->by_au;
-                rule["waiver_reason"] = std::string(r.waiver->reason);
-            }
-            rules.push_back(rule);
-        }
-        e["rules"] = rules;
         passed = passed && c.report.passed();
-        expressions.push_back(e);
+        expressions.push_back(std::move(e));
     }
     doc["expressions"] = expressions;
     doc["passed"] = passed;
@@ -182,9 +145,9 @@ int run_check(const Args& args) {
         }
         neutral = make_neutral_face(read_fdp_positions_file(*fdps_path), *fdps_path);
     } else {
-        const HeadAsset head = load_scene_head(args);
+        const SceneHead head = make_scene_head(load_scene_head(args));
         fdps_path = "head '" + head.name + "'";
-        neutral = make_neutral_face(head);
+        neutral = head.neutral;
     }
 
     // Everything is read and checked before anything is printed, so bad input (exit 2) never

@@ -4,7 +4,6 @@
 #include "outputs.hpp"
 #include "scene.hpp"
 
-#include "quadface/affect.hpp"
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
 #include "quadface/fap_stream.hpp"
@@ -17,35 +16,6 @@
 
 namespace quadface::cli {
 namespace {
-
-/// What the name on the command line resolves to: the blend parts at the apex, and how.
-struct Target {
-    std::vector<BlendPart> parts;
-    std::string how;
-};
-
-Target resolve_target(const std::string& name, double t, const FdtLibrary& library) {
-    if (library.find(name) != nullptr) {
-        return {{{name, t}}, "expression"};
-    }
-    const WhissellTable whissell = read_whissell_file(data_dir() + "/affect/whissell.json");
-    if (const WhissellWord* word = whissell.find(name)) {
-        const double word_t = whissell.intensity(name);
-        return {{{word->expression, t * word_t}},
-                "Whissell word of " + word->expression + ", t = a_I/a_E = " +
-                    std::to_string(word_t)};
-    }
-    const PlutchikTable plutchik = read_plutchik_file(data_dir() + "/affect/plutchik.json");
-    if (plutchik.find(name) != nullptr) {
-        return {plutchik.resolve(name, t), "Plutchik dyad"};
-    }
-    std::string known;
-    for (const auto& n : library.names()) {
-        known += (known.empty() ? "" : ", ") + n;
-    }
-    throw_usage("'" + name + "' is not an expression (" + known +
-                "), a Whissell word or a Plutchik dyad");
-}
 
 /// Smooth 0 -> 1 -> 1 -> 0 envelope over the clip (smoothstep ramps).
 double envelope(double time, double attack, double hold, double release) {
@@ -83,10 +53,10 @@ int run_fap(const Args& args) {
     if (attack + release > 1.0) {
         throw_usage("--attack + --release must not exceed 1 (fractions of --duration)");
     }
-    const HeadAsset head = load_scene_head(args);
-    const FdtLibrary library = load_scene_library(args);
-    const Target target = resolve_target(args.positional()[0], t, library);
-    const NeutralFace neutral = make_neutral_face(head);
+    const SceneHead head = make_scene_head(load_scene_head(args));
+    const Expressions book = load_scene_expressions(args);
+    const Resolved target = book.resolve(args.positional()[0], t);
+    book.require(target.parts);
 
     const auto frames = static_cast<std::size_t>(std::llround(duration * fps));
     FapStream stream;
@@ -98,11 +68,7 @@ int run_fap(const Args& args) {
     for (std::size_t f = 0; f < frames; ++f) {
         const double time = static_cast<double>(f) / fps;
         const double e = envelope(time, attack_s, hold_s, release_s);
-        std::vector<WeightedFdt> parts;
-        for (const auto& part : target.parts) {
-            parts.push_back({&library.at(part.expression), part.weight * e});
-        }
-        FapFrame frame = fdt_to_fap(blend(parts), neutral);
+        FapFrame frame = fdt_to_fap(book.blend(target.parts, e), head.neutral);
         for (std::size_t i = 0; i < fap_count; ++i) {
             frame.value[i] = std::round(frame.value[i]);
         }

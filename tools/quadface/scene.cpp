@@ -1,7 +1,6 @@
 #include "scene.hpp"
 
 #include "quadface/error.hpp"
-#include "quadface/jobs.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -90,6 +89,17 @@ FdtLibrary load_scene_library(const Args& args) {
     return {};
 }
 
+Expressions load_scene_expressions(const Args& args) {
+    FdtLibrary library = load_scene_library(args);
+    std::string path = args.get_or("fdt", "");
+    if (path.empty() && library.size() > 0) {
+        path = data_dir() + "/fdt";
+    }
+    return Expressions(std::move(library), std::move(path),
+                       read_whissell_file(args.get_or("whissell", data_dir() + "/affect/whissell.json")),
+                       read_plutchik_file(args.get_or("plutchik", data_dir() + "/affect/plutchik.json")));
+}
+
 std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args& args,
                                               std::string_view default_framing) {
     RendererOptions options;
@@ -102,9 +112,9 @@ std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args&
     } else {
         throw_usage("--backend: '" + backend + "' is not gpu or cpu");
     }
-    options.fap_axes = standard_fap_axes(head.fapu);
     apply_look_options(args, options, default_framing);
-    auto renderer = std::make_unique<Renderer>(head, options);
+    auto renderer =
+        on_device_flag(args, [&] { return std::make_unique<Renderer>(head, options); });
     if (!args.has("quiet") && !args.has("json")) {
         std::fprintf(stderr, "device: %s\n", renderer->device_description().c_str());
     }

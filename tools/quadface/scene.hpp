@@ -1,11 +1,15 @@
 #pragma once
-// What every rendering job loads: the head asset, the FDT library, and a Renderer on the chosen
-// device. Options are shared so that job files use the same keys for every job type.
+// The command line's side of the application layer's scene (quadface/scene.hpp): which head,
+// FDT library, affect tables and device the flags name, and a Renderer on that device. Options
+// are shared so that job files use the same keys for every job type.
 #include "cli.hpp"
 
 #include "quadface/fdt.hpp"
 #include "quadface/head.hpp"
 #include "quadface/renderer.hpp"
+#include "quadface/scene.hpp"
+
+#include "quadface/error.hpp"
 
 #include <memory>
 #include <string_view>
@@ -29,6 +33,23 @@ HeadAsset load_scene_head(const Args& args);
 /// --fdt (a file or a directory of FDT files), else scenes/fdt when it exists, else empty (only
 /// "neutral" is then known).
 FdtLibrary load_scene_library(const Args& args);
+/// load_scene_library with the affect tables: --whissell / --plutchik where the command has them,
+/// else scenes/affect/whissell.json and plutchik.json.
+Expressions load_scene_expressions(const Args& args);
+/// Runs `make` (something that opens the --device: a Renderer, the server). The engine names a
+/// device that matches nothing; the command line adds its flag.
+template <typename Make>
+auto on_device_flag(const Args& args, Make&& make) -> decltype(make()) {
+    try {
+        return make();
+    } catch (const Error& e) {
+        if (e.kind() == ErrorKind::Usage && args.has("device")) {
+            throw Error(e.kind(), "--device " + std::string(e.what()));
+        }
+        throw;
+    }
+}
+
 /// A turntable passes "head": face framing centres the face, which swings out of a profile view.
 std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args& args,
                                               std::string_view default_framing = "face");

@@ -2,6 +2,7 @@
 // The server is tools/serve/ (ServeApp, HttpServer); this file only resolves the defaults, prints
 // the address, and runs until Ctrl-C. --bench measures the frame latency over HTTP instead.
 #include "cli.hpp"
+#include "scene.hpp"
 #include "serve.hpp"
 
 #include "quadface/error.hpp"
@@ -167,7 +168,9 @@ int run_serve(const Args& args) {
     http.port = static_cast<int>(args.get_int("port", 8080, 0, 65535));
     http.threads = static_cast<std::size_t>(args.get_int("threads", 8, 1, 64));
     const serve::ServeOptions options = serve_options(args);
-    serve::ServeApp app(options);
+    const auto app_ptr =
+        on_device_flag(args, [&] { return std::make_unique<serve::ServeApp>(options); });
+    serve::ServeApp& app = *app_ptr;
     if (args.has("bench")) {
         http.bind = "127.0.0.1";
         http.port = 0;

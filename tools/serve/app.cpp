@@ -6,7 +6,8 @@
 #include "quadface/conformity.hpp"
 #include "quadface/error.hpp"
 #include "quadface/fap_stream.hpp"
-#include "quadface/jobs.hpp"
+#include "quadface/job_plan.hpp"
+#include "quadface/reports.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -22,12 +23,10 @@ namespace quadface::serve {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+/// The Renderer of one head of the scene: made in the constructor (the first head) or on the
+/// render worker, and used only there.
 struct ServeApp::HeadState {
-    std::string name;
-    HeadAsset asset;
-    NeutralFace neutral;
-    RendererOptions renderer_options;
-    /// Made in the constructor (the first head) or on the render worker, and used only there.
+    const SceneHead* head = nullptr;
     std::unique_ptr<Renderer> renderer;
 };
 
@@ -110,30 +109,18 @@ ServeApp::ServeApp(const ServeOptions& options) : options_(options), queue_(opti
     if (options_.heads.empty()) {
         throw_usage("serve needs at least one head");
     }
-    std::set<std::string> names;
+    std::vector<std::string> dirs;
     for (const auto& source : options_.heads) {
+        dirs.push_back(source.dir);
+    }
+    scene_.heads = load_scene_heads(dirs);
+    scene_.expressions = Expressions::load(
+        {options_.fdt_path, options_.whissell_path, options_.plutchik_path});
+    for (const auto& head : scene_.heads) {
         auto state = std::make_unique<HeadState>();
-        state->asset = load_head(source.dir);
-        std::string name = state->asset.name.empty() ? fs::path(source.dir).filename().string()
-                                                     : state->asset.name;
-        // Two heads of one name (two imports of MakeHuman) stay pickable.
-        const std::string base = name;
-        for (int k = 2; !names.insert(name).second; ++k) {
-            name = base + "-" + std::to_string(k);
-        }
-        state->name = name;
-        // With each feature point's region weights, as quadface fap and check build it:
-        // fdt_to_fap and the conformity check branch on them.
-        state->neutral = make_neutral_face(state->asset);
-        state->renderer_options = options_.renderer;
-        state->renderer_options.fap_axes = standard_fap_axes(state->asset.fapu);
+        state->head = &head;
         heads_.push_back(std::move(state));
     }
-    if (!options_.fdt_path.empty()) {
-        library_ = load_fdt_library(options_.fdt_path);
-    }
-    whissell_ = read_whissell_file(options_.whissell_path);
-    plutchik_ = read_plutchik_file(options_.plutchik_path);
 
     std::error_code ec;
     for (const auto& entry : fs::directory_iterator(options_.web_dir, ec)) {
@@ -149,7 +136,7 @@ ServeApp::ServeApp(const ServeOptions& options) : options_(options), queue_(opti
     }
 
     HeadState& first = *heads_.front();
-    first.renderer = std::make_unique<Renderer>(first.asset, first.renderer_options);
+    first.renderer = std::make_unique<Renderer>(first.head->asset, options_.renderer);
     if (options_.warm_up) {
         // lavapipe compiles its pipelines at the first dispatch; pay that before the first user.
         HeadInstance instance;
@@ -167,85 +154,43 @@ std::string ServeApp::device_description() const {
 std::vector<std::string> ServeApp::head_names() const {
     std::vector<std::string> names;
     for (const auto& head : heads_) {
-        names.push_back(head->name);
+        names.push_back(head->head->name);
     }
     return names;
 }
 
 ServeApp::HeadState& ServeApp::head_for(const FrameParams& params) const {
-    if (params.head.empty()) {
-        return *heads_.front();
+    try {
+        const SceneHead& head = scene_.head(params.head);
+        return *heads_[static_cast<std::size_t>(&head - scene_.heads.data())];
+    } catch (const Error& e) {
+        throw Error(e.kind(), std::string("head: ") + e.what());
     }
-    for (const auto& head : heads_) {
-        if (head->name == params.head) {
-            return *head;
-        }
-    }
-    std::string known;
-    for (const auto& head : heads_) {
-        known += (known.empty() ? "" : ", ") + head->name;
-    }
-    throw_usage("head: unknown head '" + params.head + "' (known: " + known + ")");
-}
-
-namespace {
-
-/// The library's FDT of an expression, by its name or (for the six) any alias of it.
-const Fdt* find_fdt(const FdtLibrary& library, std::string_view name) {
-    if (const Fdt* fdt = library.find(name)) {
-        return fdt;
-    }
-    if (const ExpressionAus* known = find_expression(name)) {
-        if (const Fdt* fdt = library.find(known->name)) {
-            return fdt;
-        }
-        for (auto alias : known->aliases) {
-            if (const Fdt* fdt = library.find(alias)) {
-                return fdt;
-            }
-        }
-    }
-    return nullptr;
-}
-
-bool is_expression_name(const FdtLibrary& library, std::string_view name) {
-    return name == "neutral" || library.find(name) != nullptr || find_expression(name) != nullptr;
-}
-
-} // namespace
-
-std::vector<BlendPart> ServeApp::resolve(const std::string& name, double t) const {
-    if (name == "neutral") {
-        return {};
-    }
-    if (is_expression_name(library_, name)) {
-        return {{name, t}};
-    }
-    if (const WhissellWord* word = whissell_.find(name)) {
-        // Paper eq. 7: the word is its family's expression at a_I / a_E; t scales it like any
-        // expression, so t = 1 shows the word itself.
-        return {{word->expression, t * whissell_.intensity(word->word)}};
-    }
-    if (plutchik_.find(name) != nullptr) {
-        return plutchik_.resolve(name, t);
-    }
-    throw_usage("unknown expression '" + name +
-                "' (GET /api/expressions lists the expressions, Whissell words and Plutchik "
-                "blends)");
 }
 
 std::vector<BlendPart> ServeApp::frame_parts(const FrameParams& params) const {
-    std::vector<BlendPart> parts = resolve(params.expr, params.t);
-    if (!params.expr2.empty()) {
-        const auto second = resolve(params.expr2, params.t2);
-        parts.insert(parts.end(), second.begin(), second.end());
-    }
-    for (const auto& part : parts) {
-        if (find_fdt(library_, part.expression) == nullptr) {
-            throw_usage("no FDT for expression '" + part.expression + "'" +
-                        (options_.fdt_path.empty() ? std::string(" (no FDT library given: --fdt)")
-                                                   : " in " + options_.fdt_path));
+    const Expressions& book = scene_.expressions;
+    std::vector<BlendPart> parts;
+    for (const auto& [name, t] :
+         {std::pair{params.expr, params.t}, std::pair{params.expr2, params.t2}}) {
+        if (name.empty()) {
+            continue;
         }
+        try {
+            const Resolved resolved = book.resolve(name, t);
+            parts.insert(parts.end(), resolved.parts.begin(), resolved.parts.end());
+        } catch (const Error& e) {
+            throw Error(e.kind(), std::string(e.what()) +
+                                      " (GET /api/expressions lists the expressions, Whissell "
+                                      "words and Plutchik blends)");
+        }
+    }
+    try {
+        book.require(parts);
+    } catch (const Error& e) {
+        // The engine names the problem; the front end names its flag.
+        throw Error(e.kind(), std::string(e.what()) +
+                                  (book.library_path().empty() ? "; start serve with --fdt PATH" : ""));
     }
     return parts;
 }
@@ -260,22 +205,15 @@ std::string frame_label(const FrameParams& params) {
     return label;
 }
 
-Fdt blend_parts(const FdtLibrary& library, const std::vector<BlendPart>& parts, double scale) {
-    std::vector<WeightedFdt> weighted;
-    for (const auto& part : parts) {
-        weighted.push_back({find_fdt(library, part.expression), part.weight * scale});
-    }
-    return blend(weighted);
-}
-
 } // namespace
 
 Fdt ServeApp::frame_fdt(const FrameParams& params) const {
+    const Expressions& book = scene_.expressions;
     const auto parts = frame_parts(params);
     if (parts.size() == 1 && parts.front().weight == 1.0) {
-        return *find_fdt(library_, parts.front().expression); // the library's own, as it is
+        return *book.find(parts.front().expression); // the library's own, as it is
     }
-    Fdt fdt = blend_parts(library_, parts, 1.0);
+    Fdt fdt = book.blend(parts);
     std::string recipe;
     for (const auto& part : parts) {
         recipe += (recipe.empty() ? "" : " + ") + format_number(part.weight) + " (" +
@@ -285,7 +223,7 @@ Fdt ServeApp::frame_fdt(const FrameParams& params) const {
     fdt.provenance = {{"method", "quadface serve: C = N" + (recipe.empty() ? "" : " + " + recipe)},
                       {"picked", frame_label(params)}};
     for (const auto& part : parts) {
-        const Fdt* source = find_fdt(library_, part.expression);
+        const Fdt* source = book.find(part.expression);
         if (auto it = source->provenance.find("source"); it != source->provenance.end()) {
             fdt.provenance["source:" + part.expression] = it->second;
         }
@@ -295,47 +233,42 @@ Fdt ServeApp::frame_fdt(const FrameParams& params) const {
 
 json ServeApp::heads_json() const {
     json heads = json::array();
-    for (const auto& head : heads_) {
-        heads.push_back({{"name", head->name},
-                         {"vertices", head->asset.mesh.vertex_count()},
-                         {"triangles", head->asset.mesh.triangle_count()}});
+    for (const auto& head : scene_.heads) {
+        heads.push_back({{"name", head.name},
+                         {"vertices", head.asset.mesh.vertex_count()},
+                         {"triangles", head.asset.mesh.triangle_count()}});
     }
-    return {{"heads", heads}, {"default", heads_.front()->name},
-            {"device", device_description()}};
+    return {{"heads", heads}, {"default", scene_.head().name}, {"device", device_description()}};
 }
 
 json ServeApp::expressions_json() const {
-    auto available = [&](const std::vector<BlendPart>& parts) {
-        return std::all_of(parts.begin(), parts.end(), [&](const BlendPart& p) {
-            return find_fdt(library_, p.expression) != nullptr;
-        });
-    };
+    const Expressions& book = scene_.expressions;
     json expressions = json::array();
     expressions.push_back({{"name", "neutral"}, {"available", true}});
     std::set<std::string> listed{"neutral"};
     for (auto name : affect_expressions) {
-        expressions.push_back({{"name", name}, {"available", find_fdt(library_, name) != nullptr}});
+        expressions.push_back({{"name", name}, {"available", book.find(name) != nullptr}});
         listed.insert(std::string(name));
     }
-    for (const auto& name : library_.names()) {
+    for (const auto& name : book.library().names()) {
         const ExpressionAus* six = find_expression(name);
-        if (listed.count(name) == 0 && (six == nullptr || listed.count(std::string(six->name)) == 0)) {
+        if (listed.count(name) == 0 &&
+            (six == nullptr || listed.count(std::string(six->name)) == 0)) {
             expressions.push_back({{"name", name}, {"available", true}});
         }
     }
     json words = json::array();
-    for (const auto& word : whissell_.words()) {
-        const double t = whissell_.intensity(word.word);
+    for (const auto& word : book.whissell().words()) {
         words.push_back({{"word", word.word},
                          {"expression", word.expression},
                          {"activation", word.activation},
-                         {"t", t},
-                         {"available", find_fdt(library_, word.expression) != nullptr}});
+                         {"t", book.whissell().intensity(word.word)},
+                         {"available", book.find(word.expression) != nullptr}});
     }
     json blends = json::array();
-    for (const auto& name : plutchik_.resolvable()) {
-        const PlutchikDyad* dyad = plutchik_.find(name);
-        const auto parts = plutchik_.resolve(name, 1.0);
+    for (const auto& name : book.plutchik().resolvable()) {
+        const PlutchikDyad* dyad = book.plutchik().find(name);
+        const auto parts = book.plutchik().resolve(name, 1.0);
         json jparts = json::array();
         for (const auto& part : parts) {
             jparts.push_back({{"expression", part.expression}, {"weight", part.weight}});
@@ -344,30 +277,22 @@ json ServeApp::expressions_json() const {
                           {"kind", dyad->kind},
                           {"emotions", {dyad->emotions[0], dyad->emotions[1]}},
                           {"parts", jparts},
-                          {"available", available(parts)}});
+                          {"available", book.available(parts)}});
     }
     return {{"expressions", expressions}, {"words", words}, {"blends", blends}};
 }
 
 json ServeApp::faps_json(const FrameParams& params) const {
-    const HeadState& head = head_for(params);
-    const FapFrame frame = fdt_to_fap(frame_fdt(params), head.neutral);
-    json faps = json::array();
-    for (const FapInfo& info : fap_table()) {
-        if (!frame.has(info.number)) {
-            continue;
-        }
-        faps.push_back({{"number", info.number},
-                        {"name", info.name},
-                        {"unit", fap_unit_name(info.unit)},
-                        {"value", frame.get(info.number)}});
-    }
-    return {{"head", head.name}, {"expression", frame_label(params)}, {"mapping", "standard"},
-            {"faps", faps}};
+    const SceneHead& head = *head_for(params).head;
+    const FapFrame frame = scene_.faps(head, frame_fdt(params));
+    return {{"head", head.name},
+            {"expression", frame_label(params)},
+            {"mapping", "standard"},
+            {"faps", fap_values_json(frame)}};
 }
 
 json ServeApp::check_json(const FrameParams& params) const {
-    const HeadState& head = head_for(params);
+    const SceneHead& head = *head_for(params).head;
     const auto parts = frame_parts(params);
     const Fdt fdt = frame_fdt(params);
     json checks = json::array();
@@ -378,36 +303,21 @@ json ServeApp::check_json(const FrameParams& params) const {
             continue;
         }
         // The blended FDT is held to the AUs of each of the six it contains (paper Fig. 3).
-        const ConformityReport report = check_conformity(fdt, head.neutral, six->name);
-        json rules = json::array();
-        for (const auto& r : report.results) {
-            json rule{{"au", r.rule.au},
-                      {"rule", r.rule.text()},
-                      {"displacement", r.displacement},
-                      {"status", rule_status_name(r.status)}};
-            if (r.waiver) {
-                rule["waived_by_au"] = r.waiver->by_au;
-                rule["waiver_reason"] = std::string(r.waiver->reason);
-            }
-            rules.push_back(rule);
-        }
-        checks.push_back({{"expression", report.expression},
-                          {"weight", part.weight},
-                          {"passed", report.passed()},
-                          {"rules", rules},
-                          {"unchecked_aus", report.unchecked_aus}});
+        json check = conformity_json(check_conformity(fdt, head.neutral, six->name));
+        check["weight"] = part.weight;
+        checks.push_back(std::move(check));
     }
     const bool passed = std::all_of(checks.begin(), checks.end(),
                                     [](const json& c) { return c["passed"].get<bool>(); });
     return {{"head", head.name},
             {"expression", frame_label(params)},
-            {"displacement_unit", "ES0 (face frame: x = face's left, y = up)"},
+            {"displacement_unit", displacement_unit},
             {"checks", checks},
             {"passed", passed}};
 }
 
 std::string ServeApp::fap_stream_text(const FrameParams& params) const {
-    const HeadState& head = head_for(params);
+    const SceneHead& head = *head_for(params).head;
     const auto parts = frame_parts(params);
     FapStream stream;
     stream.name = frame_label(params);
@@ -416,7 +326,7 @@ std::string ServeApp::fap_stream_text(const FrameParams& params) const {
     // frame k is the same blend with every weight scaled by k / (frames - 1).
     for (std::uint32_t k = 0; k < params.frames; ++k) {
         const double s = params.frames == 1 ? 1.0 : static_cast<double>(k) / (params.frames - 1);
-        stream.frames.push_back(fdt_to_fap(blend_parts(library_, parts, s), head.neutral));
+        stream.frames.push_back(scene_.faps(head, scene_.expressions.blend(parts, s)));
     }
     return format_fap_stream(stream);
 }
@@ -424,7 +334,7 @@ std::string ServeApp::fap_stream_text(const FrameParams& params) const {
 std::optional<std::string> ServeApp::render_png(const FrameParams& params, FrameTimes* times,
                                                 RenderQueue::Status* status) {
     const auto start = Clock::now();
-    HeadState& head = head_for(params);
+    HeadState& state = head_for(params);
     HeadInstance instance;
     instance.yaw_deg = params.yaw_deg;
     instance.pitch_deg = params.pitch_deg;
@@ -432,17 +342,17 @@ std::optional<std::string> ServeApp::render_png(const FrameParams& params, Frame
     if (params.path == DeformPath::Fdt) {
         instance.fdt = fdt;
     } else {
-        instance.faps = fdt_to_fap(fdt, head.neutral);
+        instance.faps = scene_.faps(*state.head, fdt);
     }
     ImageRGBA8 image;
     FrameTimes t;
     const RenderQueue::Status s = queue_.run(params.session, [&] {
         t.queue_ms = ms_since(start);
         const auto render_start = Clock::now();
-        if (!head.renderer) {
-            head.renderer = std::make_unique<Renderer>(head.asset, head.renderer_options);
+        if (!state.renderer) {
+            state.renderer = std::make_unique<Renderer>(state.head->asset, options_.renderer);
         }
-        image = head.renderer->render(std::span(&instance, 1), {params.size, params.size, 1});
+        image = state.renderer->render(std::span(&instance, 1), {params.size, params.size, 1});
         t.render_ms = ms_since(render_start);
     });
     if (status != nullptr) {

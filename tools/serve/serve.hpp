@@ -9,6 +9,7 @@
 #include "quadface/head.hpp"
 #include "quadface/image_io.hpp"
 #include "quadface/renderer.hpp"
+#include "quadface/scene.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -108,7 +109,7 @@ struct ServeOptions {
     std::string whissell_path;      ///< scenes/affect/whissell.json
     std::string plutchik_path;      ///< scenes/affect/plutchik.json
     std::string web_dir;            ///< the page: tools/serve/web
-    RendererOptions renderer;       ///< fap_axes are set per head
+    RendererOptions renderer;       ///< for every head (fap_axes: the renderer's default)
     std::size_t max_pending = 8;    ///< render requests waiting without a session
     int png_compression = 1;        ///< zlib level: 1 is ~2.4x faster than 6 (lavapipe.md §5)
     bool warm_up = true;            ///< render one frame at start (lavapipe JITs the first)
@@ -163,16 +164,14 @@ private:
         std::string body;
     };
     HeadState& head_for(const FrameParams& params) const;
-    /// The blend parts of one picker entry at weight t (empty for neutral).
-    std::vector<BlendPart> resolve(const std::string& name, double t) const;
+    /// The blend parts of expr at t and expr2 at t2, each with an FDT (else Error(Usage)).
     std::vector<BlendPart> frame_parts(const FrameParams& params) const;
     Response route(const std::string& path, const Query& query);
 
     ServeOptions options_;
-    std::vector<std::unique_ptr<HeadState>> heads_;
-    FdtLibrary library_;
-    WhissellTable whissell_;
-    PlutchikTable plutchik_;
+    /// The heads, their neutral faces and the expressions: what the command line uses too.
+    Scene scene_;
+    std::vector<std::unique_ptr<HeadState>> heads_; ///< one per scene_.heads entry
     std::map<std::string, StaticFile> web_;
     RenderQueue queue_;
 };

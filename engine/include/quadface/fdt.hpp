@@ -130,7 +130,11 @@ Fdt fdt_from_json(std::string_view text, std::string_view source);
 std::vector<Fdt> parse_fdt_file(std::string_view text, std::string_view source);
 /// Reads a single-expression or library file.
 std::vector<Fdt> read_fdt_file(const std::string& path);
-/// Reads every *.json in a directory (sorted by name) or one file, into a library.
+/// The *.json files of a directory, sorted by name, or {path} for anything else (a file: its
+/// reader names it when it is missing). Error(Input) naming the directory when it cannot be
+/// listed or holds no FDT file.
+std::vector<std::string> list_fdt_files(const std::string& path);
+/// Reads every file of list_fdt_files(path) into a library.
 FdtLibrary load_fdt_library(const std::string& path);
 /// Writes atomically.
 void write_fdt_file(const std::string& path, const Fdt& fdt);

@@ -30,7 +30,7 @@ std::string format_number(double value) {
 
 void validate(const TurntableSpec& spec) {
     if (spec.frame_count < 1 || spec.frame_count > 1'000'000) {
-        throw_usage("--frame-count: " + std::to_string(spec.frame_count) +
+        throw_usage("frame count: " + std::to_string(spec.frame_count) +
                     " is out of range [1, 1000000]");
     }
     for (double t : {spec.peak_t, spec.t_from, spec.t_to}) {
@@ -44,7 +44,7 @@ void validate(const TurntableSpec& spec) {
         }
     }
     if (std::abs(spec.pitch) > 89.0) {
-        throw_usage("--pitch: " + text(spec.pitch) + " is out of range [-89, 89] degrees");
+        throw_usage("pitch: " + text(spec.pitch) + " is out of range [-89, 89] degrees");
     }
 }
 
@@ -75,10 +75,10 @@ TurntableKey turntable_key(const TurntableSpec& spec, long long index) {
 
 void validate(const CrowdSpec& spec) {
     if (spec.count < 1 || spec.count > 4096) {
-        throw_usage("--count: " + std::to_string(spec.count) + " is out of range [1, 4096]");
+        throw_usage("count: " + std::to_string(spec.count) + " is out of range [1, 4096]");
     }
     if (spec.expressions.empty()) {
-        throw_usage("--expressions: no expressions to choose from");
+        throw_usage("no expressions to choose from");
     }
     if (!finite(spec.t_min) || !finite(spec.t_max) || spec.t_min < 0.0 ||
         spec.t_max < spec.t_min || spec.t_max > 10.0) {

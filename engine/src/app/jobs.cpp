@@ -7,14 +7,6 @@
 
 namespace quadface {
 
-const Fdt& expression_fdt(const FdtLibrary& library, std::string_view name) {
-    static const Fdt neutral = Fdt::neutral();
-    if (name == "neutral" && library.find(name) == nullptr) {
-        return neutral;
-    }
-    return library.at(name);
-}
-
 namespace {
 
 ImageRGBA8 crop(const ImageRGBA8& image, int x, int y, int w, int h) {
@@ -98,7 +90,7 @@ ImageRGBA8 render_sheet(Renderer& renderer, const FdtLibrary& library, const She
                     "x" + std::to_string(cols) + ")");
     }
     if (spec.tile < 16 || spec.tile > 4096) {
-        throw_usage("--tile: " + std::to_string(spec.tile) + " is out of range [16, 4096]");
+        throw_usage("tile: " + std::to_string(spec.tile) + " is out of range [16, 4096]");
     }
     std::vector<HeadInstance> heads;
     heads.reserve(spec.cells.size());
@@ -191,7 +183,7 @@ ImageRGBA8 TurntableFrames::image(std::size_t index) {
 ImageRGBA8 render_crowd(Renderer& renderer, const FdtLibrary& library, const CrowdSpec& spec,
                         std::uint32_t tile) {
     if (tile < 16 || tile > 4096) {
-        throw_usage("--tile: " + std::to_string(tile) + " is out of range [16, 4096]");
+        throw_usage("tile: " + std::to_string(tile) + " is out of range [16, 4096]");
     }
     const auto plan = plan_crowd(spec);
     std::vector<HeadInstance> heads;

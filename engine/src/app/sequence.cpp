@@ -16,11 +16,11 @@ SequenceReport write_sequence(const std::vector<long long>& frames, const Sequen
         throw_usage("no frames to render");
     }
     if (!output.images && !output.video) {
-        throw_usage("no output: give an image sequence pattern (-o name_####.png) or --video");
+        throw_usage("no output: neither an image sequence pattern nor a video");
     }
     SequenceReport report;
     if (output.images) {
-        output.images->require_placeholder("-o");
+        output.images->require_placeholder("the image pattern");
         const std::string first = output.images->resolve(frames.front());
         check_image_extension(first);
         check_output_path(first);

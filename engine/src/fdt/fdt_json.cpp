@@ -166,28 +166,32 @@ std::vector<Fdt> read_fdt_file(const std::string& path) {
     return parse_fdt_file(read_text_file(path), path);
 }
 
-FdtLibrary load_fdt_library(const std::string& path) {
+std::vector<std::string> list_fdt_files(const std::string& path) {
     namespace fs = std::filesystem;
-    FdtLibrary library;
     std::error_code ec;
-    if (fs::is_directory(path, ec)) {
-        std::vector<fs::path> files;
-        for (const auto& entry : fs::directory_iterator(path)) {
-            if (entry.is_regular_file() && entry.path().extension() == ".json") {
-                files.push_back(entry.path());
-            }
+    if (!fs::is_directory(path, ec)) {
+        return {path};
+    }
+    std::vector<std::string> files;
+    for (fs::directory_iterator it(path, ec), end; !ec && it != end; it.increment(ec)) {
+        if (it->is_regular_file(ec) && it->path().extension() == ".json") {
+            files.push_back(it->path().string());
         }
-        std::sort(files.begin(), files.end());
-        if (files.empty()) {
-            throw_input(path + ": no FDT files (*.json) in directory");
-        }
-        for (const auto& file : files) {
-            for (auto& fdt : read_fdt_file(file.string())) {
-                library.add(std::move(fdt));
-            }
-        }
-    } else {
-        for (auto& fdt : read_fdt_file(path)) {
+    }
+    if (ec) {
+        throw_input(path + ": cannot list directory (" + ec.message() + ")");
+    }
+    if (files.empty()) {
+        throw_input(path + ": no FDT files (*.json) in directory");
+    }
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+FdtLibrary load_fdt_library(const std::string& path) {
+    FdtLibrary library;
+    for (const auto& file : list_fdt_files(path)) {
+        for (auto& fdt : read_fdt_file(file)) {
             library.add(std::move(fdt));
         }
     }

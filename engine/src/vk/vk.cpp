@@ -262,7 +262,7 @@ Context::Context(const ContextOptions& options) {
                 }
             }
             if (!chosen)
-                throw_usage("--device " + options.device + " matches no Vulkan device (devices: " +
+                throw_usage("'" + options.device + "' matches no Vulkan device (devices: " +
                             listing() + ")");
             if (!chosen->suitable)
                 throw_device("device '" + chosen->name +

@@ -9,15 +9,12 @@
 #include "quadface/head.hpp"
 #include "quadface/job_plan.hpp"
 #include "quadface/renderer.hpp"
+#include "quadface/scene.hpp"
 
 #include <string>
 #include <vector>
 
 namespace quadface {
-
-/// The FDT of `name`: "neutral" is always known, the rest come from `library` (Error(Usage)
-/// listing the known names).
-const Fdt& expression_fdt(const FdtLibrary& library, std::string_view name);
 
 
 /// A sheet: a grid of cells, each an expression blend (one part: one expression at its t).
