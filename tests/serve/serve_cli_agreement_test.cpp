@@ -130,18 +130,16 @@ TEST_F(Agreement, ConformityIsThatOfQuadfaceCheck) {
         const json reported = json::parse(cli("check --json '" + file.string() + "'",
                                               served["passed"].get<bool>() ? 0 : 1));
         ASSERT_EQ(reported["expressions"].size(), 1u);
-        const json& mine = served["checks"][0];
-        const json& theirs = reported["expressions"][0];
-        EXPECT_EQ(mine["expression"], theirs["expression"]);
-        EXPECT_EQ(mine["passed"], theirs["passed"]);
-        EXPECT_EQ(mine["unchecked_aus"], theirs["unchecked_aus"]);
-        ASSERT_EQ(mine["rules"].size(), theirs["rules"].size());
-        for (std::size_t i = 0; i < mine["rules"].size(); ++i) {
-            for (const char* key : {"au", "rule", "displacement", "status"}) {
-                EXPECT_EQ(mine["rules"][i][key], theirs["rules"][i][key])
-                    << "rule " << i << " " << key;
-            }
-        }
+        // One serialiser: the same fields and values, less what only one of them knows (the
+        // blend weight of serve's pick, the file and its FDT's name in check's report).
+        json mine = served["checks"][0];
+        json theirs = reported["expressions"][0];
+        EXPECT_EQ(mine["weight"], 1.0);
+        mine.erase("weight");
+        theirs.erase("file");
+        theirs.erase("fdt_expression");
+        EXPECT_EQ(mine, theirs) << "serve: " << mine.dump(1) << "\ncheck: " << theirs.dump(1);
+        EXPECT_EQ(served["displacement_unit"], reported["displacement_unit"]);
         EXPECT_EQ(served["passed"], reported["passed"]);
     }
 }
