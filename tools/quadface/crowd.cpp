@@ -10,7 +10,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <cstdio>
 #include <iostream>
 
@@ -42,28 +41,20 @@ int run_crowd(const Args& args) {
     ImageWriteOptions write_options;
     write_options.png_compression = static_cast<int>(args.get_int("png-level", 1, 0, 9));
 
-    const auto start = std::chrono::steady_clock::now();
-    const HeadAsset head = load_scene_head(args);
-    const FdtLibrary library = load_scene_library(args);
-    for (const auto& name : spec.expressions) {
-        (void)expression_fdt(library, name);
-    }
-    auto renderer = make_scene_renderer(head, args);
-    const ImageRGBA8 image = render_crowd(*renderer, library, spec, tile);
+    const RenderSetup setup = open_render_setup(args, spec.expressions);
+    const ImageRGBA8 image = render_crowd(*setup.renderer, setup.library, spec, tile);
     write_image(output, image, write_options);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (args.has("json")) {
-        nlohmann::json j{{"command", "crowd"},   {"output", output},
-                         {"heads", spec.count},  {"columns", crowd_columns(spec.count)},
-                         {"width", image.width}, {"height", image.height},
-                         {"seed", spec.seed},    {"heads_per_batch", renderer->heads_per_batch()},
-                         {"seconds", seconds}};
-        std::cout << j.dump(2) << "\n";
-    } else if (!args.has("quiet")) {
-        std::fprintf(stderr, "crowd: %zu heads -> %s (%dx%d) in %.2f s\n", spec.count,
-                     output.c_str(), image.width, image.height, seconds);
-    }
+    const double seconds = setup.seconds();
+    char line[512];
+    std::snprintf(line, sizeof line, "crowd: %zu heads -> %s (%dx%d) in %.2f s", spec.count,
+                  output.c_str(), image.width, image.height, seconds);
+    print_report(args,
+                 {{"command", "crowd"},   {"output", output},
+                  {"heads", spec.count},  {"columns", crowd_columns(spec.count)},
+                  {"width", image.width}, {"height", image.height},
+                  {"seed", spec.seed},    {"heads_per_batch", setup.renderer->heads_per_batch()},
+                  {"seconds", seconds}},
+                 line);
     return 0;
 }
 

@@ -13,9 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <filesystem>
-#include <iostream>
+#include <sstream>
 
 namespace quadface::cli {
 namespace {
@@ -48,40 +47,29 @@ int run_render(const Args& args) {
     const double yaw = args.get_double("yaw", 0.0, -360.0, 360.0);
     const double pitch = args.get_double("pitch", 0.0, -89.0, 89.0);
 
-    Fdt fdt = Fdt::neutral();
-    if (expression != "neutral") {
-        fdt = interpolate(load_scene_library(args).at(expression), t);
-    }
-    const HeadAsset head = load_scene_head(args);
-    const auto t0 = std::chrono::steady_clock::now();
-    const bool quiet = args.has("quiet");
-    auto renderer = make_scene_renderer(head, args);
+    const RenderSetup setup = open_render_setup(args, {expression});
     HeadInstance instance;
-    instance.fdt = std::move(fdt);
+    instance.fdt = interpolate(expression_fdt(setup.library, expression), t);
     instance.yaw_deg = yaw;
     instance.pitch_deg = pitch;
     FrameStats stats;
-    const ImageRGBA8 image = renderer->render({&instance, 1}, {width, height, 1}, &stats);
+    const ImageRGBA8 image = setup.renderer->render({&instance, 1}, {width, height, 1}, &stats);
     write_image(*output, image);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (args.has("json")) {
-        std::cout << nlohmann::json{{"command", "render"},
-                                    {"output", *output},
-                                    {"width", width},
-                                    {"height", height},
-                                    {"expression", expression},
-                                    {"t", t},
-                                    {"backend", args.get_or("backend", "gpu")},
-                                    {"device", renderer->device_description()},
-                                    {"gpu_ms", stats.gpu_ms},
-                                    {"seconds", seconds}}
-                         .dump(2)
-                  << "\n";
-    } else if (!quiet) {
-        std::cerr << "wrote " << *output << " (" << width << "x" << height << ", " << seconds
-                  << " s)\n";
-    }
+    const double seconds = setup.seconds();
+    std::ostringstream line;
+    line << "wrote " << *output << " (" << width << "x" << height << ", " << seconds << " s)";
+    print_report(args,
+                 {{"command", "render"},
+                  {"output", *output},
+                  {"width", width},
+                  {"height", height},
+                  {"expression", expression},
+                  {"t", t},
+                  {"backend", args.get_or("backend", "gpu")},
+                  {"device", setup.renderer->device_description()},
+                  {"gpu_ms", stats.gpu_ms},
+                  {"seconds", seconds}},
+                 line.str());
     return 0;
 }
 

@@ -2,8 +2,10 @@
 
 #include "quadface/error.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 
 namespace quadface::cli {
 namespace fs = std::filesystem;
@@ -119,6 +121,30 @@ std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args&
         std::fprintf(stderr, "device: %s\n", renderer->device_description().c_str());
     }
     return renderer;
+}
+
+double RenderSetup::seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+RenderSetup open_render_setup(const Args& args, const std::vector<std::string>& expressions,
+                              std::string_view default_framing) {
+    RenderSetup setup;
+    setup.head = load_scene_head(args);
+    setup.library = load_scene_library(args);
+    for (const auto& name : expressions) {
+        (void)expression_fdt(setup.library, name);
+    }
+    setup.renderer = make_scene_renderer(setup.head, args, default_framing);
+    return setup;
+}
+
+void print_report(const Args& args, const nlohmann::json& report, const std::string& line) {
+    if (args.has("json")) {
+        std::cout << report.dump(2) << "\n";
+    } else if (!args.has("quiet")) {
+        std::cerr << line << "\n";
+    }
 }
 
 } // namespace quadface::cli

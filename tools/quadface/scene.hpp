@@ -11,6 +11,9 @@
 
 #include "quadface/error.hpp"
 
+#include <nlohmann/json.hpp>
+
+#include <chrono>
 #include <memory>
 #include <string_view>
 
@@ -53,5 +56,23 @@ auto on_device_flag(const Args& args, Make&& make) -> decltype(make()) {
 /// A turntable passes "head": face framing centres the face, which swings out of a profile view.
 std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args& args,
                                               std::string_view default_framing = "face");
+
+/// What a rendering command sets up before its first frame: the head, the FDT library and a
+/// Renderer on the device the flags name, timed from the start of loading.
+struct RenderSetup {
+    HeadAsset head;
+    FdtLibrary library;
+    std::unique_ptr<Renderer> renderer;
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+    double seconds() const;
+};
+
+/// Loads the head and the library, checks that every name of `expressions` has an FDT (so an
+/// unknown name fails before the device is opened), then makes the renderer.
+RenderSetup open_render_setup(const Args& args, const std::vector<std::string>& expressions,
+                              std::string_view default_framing = "face");
+
+/// The end of a command: `report` on stdout with --json, else `line` on stderr unless --quiet.
+void print_report(const Args& args, const nlohmann::json& report, const std::string& line);
 
 } // namespace quadface::cli

@@ -11,7 +11,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <cstdio>
 #include <iostream>
 
@@ -67,35 +66,31 @@ int run_sheet(const Args& args) {
     ImageWriteOptions write_options;
     write_options.png_compression = static_cast<int>(args.get_int("png-level", 1, 0, 9));
 
-    const auto start = std::chrono::steady_clock::now();
-    const HeadAsset head = load_scene_head(args);
-    const FdtLibrary library = load_scene_library(args);
+    std::vector<std::string> names;
     for (const auto& cell : spec.cells) {
         for (const auto& part : cell) {
-            (void)expression_fdt(library, part.expression); // unknown names fail before rendering
+            names.push_back(part.expression);
         }
     }
-    auto renderer = make_scene_renderer(head, args);
-    const ImageRGBA8 sheet = render_sheet(*renderer, library, spec);
+    const RenderSetup setup = open_render_setup(args, names);
+    const ImageRGBA8 sheet = render_sheet(*setup.renderer, setup.library, spec);
     write_image(output, sheet, write_options);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (args.has("json")) {
-        nlohmann::json j{{"command", "sheet"},
-                         {"output", output},
-                         {"width", sheet.width},
-                         {"height", sheet.height},
-                         {"rows", spec.row_labels},
-                         {"columns", spec.column_labels},
-                         {"head", head.name},
-                         {"device", renderer->device_description()},
-                         {"seconds", seconds}};
-        std::cout << j.dump(2) << "\n";
-    } else if (!args.has("quiet")) {
-        std::fprintf(stderr, "sheet: %zux%zu heads -> %s (%dx%d) in %.2f s\n",
-                     spec.row_labels.size(), spec.column_labels.size(), output.c_str(),
-                     sheet.width, sheet.height, seconds);
-    }
+    const double seconds = setup.seconds();
+    char line[512];
+    std::snprintf(line, sizeof line, "sheet: %zux%zu heads -> %s (%dx%d) in %.2f s",
+                  spec.row_labels.size(), spec.column_labels.size(), output.c_str(), sheet.width,
+                  sheet.height, seconds);
+    print_report(args,
+                 {{"command", "sheet"},
+                  {"output", output},
+                  {"width", sheet.width},
+                  {"height", sheet.height},
+                  {"rows", spec.row_labels},
+                  {"columns", spec.column_labels},
+                  {"head", setup.head.name},
+                  {"device", setup.renderer->device_description()},
+                  {"seconds", seconds}},
+                 line);
     return 0;
 }
 

@@ -42,10 +42,9 @@ int run_turntable(const Args& args) {
     const auto frames = selected_frames(args, 1, spec.frame_count);
     const SequenceOutput output = sequence_output(args, 30.0, frames.front());
 
-    const HeadAsset head = load_scene_head(args);
-    const FdtLibrary library = load_scene_library(args);
-    const Fdt& fdt = expression_fdt(library, expression);
-    auto renderer = make_scene_renderer(head, args, "head");
+    const RenderSetup setup = open_render_setup(args, {expression}, "head");
+    const Fdt& fdt = expression_fdt(setup.library, expression);
+    Renderer* renderer = setup.renderer.get();
     if (!args.has("quiet") && !args.has("json") && output.images) {
         std::fprintf(stderr, "turntable: %zu frames -> %s\n", frames.size(),
                      output.images->printf_form().c_str());
