@@ -363,7 +363,9 @@ std::optional<std::string> ServeApp::render_png(const FrameParams& params, Frame
     }
     // Encoded here, on the request's thread, so the worker can start the next frame.
     const auto encode_start = Clock::now();
-    std::string png = encode_png(image, options_.png_compression);
+    ImageWriteOptions png_options;
+    png_options.png_compression = options_.png_compression;
+    std::string png = encode_png(image, png_options);
     t.encode_ms = ms_since(encode_start);
     t.total_ms = ms_since(start);
     if (times != nullptr) {

@@ -176,9 +176,6 @@ private:
     RenderQueue queue_;
 };
 
-/// PNG bytes of an image (in memory), at a zlib level 0..9.
-std::string encode_png(const ImageRGBA8& image, int compression);
-
 // ---- HTTP ----------------------------------------------------------------------------------
 
 struct HttpOptions {

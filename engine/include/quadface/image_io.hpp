@@ -50,6 +50,10 @@ void check_image_extension(const std::filesystem::path& path);
 void write_image(const std::filesystem::path& path, const ImageRGBA8& image,
                  const ImageWriteOptions& options = {});
 
+/// The PNG file `write_image` writes, as bytes in memory (an HTTP reply); Error(Runtime) for an
+/// inconsistent image.
+std::string encode_png(const ImageRGBA8& image, const ImageWriteOptions& options = {});
+
 /// Reads an 8-bit RGBA image (any format OpenImageIO reads; missing alpha becomes 255).
 /// Error(Input) naming the path.
 ImageRGBA8 read_image(const std::filesystem::path& path);

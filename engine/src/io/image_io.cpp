@@ -4,6 +4,7 @@
 #include "quadface/error.hpp"
 #include "extension.hpp"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -51,6 +52,16 @@ float srgb_to_linear(std::uint8_t v) {
     return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
+// PNG at the options' zlib level. At the fast levels libpng's adaptive filter choice (all five
+// filters tried on every row) costs more than the compression: no filter writes a 2048² sheet
+// 2.1-2.4x faster for 2 % more bytes ("Up": 1.7-1.9x, same size; docs/performance.md).
+void set_png_attributes(OIIO::ImageSpec& spec, const ImageWriteOptions& options) {
+    spec.attribute("png:compressionLevel", std::clamp(options.png_compression, 0, 9));
+    // 0x08 is PNG_FILTER_NONE in libpng's png.h.
+    if (options.png_compression <= 3) spec.attribute("png:filter", 0x08);
+    spec.attribute("oiio:ColorSpace", "sRGB");
+}
+
 void write_with_oiio(const fs::path& final_path, const fs::path& temp, const ImageRGBA8& image,
                      const ImageWriteOptions& options) {
     const Format format = format_of(final_path);
@@ -69,13 +80,7 @@ void write_with_oiio(const fs::path& final_path, const fs::path& temp, const Ima
     }
     switch (format) {
     case Format::Png:
-        spec.attribute("png:compressionLevel", std::clamp(options.png_compression, 0, 9));
-        // At the fast zlib levels libpng's adaptive filter choice (all five filters tried on
-        // every row) costs more than the compression: no filter writes a 2048² sheet 2.1-2.4x
-        // faster for 2 % more bytes ("Up": 1.7-1.9x, same size; docs/performance.md).
-        // 0x08 is PNG_FILTER_NONE in libpng's png.h.
-        if (options.png_compression <= 3) spec.attribute("png:filter", 0x08);
-        spec.attribute("oiio:ColorSpace", "sRGB");
+        set_png_attributes(spec, options);
         break;
     case Format::Jpeg:
         spec.attribute("Compression", "jpeg:" + std::to_string(options.jpeg_quality));
@@ -135,6 +140,28 @@ void write_image(const fs::path& path, const ImageRGBA8& image, const ImageWrite
     }
     write_atomically_via(path,
                          [&](const fs::path& temp) { write_with_oiio(path, temp, image, options); });
+}
+
+std::string encode_png(const ImageRGBA8& image, const ImageWriteOptions& options) {
+    const auto expected = static_cast<std::size_t>(image.width) *
+                          static_cast<std::size_t>(image.height) * 4;
+    if (image.width <= 0 || image.height <= 0 || image.pixels.size() != expected) {
+        throw Error(ErrorKind::Runtime, "encode_png: inconsistent image");
+    }
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput proxy(bytes);
+    auto out = OIIO::ImageOutput::create("frame.png");
+    if (!out) {
+        throw Error(ErrorKind::Runtime, "OpenImageIO has no PNG writer");
+    }
+    OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
+    spec.alpha_channel = 3;
+    set_png_attributes(spec, options);
+    if (!out->set_ioproxy(&proxy) || !out->open("frame.png", spec) ||
+        !out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) || !out->close()) {
+        throw Error(ErrorKind::Runtime, "PNG encoding failed: " + out->geterror());
+    }
+    return std::string(bytes.begin(), bytes.end());
 }
 
 ImageRGBA8 read_image(const fs::path& path) {
