@@ -3,7 +3,10 @@ find_package(assimp REQUIRED)
 file(GLOB QUADFACE_IMPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/import/*.cpp)
 add_library(quadface_import STATIC ${QUADFACE_IMPORT_SOURCES})
 target_include_directories(quadface_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/import)
-target_link_libraries(quadface_import PUBLIC quadface_engine PRIVATE assimp::assimp)
+# OpenSSL's libcrypto: SHA-256 of the head sources (the HTTP library links it already).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(quadface_import PUBLIC quadface_engine PRIVATE assimp::assimp
+    OpenSSL::Crypto)
 quadface_warnings(quadface_import)
 set_target_properties(quadface_import PROPERTIES UNITY_BUILD ${QUADFACE_UNITY_BUILD})
 
