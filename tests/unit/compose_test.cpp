@@ -108,3 +108,29 @@ TEST(Compose, TileImagesFillsRowsAndPadsTheLast) {
     EXPECT_EQ(out.pixel(0, 6)[0], 40); // tile 4
     EXPECT_EQ(out.pixel(5, 7)[0], 9);  // empty slot
 }
+
+TEST(Compose, BlitClipsAndCropCutsExactPixels) {
+    ImageRGBA8 src(4, 3);
+    for (int y = 0; y < 3; ++y) {
+        for (int x = 0; x < 4; ++x) {
+            src.pixel(x, y)[0] = static_cast<std::uint8_t>(10 * x + y);
+            src.pixel(x, y)[3] = 255;
+        }
+    }
+    ImageRGBA8 dst(5, 5, {1, 2, 3, 4});
+    quadface::blit(dst, src, 3, -1); // only src columns 0-1 and rows 1-2 land, at (3..4, 0..1)
+    EXPECT_EQ(dst.pixel(3, 0)[0], 1);  // src (0, 1)
+    EXPECT_EQ(dst.pixel(4, 1)[0], 12); // src (1, 2)
+    EXPECT_EQ(dst.pixel(2, 0)[0], 1);  // untouched: the background
+    EXPECT_EQ(dst.pixel(2, 0)[3], 4);
+    EXPECT_EQ(dst.pixel(3, 2)[3], 4);
+    quadface::blit(dst, src, 9, 9); // entirely outside: nothing happens
+    EXPECT_EQ(dst.pixel(4, 4)[0], 1);
+
+    const ImageRGBA8 cut = quadface::crop(src, 1, 1, 2, 2);
+    ASSERT_EQ(cut.width, 2);
+    ASSERT_EQ(cut.height, 2);
+    EXPECT_EQ(cut.pixel(0, 0)[0], 11);
+    EXPECT_EQ(cut.pixel(1, 1)[0], 22);
+    EXPECT_THROW((void)quadface::crop(src, 3, 0, 2, 1), quadface::Error);
+}

@@ -1,6 +1,10 @@
 #pragma once
 // A small Wavefront OBJ reader that keeps the file's vertex order (blendshape OBJs of ICT-FaceKit
 // are indexed by it; assimp would split vertices at UV seams, reference/heads.md §1).
+// Kept instead of libtinyobjloader-dev (which keeps file order too): its ObjReader names a
+// `usemtl` only through a loaded .mtl (ICT's parts are the usemtl names; without the .mtl every
+// face gets material -1) and reads a malformed number as 0 with no line; this one fails naming
+// file:line.
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 

@@ -1,6 +1,9 @@
 // quadface info HEAD: counts, parts, FAPUs and FDP coverage of a head asset; --overlay draws the
 // feature points over a flat-shaded front and profile view (a CPU rasteriser, for checking FDPs
-// by eye; the real renderer is the Vulkan one).
+// by eye; the real renderer is the Vulkan one). Kept instead of the Renderer and its FDP projection:
+// info must work where no Vulkan device is (checking an import on a build machine, exit 0 not 3),
+// and its orthographic views frame the whole mesh, hidden parts included, as no camera of the
+// renderer does.
 #include "cli.hpp"
 
 #include "quadface/error.hpp"

@@ -54,5 +54,7 @@ ImageRGBA8 tile_images(const std::vector<ImageRGBA8>& tiles, int columns, Rgba b
 
 /// Copies `src` into `dst` with its top-left corner at (x, y); parts outside are clipped.
 void blit(ImageRGBA8& dst, const ImageRGBA8& src, int x, int y);
+/// The w x h pixels at (x, y), which must lie inside `image` (Error(Runtime) otherwise).
+ImageRGBA8 crop(const ImageRGBA8& image, int x, int y, int w, int h);
 
 } // namespace quadface

@@ -7,18 +7,6 @@
 
 namespace quadface {
 
-namespace {
-
-ImageRGBA8 crop(const ImageRGBA8& image, int x, int y, int w, int h) {
-    ImageRGBA8 out(w, h);
-    for (int row = 0; row < h; ++row) {
-        std::copy_n(image.pixel(x, y + row), static_cast<std::size_t>(w) * 4, out.pixel(0, row));
-    }
-    return out;
-}
-
-} // namespace
-
 std::vector<std::string> default_sheet_rows() {
     std::vector<std::string> rows{"neutral"};
     rows.insert(rows.end(), affect_expressions.begin(), affect_expressions.end());

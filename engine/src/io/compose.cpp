@@ -56,18 +56,45 @@ void draw_text(ImageRGBA8& image, int x, int y, const std::string& text, const T
     }
 }
 
+namespace {
+
+/// The image's pixels as an OpenImageIO buffer (no copy).
+OIIO::ImageBuf wrap(const ImageRGBA8& image) {
+    OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
+    spec.alpha_channel = 3;
+    return OIIO::ImageBuf(spec, const_cast<std::uint8_t*>(image.pixels.data()));
+}
+
+} // namespace
+
 void blit(ImageRGBA8& dst, const ImageRGBA8& src, int x, int y) {
     const int x0 = std::max(0, x);
     const int y0 = std::max(0, y);
     const int x1 = std::min(dst.width, x + src.width);
     const int y1 = std::min(dst.height, y + src.height);
-    if (x1 <= x0) {
+    if (x1 <= x0 || y1 <= y0) {
         return;
     }
-    for (int row = y0; row < y1; ++row) {
-        std::copy_n(src.pixel(x0 - x, row - y), static_cast<std::size_t>(x1 - x0) * 4,
-                    dst.pixel(x0, row));
+    // Clipped to dst first: a wrapped buffer cannot grow, as paste would grow its own.
+    OIIO::ImageBuf to = wrap(dst);
+    if (!OIIO::ImageBufAlgo::paste(to, x0, y0, 0, 0, wrap(src),
+                                   OIIO::ROI(x0 - x, x1 - x, y0 - y, y1 - y, 0, 1, 0, 4))) {
+        throw Error(ErrorKind::Runtime, "blit: " + to.geterror());
     }
+}
+
+ImageRGBA8 crop(const ImageRGBA8& image, int x, int y, int w, int h) {
+    if (w <= 0 || h <= 0 || x < 0 || y < 0 || x + w > image.width || y + h > image.height) {
+        throw Error(ErrorKind::Runtime, "crop: " + std::to_string(w) + "x" + std::to_string(h) +
+                                            " at " + std::to_string(x) + "," +
+                                            std::to_string(y) + " is outside the image");
+    }
+    ImageRGBA8 out(w, h);
+    if (!wrap(image).get_pixels(OIIO::ROI(x, x + w, y, y + h, 0, 1, 0, 4), OIIO::TypeDesc::UINT8,
+                                out.pixels.data())) {
+        throw Error(ErrorKind::Runtime, "crop failed");
+    }
+    return out;
 }
 
 ImageRGBA8 compose_sheet(const std::vector<ImageRGBA8>& tiles, int rows, int columns,
