@@ -20,7 +20,9 @@ if(QUADFACE_CLI_TESTS)
     add_executable(quadface_cli_tests ${QUADFACE_CLI_TESTS})
     # zlib: the interruption test inflates the frames left behind to prove them complete.
     find_package(ZLIB REQUIRED)
-    target_link_libraries(quadface_cli_tests PRIVATE nlohmann_json::nlohmann_json
+    # The engine: a test reads the images the binary wrote and projects feature points with the
+    # renderer's camera to check where the head was drawn.
+    target_link_libraries(quadface_cli_tests PRIVATE quadface_engine nlohmann_json::nlohmann_json
         GTest::gtest GTest::gtest_main ZLIB::ZLIB)
     target_compile_definitions(quadface_cli_tests PRIVATE
         QUADFACE_BINARY="$<TARGET_FILE:quadface>"

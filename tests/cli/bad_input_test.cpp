@@ -423,6 +423,17 @@ std::vector<Case> catalogue() {
         {"InfoOverlayIsADirectory", {{"o.png/keep", "x"}}, "info head --overlay o.png", 2,
          {"o.png", "is a directory"}, "", true},
 
+        // -- fap: names and outputs --
+        {"FapWithoutOutput", {}, "fap smile --head {head}", 2, {"-o OUT.fap is required"}},
+        {"FapUnknownName", {}, "fap grumpy -o out.fap --head {head}", 2,
+         {"unknown expression 'grumpy'", "Whissell word"}},
+        {"FapAttackAndReleaseTooLong", {}, "fap smile -o out.fap --attack 0.7 --release 0.7", 2,
+         {"--attack + --release"}},
+
+        // -- serve: options are checked before the server starts --
+        {"ServePortOutOfRange", {}, "serve --port 70000", 2, {"--port", "70000"}},
+        {"ServeMissingFdt", {}, "serve --fdt nothere", 2, {"nothere"}},
+
         // -- Vulkan --
         {"DevicesNoVulkanDevice", {}, "devices", 3, {"no usable Vulkan device", "lavapipe"},
          "VK_ICD_FILENAMES=/nonexistent VK_DRIVER_FILES=/nonexistent"},
@@ -711,15 +722,35 @@ TEST_F(BadInputFixtures, AreAcceptedAsTheyAre) {
     EXPECT_TRUE(fs::is_regular_file(run_dir() / "job.json"));
 }
 
-TEST(BadInputCatalogue, HasAtLeastFortyDistinctCases) {
-    const auto cases = catalogue();
-    EXPECT_GE(cases.size(), 40u);
-    std::vector<std::string> names;
-    for (const auto& c : cases) {
-        names.push_back(c.name);
+TEST(BadInputCatalogue, CoversEveryCommandThatReadsInput) {
+    // The commands are the program's own (its --help), so a new command without a bad-input row
+    // fails here. bench reads nothing a user names.
+    const std::string cmd = std::string("'") + QUADFACE_BINARY + "' --help 2>&1";
+    FILE* pipe = ::popen(cmd.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    std::string help;
+    for (int c; (c = std::fgetc(pipe)) != EOF;) {
+        help += static_cast<char>(c);
     }
-    std::sort(names.begin(), names.end());
-    EXPECT_EQ(std::adjacent_find(names.begin(), names.end()), names.end()) << "duplicate names";
+    ::pclose(pipe);
+    std::istringstream lines(help.substr(help.find("commands:")));
+    std::vector<std::string> commands;
+    for (std::string line; std::getline(lines, line);) {
+        if (line.rfind("  ", 0) == 0 && line.size() > 2 && line[2] != ' ') {
+            commands.push_back(line.substr(2, line.find(' ', 2) - 2));
+        }
+    }
+    ASSERT_GE(commands.size(), 10u) << help;
+    const auto cases = catalogue();
+    for (const auto& command : commands) {
+        if (command == "bench") {
+            continue;
+        }
+        const bool covered = std::any_of(cases.begin(), cases.end(), [&](const Case& c) {
+            return c.args == command || c.args.rfind(command + " ", 0) == 0;
+        });
+        EXPECT_TRUE(covered) << "no bad-input row for 'quadface " << command << "'";
+    }
 }
 
 } // namespace

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -80,12 +81,18 @@ TEST(JobsCli, ExampleJobFilesAreValid) {
     // Every example in scenes/jobs parses against its command's options; a bad key would fail
     // with file:line before anything runs. Running them needs a head, so only the
     // validation step is checked here: a missing head is the first error a valid job can hit.
+    // The examples are whatever the folder holds, and together they show every job command.
     const fs::path jobs = fs::path(QUADFACE_SOURCE_DIR) / "scenes" / "jobs";
-    std::size_t count = 0;
-    for (const char* name : {"sheet.json", "turntable.json", "play.json", "crowd.json"}) {
-        ASSERT_TRUE(fs::exists(jobs / name)) << name;
-        const auto dir = fresh_dir(std::string("example_") + name);
-        const Result r = run("job " + (jobs / name).string(),
+    std::set<std::string> commands;
+    for (const auto& entry : fs::directory_iterator(jobs)) {
+        if (entry.path().extension() != ".json") {
+            continue;
+        }
+        const std::string name = entry.path().filename().string();
+        std::ifstream in(entry.path());
+        commands.insert(nlohmann::json::parse(in).at("command").get<std::string>());
+        const auto dir = fresh_dir("example_" + name);
+        const Result r = run("job " + entry.path().string(),
                              "cd " + dir.string() + " && QUADFACE_HEAD=" + dir.string() +
                                  "/no-head");
         EXPECT_EQ(r.code, 2) << name << "\n" << r.out;
@@ -94,9 +101,9 @@ TEST(JobsCli, ExampleJobFilesAreValid) {
                     r.out.find("smile.fap") != std::string::npos)
             << name << "\n" << r.out;
         fs::remove_all(dir);
-        ++count;
     }
-    EXPECT_EQ(count, 4u);
+    EXPECT_EQ(commands, (std::set<std::string>{"crowd", "play", "sheet", "turntable"}))
+        << "an example job file per job command";
 }
 
 TEST(JobsCli, JobFileValueErrorsNameTheLine) {

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -42,7 +43,9 @@ TEST(LookCli, LooksLightsAndFramingsRenderAndDiffer) {
     for (std::size_t i = 0; i < variants.size(); ++i) {
         const fs::path out = dir / ("v" + std::to_string(i) + ".png");
         const Result r = render(variants[i] + " -o " + out.string());
-        if (r.code == 3)
+        // No silent skip: a broken driver (exit 3) fails unless the run allows no device.
+        const char* allow = std::getenv("QUADFACE_ALLOW_NO_DEVICE");
+        if (r.code == 3 && allow != nullptr && std::string(allow) == "1")
             GTEST_SKIP() << "no Vulkan device: " << r.out;
         ASSERT_EQ(r.code, 0) << variants[i] << ": " << r.out;
         images.push_back(bytes(out));

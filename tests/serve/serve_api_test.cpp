@@ -239,9 +239,17 @@ TEST_F(ServeApi, ReportsRenderTimings) {
     auto res = get("/api/render?expr=smile&t=0.5&size=64");
     ASSERT_TRUE(res);
     ASSERT_EQ(res->status, 200);
-    EXPECT_GE(std::stod(res->get_header_value("X-Quadface-Render-Ms")), 0.0);
-    EXPECT_GE(std::stod(res->get_header_value("X-Quadface-Total-Ms")),
-              std::stod(res->get_header_value("X-Quadface-Render-Ms")));
+    const double queue = std::stod(res->get_header_value("X-Quadface-Queue-Ms"));
+    const double render = std::stod(res->get_header_value("X-Quadface-Render-Ms"));
+    const double encode = std::stod(res->get_header_value("X-Quadface-Encode-Ms"));
+    const double total = std::stod(res->get_header_value("X-Quadface-Total-Ms"));
+    // A render and a PNG encode take at least tens of microseconds (shown to 0.01 ms): a timer
+    // that is never started or stopped shows 0.00. The parts add up to at most the total (each
+    // rounded to 0.005 ms).
+    EXPECT_GT(render, 0.0);
+    EXPECT_GT(encode, 0.0);
+    EXPECT_GE(queue, 0.0);
+    EXPECT_LE(queue + render + encode, total + 0.015);
     EXPECT_EQ(res->get_header_value("Cache-Control"), "no-store");
 }
 

@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <unistd.h>
 
 using namespace quadface;
 
@@ -117,7 +118,8 @@ TEST(FapStream, WriterIsStrict) {
 }
 
 TEST(FapStream, FileRoundTripIsAtomicAndLossless) {
-    const auto dir = std::filesystem::temp_directory_path() / "quadface_fap_stream_test";
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("quadface_fap_stream_test_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     const std::string path = (dir / "clip.fap").string();
     const FapStream original = random_stream(7);

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 using namespace quadface;
 
@@ -50,7 +51,8 @@ TEST(Greta, ReportsActionUnitsItDoesNotDefine) {
 
 TEST(Greta, UnknownExpressionAndBadFilesAreClearErrors) {
     EXPECT_THROW(greta_expression_faps(library(), "contempt"), Error);
-    const auto dir = std::filesystem::temp_directory_path() / "quadface_greta_test";
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("quadface_greta_test_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     const auto bad = (dir / "au.json").string();
     std::ofstream(bad) << R"({"schema":"quadface.greta-aulibrary","version":1,

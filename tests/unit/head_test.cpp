@@ -22,7 +22,8 @@ const std::string source_dir = QUADFACE_SOURCE_DIR;
 const fs::path shared_dir = fs::path(source_dir) / ".." / "shared";
 
 fs::path temp_dir(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("quadface-head-test-" + name);
+    const fs::path dir = fs::temp_directory_path() /
+                         ("quadface-head-test-" + name + "-" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir;
