@@ -1,4 +1,5 @@
 // Head assets: both heads import, FAPUs, region weights, FAP influence areas, file validation.
+#include "support/scratch.hpp"
 #include "import.hpp"
 #include "quadface/error.hpp"
 #include "quadface/head.hpp"
@@ -22,11 +23,7 @@ const std::string source_dir = QUADFACE_SOURCE_DIR;
 const fs::path shared_dir = fs::path(source_dir) / ".." / "shared";
 
 fs::path temp_dir(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() /
-                         ("quadface-head-test-" + name + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
+    return quadface::testing::fresh_dir("head_test_" + name);
 }
 
 HeadAsset annotated(HeadAsset head) {

@@ -1,3 +1,4 @@
+#include "support/scratch.hpp"
 #include "quadface/error.hpp"
 #include "quadface/interrupt.hpp"
 #include "quadface/sequence.hpp"
@@ -13,13 +14,7 @@ using quadface::ImageRGBA8;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-    fs::path dir = fs::temp_directory_path() /
-                   ("quadface_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+using quadface::testing::fresh_dir;
 
 std::vector<std::string> names_in(const fs::path& dir) {
     std::vector<std::string> out;

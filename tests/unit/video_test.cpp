@@ -1,3 +1,4 @@
+#include "support/scratch.hpp"
 #include "quadface/error.hpp"
 #include "quadface/video.hpp"
 
@@ -15,13 +16,7 @@ using quadface::ImageRGBA8;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-    fs::path dir = fs::temp_directory_path() /
-                   ("quadface_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+using quadface::testing::fresh_dir;
 
 std::string run(const std::string& command) {
     std::string out;
