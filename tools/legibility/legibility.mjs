@@ -1,0 +1,176 @@
+#!/usr/bin/env node
+// quadface legibility: renders neutral and the six expressions with `quadface render`, has a
+// pretrained facial-expression classifier (classifier.mjs) read each image, and writes the
+// confusion matrix. docs/legibility.md gives the method; run.sh installs the npm packages.
+//
+//   node legibility.mjs run --modules DIR --quadface BIN --out DIR --head NAME=HEADDIR ...
+//        [--fdt DIR] [--set frontal1|frontal|full] [--look painted|grey] [--size N] [--reuse]
+//   node legibility.mjs classify --modules DIR [--expect CLASS] IMAGE.png ...
+import { spawn } from 'node:child_process';
+import fs from 'node:fs';
+import path from 'node:path';
+import { CLASSES, loadClassifier } from './classifier.mjs';
+
+const EXPRESSIONS = ['smile', 'sad', 'fear', 'surprise', 'anger', 'disgust'];
+const SETS = {
+  // The issue's grid: neutral + six x t x yaw x pitch.
+  full: { t: [0.5, 1, 1.25], yaw: [-20, 0, 20], pitch: [-10, 0, 10] },
+  frontal: { t: [0.5, 1, 1.25], yaw: [0], pitch: [0] },
+  frontal1: { t: [1], yaw: [0], pitch: [0] },
+};
+
+function fail(message, code = 2) {
+  process.stderr.write(`legibility: ${message}\n`);
+  process.exit(code);
+}
+
+function parseArgs(argv) {
+  const options = { head: [], positional: [] };
+  for (let i = 0; i < argv.length; ++i) {
+    const a = argv[i];
+    if (!a.startsWith('--')) { options.positional.push(a); continue; }
+    const key = a.slice(2);
+    if (key === 'reuse') { options.reuse = true; continue; }
+    if (i + 1 >= argv.length) fail(`${a} needs a value`);
+    const value = argv[++i];
+    if (key === 'head') options.head.push(value); else options[key] = value;
+  }
+  return options;
+}
+
+export function cases(set) {
+  const grid = SETS[set];
+  if (!grid) fail(`--set ${set}: expected one of ${Object.keys(SETS).join(', ')}`);
+  const out = [];
+  for (const yaw of grid.yaw) {
+    for (const pitch of grid.pitch) {
+      out.push({ expression: 'neutral', t: 0, yaw, pitch });
+      for (const expression of EXPRESSIONS) {
+        for (const t of grid.t) out.push({ expression, t, yaw, pitch });
+      }
+    }
+  }
+  return out;
+}
+
+function caseFile(c) {
+  const n = (v) => String(v).replace('-', 'm').replace('.', 'p');
+  return `${c.expression}_t${n(c.t)}_y${n(c.yaw)}_p${n(c.pitch)}.png`;
+}
+
+function render(bin, args) {
+  return new Promise((resolve, reject) => {
+    const child = spawn(bin, args, { stdio: ['ignore', 'ignore', 'pipe'] });
+    let err = '';
+    child.stderr.on('data', (d) => { err += d; });
+    child.on('error', reject);
+    child.on('close', (code) => (code === 0 ? resolve()
+      : reject(new Error(`${bin} ${args.join(' ')} exited ${code}: ${err.trim()}`))));
+  });
+}
+
+function matrixMarkdown(rows) {
+  const cols = [...CLASSES, 'no face'];
+  const lines = [`| shown \\ read | ${cols.join(' | ')} | correct |`,
+    `|---|${cols.map(() => '---:').join('|')}|---:|`];
+  for (const truth of CLASSES) {
+    const mine = rows.filter((r) => r.expression === truth);
+    if (mine.length === 0) continue;
+    const counts = cols.map((c) => mine.filter((r) => r.top === c).length);
+    const ok = mine.filter((r) => r.top === truth).length;
+    lines.push(`| ${truth} | ${counts.join(' | ')} | ${ok}/${mine.length} |`);
+  }
+  const ok = rows.filter((r) => r.top === r.expression).length;
+  lines.push(`| all | ${cols.map(() => '').join(' | ')} | ${ok}/${rows.length} ` +
+    `(${(100 * ok / Math.max(rows.length, 1)).toFixed(0)}%) |`);
+  return lines.join('\n');
+}
+
+function caseTable(rows) {
+  const lines = ['| expression | t | yaw | pitch | read as | p(shown) | p(read) |',
+    '|---|---:|---:|---:|---|---:|---:|'];
+  for (const r of rows) {
+    const p = (c) => (r.scores[c] ?? 0).toFixed(2);
+    lines.push(`| ${r.expression} | ${r.t} | ${r.yaw} | ${r.pitch} | ${r.top} | ` +
+      `${p(r.expression)} | ${r.face ? p(r.top) : '-'} |`);
+  }
+  return lines.join('\n');
+}
+
+async function runCases(o) {
+  for (const k of ['modules', 'quadface', 'out']) if (!o[k]) fail(`run needs --${k}`);
+  if (o.head.length === 0) fail('run needs at least one --head NAME=HEADDIR');
+  const list = cases(o.set ?? 'frontal1');
+  const classifier = await loadClassifier(o.modules);
+  const results = [];
+  for (const spec of o.head) {
+    const eq = spec.indexOf('=');
+    if (eq <= 0) fail(`--head ${spec}: expected NAME=HEADDIR`);
+    const [name, dir] = [spec.slice(0, eq), spec.slice(eq + 1)];
+    if (!fs.existsSync(path.join(dir, 'head.json'))) fail(`--head ${spec}: ${dir}/head.json not found`);
+    const imageDir = path.join(o.out, name);
+    fs.mkdirSync(imageDir, { recursive: true });
+    // One render runs ahead of the classifier, so the two overlap.
+    const renderCase = async (c) => {
+      const file = path.join(imageDir, caseFile(c));
+      if (o.reuse && fs.existsSync(file)) return file;
+      const args = ['render', '--head', dir, '--expression', c.expression, '--t', String(c.t),
+        '--yaw', String(c.yaw), '--pitch', String(c.pitch), '--size', `${o.size ?? 512}x${o.size ?? 512}`,
+        '--look', o.look ?? 'painted', '-o', file, '--quiet'];
+      if (o.fdt) args.push('--fdt', o.fdt);
+      await render(o.quadface, args);
+      return file;
+    };
+    let next = renderCase(list[0]);
+    for (let i = 0; i < list.length; ++i) {
+      const file = await next;
+      if (i + 1 < list.length) next = renderCase(list[i + 1]);
+      const verdict = await classifier.classify(file);
+      const row = { head: name, ...list[i], image: path.relative(o.out, file), ...verdict };
+      results.push(row);
+      process.stderr.write(`${name} ${list[i].expression} t=${list[i].t} yaw=${list[i].yaw} ` +
+        `pitch=${list[i].pitch}: ${verdict.top} ${verdict.face ? verdict.scores[verdict.top].toFixed(2) : ''}\n`);
+    }
+  }
+  const heads = [...new Set(results.map((r) => r.head))];
+  let md = `# Legibility: ${o.set ?? 'frontal1'} set, ${o.look ?? 'painted'} look\n\n` +
+    `Classifier: @vladmandic/human ${classifier.version} emotion model, tfjs ${classifier.backend()} backend.\n`;
+  for (const h of heads) {
+    const mine = results.filter((r) => r.head === h);
+    md += `\n## ${h}: all cases\n\n${matrixMarkdown(mine)}\n`;
+    const t1 = mine.filter((r) => r.yaw === 0 && r.pitch === 0 && (r.t === 1 || r.expression === 'neutral'));
+    md += `\n## ${h}: t = 1, frontal\n\n${matrixMarkdown(t1)}\n`;
+    md += `\n### ${h}: every case\n\n${caseTable(mine)}\n`;
+  }
+  fs.writeFileSync(path.join(o.out, 'results.json'), JSON.stringify(results, null, 1) + '\n');
+  fs.writeFileSync(path.join(o.out, 'confusion.md'), md);
+  process.stdout.write(md);
+}
+
+async function classifyFiles(o) {
+  if (!o.modules) fail('classify needs --modules DIR');
+  if (o.positional.length === 0) fail('classify needs IMAGE.png ...');
+  if (o.expect && !CLASSES.includes(o.expect)) fail(`--expect ${o.expect}: not one of ${CLASSES.join(', ')}`);
+  for (const f of o.positional) if (!fs.existsSync(f)) fail(`${f}: no such file`);
+  const classifier = await loadClassifier(o.modules);
+  let wrong = 0;
+  for (const f of o.positional) {
+    const verdict = await classifier.classify(f);
+    process.stdout.write(JSON.stringify({ image: f, ...verdict }) + '\n');
+    if (o.expect && verdict.top !== o.expect) {
+      process.stderr.write(`legibility: ${f} reads as ${verdict.top}, expected ${o.expect}\n`);
+      ++wrong;
+    }
+  }
+  return wrong === 0 ? 0 : 1;
+}
+
+const [command, ...rest] = process.argv.slice(2);
+const options = parseArgs(rest);
+try {
+  if (command === 'run') await runCases(options);
+  else if (command === 'classify') process.exitCode = await classifyFiles(options);
+  else fail('usage: legibility.mjs run|classify ... (see the header of this file)');
+} catch (e) {
+  fail(e.message, 1);
+}
