@@ -52,7 +52,7 @@ export async function loadClassifier(modules) {
     filter: { enabled: false },
     face: {
       enabled: true,
-      detector: { rotation: true, maxDetected: 1, minConfidence: 0.2, return: false },
+      detector: { rotation: false, maxDetected: 1, minConfidence: 0.2, return: false },
       mesh: { enabled: true },
       iris: { enabled: false },
       description: { enabled: false },

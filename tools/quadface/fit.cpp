@@ -6,6 +6,7 @@
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
 #include "quadface/fdt.hpp"
+#include "quadface/facs_prototypes.hpp"
 #include "quadface/fdt_recipes.hpp"
 #include "quadface/greta.hpp"
 #include "quadface/head.hpp"
@@ -35,7 +36,8 @@ std::string format_g(double value) {
 // Recipes (issue 4, default FDTs): dense correspondences from a deformed head.
 //   --greta EXPR: Greta's AU -> FAP values of EXPR through the FAP path of the head;
 //   --ict EXPR:   ICT-FaceKit's sculpted shapes for EXPR's AUs (the head must be ICT's).
-// Both take the expression's AU intensities from Greta's face library, so they start alike.
+// Both take the expression's AU intensities from the FACS prototypes
+// (scenes/expressions/facs-prototypes.json, or --prototypes FILE), so they start alike.
 CorrespondenceSet recipe_correspondences(const Args& args, const std::string& recipe,
                                          const std::string& expression) {
     const auto head_dir = args.get("head");
@@ -44,8 +46,12 @@ CorrespondenceSet recipe_correspondences(const Args& args, const std::string& re
     }
     const HeadAsset head = load_head(*head_dir);
     const std::string expressions = data_dir() + "/expressions/";
-    const GretaLibrary greta = load_greta_library(expressions + "greta-aulibrary.json",
-                                                  expressions + "greta-facelibrary.json");
+    GretaLibrary greta = load_greta_library(expressions + "greta-aulibrary.json",
+                                            expressions + "greta-facelibrary.json");
+    // AUs Greta's library lacks (AU9), authored here with their sources.
+    add_action_units(greta, expressions + "au-faps-added.json");
+    greta.expressions =
+        load_facs_prototypes(args.get_or("prototypes", expressions + "facs-prototypes.json"));
     auto known = greta.expressions.find(expression);
     if (known == greta.expressions.end()) {
         greta_expression_faps(greta, expression); // throws, naming the known expressions
@@ -192,6 +198,8 @@ const Registrar fit_command{Command{
      {"head", true, "head asset to deform for a recipe (--greta, --ict)"},
      {"greta", true, "recipe: Greta's AU->FAP values of EXPRESSION through the head's FAP path"},
      {"ict", true, "recipe: ICT-FaceKit's sculpted shapes for EXPRESSION's AUs (ICT head)"},
+     {"prototypes", true, "the expressions' FACS AUs and intensities for a recipe (default "
+                          "scenes/expressions/facs-prototypes.json)"},
      {"source", true, "ICT-FaceKit archive or FaceXModel folder (default ../shared/heads)"},
      {"cache", true, "where the ICT archive is extracted (default a temp dir)"},
      {"min-rcond", true, "smallest reciprocal condition number a model may have (default 1e-3)"}},

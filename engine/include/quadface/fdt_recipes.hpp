@@ -24,14 +24,17 @@ std::vector<Correspondence> correspondences_from_deformation(const HeadAsset& he
 /// eyes, head rotation), with the standard FAP directions and the head's FAPU.
 std::vector<glm::vec3> deform_with_faps(const HeadAsset& head, const FapFrame& faps);
 
-/// AU -> ICT shape weights (scenes/expressions/ict-au-shapes.json).
+/// AU -> ICT shape weights (scenes/expressions/ict-au-shapes.json). A weight above 1 carries a
+/// sculpt beyond ICT's own extent where that falls short of the documented FAP range of the AU
+/// (the file cites the range and the measured shortfall); at most max_ict_shape_weight.
+inline constexpr double max_ict_shape_weight = 4.0;
 struct IctAuShapes {
     std::map<int, std::map<std::string, double>> shapes_of_au;
 };
 IctAuShapes load_ict_au_shapes(const std::string& path);
 
-/// Shape weights for AU intensities: Σ intensity × weight per shape, clamped to [0, 1] (a
-/// sculpted shape is its own maximum). AUs without shapes are listed in `undefined`.
+/// Shape weights for AU intensities: Σ intensity × weight per shape, clamped to
+/// [0, max_ict_shape_weight]. AUs without shapes are listed in `undefined`.
 std::map<std::string, double> ict_shape_weights(const IctAuShapes& table,
                                                 const std::map<int, double>& au_intensities,
                                                 std::vector<int>* undefined = nullptr);

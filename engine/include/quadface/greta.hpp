@@ -22,6 +22,10 @@ struct GretaLibrary {
 GretaLibrary load_greta_library(const std::string& aulibrary_path,
                                 const std::string& facelibrary_path);
 
+/// Adds AUs that Greta's library lacks from a "quadface.au-faps" file (same layout as the AU
+/// library, each AU citing its sources); an AU the library already has is an Error(Input).
+void add_action_units(GretaLibrary& library, const std::string& path);
+
 /// Greta's combination rule (SimpleAUPerformer.toFAPFrame): each AU's FAPs scaled by its
 /// intensity; per FAP the largest positive plus the most negative contribution. AUs that the
 /// library does not define (Greta has no AU9) contribute nothing and are listed in `undefined`.

@@ -90,8 +90,9 @@ IctAuShapes load_ict_au_shapes(const std::string& path) {
         }
         for (const auto& [shape, weight] : au["shapes"].items()) {
             if (!weight.is_number() || !std::isfinite(weight.get<double>()) ||
-                weight.get<double>() < 0.0 || weight.get<double>() > 1.0) {
-                throw_input(where + ".shapes." + shape + " must be a number in [0, 1]");
+                weight.get<double>() < 0.0 || weight.get<double>() > max_ict_shape_weight) {
+                throw_input(where + ".shapes." + shape + " must be a number in [0, " +
+                            std::to_string(static_cast<int>(max_ict_shape_weight)) + "]");
             }
             table.shapes_of_au[number][shape] = weight.get<double>();
         }
@@ -116,7 +117,7 @@ std::map<std::string, double> ict_shape_weights(const IctAuShapes& table,
         }
     }
     for (auto& [shape, weight] : weights) {
-        weight = std::clamp(weight, 0.0, 1.0);
+        weight = std::clamp(weight, 0.0, max_ict_shape_weight);
     }
     return weights;
 }

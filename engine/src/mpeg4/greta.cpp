@@ -50,16 +50,15 @@ void check_schema(const json& doc, const char* schema, const std::string& path) 
     }
 }
 
-} // namespace
-
-GretaLibrary load_greta_library(const std::string& aulibrary_path,
-                                const std::string& facelibrary_path) {
-    GretaLibrary library;
-    const json aus = read_json_file(aulibrary_path);
-    check_schema(aus, "quadface.greta-aulibrary", aulibrary_path);
-    for (const auto& [au_key, au] : object_field(aus, "action_units", aulibrary_path).items()) {
-        const std::string where = aulibrary_path + ": action_units." + au_key;
+// AU -> FAP values of an "action_units" object into `library`; an AU already there is an error,
+// so an addition can never silently replace Greta's own value.
+void read_action_units(const json& doc, const std::string& path, GretaLibrary& library) {
+    for (const auto& [au_key, au] : object_field(doc, "action_units", path).items()) {
+        const std::string where = path + ": action_units." + au_key;
         const int au_number = parse_number_key(au_key, where, 1, 99);
+        if (library.action_units.count(au_number) != 0) {
+            throw_input(where + ": AU" + au_key + " is already defined");
+        }
         auto& faps = library.action_units[au_number];
         for (const auto& [fap_key, value] : object_field(au, "faps", where).items()) {
             const std::string fap_where = where + ".faps." + fap_key;
@@ -67,6 +66,16 @@ GretaLibrary load_greta_library(const std::string& aulibrary_path,
             faps[fap] = finite_number(value, fap_where);
         }
     }
+}
+
+} // namespace
+
+GretaLibrary load_greta_library(const std::string& aulibrary_path,
+                                const std::string& facelibrary_path) {
+    GretaLibrary library;
+    const json aus = read_json_file(aulibrary_path);
+    check_schema(aus, "quadface.greta-aulibrary", aulibrary_path);
+    read_action_units(aus, aulibrary_path, library);
     const json faces = read_json_file(facelibrary_path);
     check_schema(faces, "quadface.greta-facelibrary", facelibrary_path);
     for (const auto& [name, expression] :
@@ -84,6 +93,12 @@ GretaLibrary load_greta_library(const std::string& aulibrary_path,
         }
     }
     return library;
+}
+
+void add_action_units(GretaLibrary& library, const std::string& path) {
+    const json doc = read_json_file(path);
+    check_schema(doc, "quadface.au-faps", path);
+    read_action_units(doc, path, library);
 }
 
 FapFrame combine_action_units(const GretaLibrary& library, const std::map<int, double>& intensities,
