@@ -69,3 +69,10 @@ add_test(NAME serve_e2e_chromium
         ${PROJECT_BINARY_DIR}/e2e)
 set_tests_properties(serve_e2e_chromium PROPERTIES LABELS "e2e;vulkan" TIMEOUT 300
     RUN_SERIAL TRUE)
+
+# The legibility instrument on two images (tools/legibility: @vladmandic/human's emotion model,
+# npm packages installed by the script into the build tree from tools/legibility/package-lock.json).
+add_test(NAME legibility_smoke
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tools/legibility/smoke.sh $<TARGET_FILE:quadface>
+        ${PROJECT_BINARY_DIR}/heads/makehuman ${PROJECT_BINARY_DIR}/legibility)
+set_tests_properties(legibility_smoke PROPERTIES LABELS "e2e;vulkan" TIMEOUT 300)

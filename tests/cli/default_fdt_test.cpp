@@ -37,6 +37,8 @@ std::set<std::string> failing_rules(const nlohmann::json& report) {
 } // namespace
 
 TEST(DefaultFdts, SculptedLibraryPassesEveryRuleButTheArguedOnes) {
+    // The recalibrated sadness (issue 15: AU1 D + AU4 C) lowers the outer brow, so sadness's AU4
+    // rules on 4.3-4.6 pass; before they failed with |d| < 1e-3 ES0.
     const nlohmann::json report = check_report("fdt");
     ASSERT_EQ(report.at("expressions").size(), 6u);
     const std::set<std::string> argued{
@@ -46,24 +48,21 @@ TEST(DefaultFdts, SculptedLibraryPassesEveryRuleButTheArguedOnes) {
         "fear AU20 2.3y' - 2.3y > 0",
         "fear AU20 2.8y' - 2.8y > 0",
         "fear AU20 2.9y' - 2.9y > 0",
-        // Sadness: AU1 + AU4 leave the outer brow where it was (|d| < 1e-3 ES0).
-        "sad AU4 4.3y' - 4.3y < 0",
-        "sad AU4 4.4y' - 4.4y < 0",
-        "sad AU4 4.5y' - 4.5y < 0",
-        "sad AU4 4.6y' - 4.6y < 0",
     };
     EXPECT_EQ(failing_rules(report), argued);
 }
 
 TEST(DefaultFdts, GretaLibraryFailsOnlyWhereGretasDataDoes) {
     const std::set<std::string> failing = failing_rules(check_report("fdt-greta"));
-    // Greta's library has no AU9, so its disgust moves no nose point.
-    EXPECT_TRUE(failing.count("disgust AU9 9.3y' - 9.3y > 0"));
+    // Greta's library has no AU9; scenes/expressions/au-faps-added.json supplies it, so disgust
+    // wrinkles the nose (issue 15).
+    for (const char* rule : {"disgust AU9 2.2y' - 2.2y > 0", "disgust AU9 9.3y' - 9.3y > 0",
+                             "disgust AU9 9.1x' - 9.1x > 0", "disgust AU9 9.2x' - 9.2x < 0"}) {
+        EXPECT_FALSE(failing.count(rule)) << rule;
+    }
     for (const auto& rule : failing) {
         const std::string expression = rule.substr(0, rule.find(' '));
-        EXPECT_TRUE(expression == "smile" || expression == "fear" || expression == "sad" ||
-                    expression == "disgust")
-            << rule;
+        EXPECT_TRUE(expression == "smile" || expression == "fear" || expression == "sad") << rule;
     }
     // The smile's AU6 cheek raise and AU12 corner pull hold.
     EXPECT_FALSE(failing.count("smile AU6 5.3y' - 5.3y > 0"));

@@ -65,3 +65,25 @@ TEST(Greta, UnknownExpressionAndBadFilesAreClearErrors) {
     }
     std::filesystem::remove_all(dir);
 }
+
+TEST(Greta, AddedAu9WrinklesTheNoseAndNeverReplacesGretasOwnAus) {
+    GretaLibrary greta = library();
+    add_action_units(greta, data + "au-faps-added.json");
+    std::vector<int> undefined;
+    const FapFrame disgust = combine_action_units(greta, {{9, 1.0}}, &undefined);
+    EXPECT_TRUE(undefined.empty());
+    // Fig. 3's AU9 rules: the nose tip and the upper lip go up, the nostrils out.
+    EXPECT_GT(disgust.get(63), 0.0);
+    EXPECT_LT(disgust.get(4), 0.0);
+    EXPECT_GT(disgust.get(61), 0.0);
+    EXPECT_GT(disgust.get(62), 0.0);
+    // Adding the same file again would redefine AU9: refused, naming the AU.
+    try {
+        add_action_units(greta, data + "au-faps-added.json");
+        FAIL() << "AU9 added twice";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("action_units.9: AU9 is already defined"),
+                  std::string::npos)
+            << e.what();
+    }
+}
