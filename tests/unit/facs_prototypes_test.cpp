@@ -28,8 +28,7 @@ std::string expect_error(const std::string& text) {
     return {};
 }
 
-constexpr const char* scale =
-    R"("intensity_scale":{"A":0.2,"B":0.4,"C":0.6,"D":0.8,"E":1.0})";
+constexpr const char* scale = R"("intensity_scale":{"A":0.2,"B":0.4,"C":0.6,"D":0.8,"E":1.0})";
 
 } // namespace
 
@@ -39,9 +38,8 @@ TEST(FacsPrototypes, ShippedFileHoldsTheIssuesPrototypesAtMarkedToSevere) {
     // Issue 15: anger AU4+5+7+23 with AU24/17; disgust AU9+10 with AU17 and AU25; smile
     // AU6+12 with AU25; surprise AU1+2+5B+26; fear AU1+2+4+5+20+26; sadness AU1+4+15 with AU17.
     const std::map<std::string, std::vector<int>> required{
-        {"anger", {4, 5, 7, 23, 24, 17}}, {"disgust", {9, 10, 17, 25}},
-        {"smile", {6, 12, 25}},           {"surprise", {1, 2, 5, 26}},
-        {"fear", {1, 2, 4, 5, 20, 26}},   {"sad", {1, 4, 15, 17}}};
+        {"anger", {4, 5, 7, 23, 24, 17}}, {"disgust", {9, 10, 17, 25}},   {"smile", {6, 12, 25}},
+        {"surprise", {1, 2, 5, 26}},      {"fear", {1, 2, 4, 5, 20, 26}}, {"sad", {1, 4, 15, 17}}};
     for (const auto& [expression, aus] : required) {
         const auto& got = p.at(expression);
         for (int au : aus) {
@@ -63,18 +61,21 @@ TEST(FacsPrototypes, BadFilesNameTheFileAndTheField) {
     EXPECT_NE(expect_error(R"({"schema":"x","version":1})").find("schema must be"),
               std::string::npos);
     EXPECT_NE(expect_error(std::string(R"({"schema":"quadface.facs-prototypes","version":1,)") +
-                           scale + R"(,"expressions":{"a":{"action_units":{"4":{"intensity":"F",)"
-                                   R"("source":"s"}}}}})")
+                           scale +
+                           R"(,"expressions":{"a":{"action_units":{"4":{"intensity":"F",)"
+                           R"("source":"s"}}}}})")
                   .find("expressions.a.action_units.4.intensity: 'F' is not a FACS intensity"),
               std::string::npos);
     // A number without its source is refused.
     EXPECT_NE(expect_error(std::string(R"({"schema":"quadface.facs-prototypes","version":1,)") +
-                           scale + R"(,"expressions":{"a":{"action_units":{"4":{"intensity":"C"}}}}})")
+                           scale +
+                           R"(,"expressions":{"a":{"action_units":{"4":{"intensity":"C"}}}}})")
                   .find("needs \"intensity\" (a letter A-E) and \"source\""),
               std::string::npos);
     EXPECT_NE(expect_error(std::string(R"({"schema":"quadface.facs-prototypes","version":1,)") +
-                           scale + R"(,"expressions":{"a":{"action_units":{"100":{"intensity":"C",)"
-                                   R"("source":"s"}}}}})")
+                           scale +
+                           R"(,"expressions":{"a":{"action_units":{"100":{"intensity":"C",)"
+                           R"("source":"s"}}}}})")
                   .find("'100' is not an AU number"),
               std::string::npos);
     EXPECT_NE(expect_error(R"({"schema":"quadface.facs-prototypes","version":1,
@@ -99,9 +100,10 @@ TEST(IctAuShapes, CalibratedWeightsStayWithinTheCapAndSumPerShape) {
     // Intensities scale and add per shape, clamped at max_ict_shape_weight.
     const auto w = ict_shape_weights(table, {{23, 1.0}, {24, 1.0}, {4, 0.5}, {98, 1.0}});
     EXPECT_DOUBLE_EQ(w.at("browDown_L"), 0.5 * table.shapes_of_au.at(4).at("browDown_L"));
-    EXPECT_DOUBLE_EQ(w.at("mouthPress_L"),
-                     std::min(max_ict_shape_weight, table.shapes_of_au.at(23).at("mouthPress_L") +
-                                                        table.shapes_of_au.at(24).at("mouthPress_L")));
+    EXPECT_DOUBLE_EQ(
+        w.at("mouthPress_L"),
+        std::min(max_ict_shape_weight, table.shapes_of_au.at(23).at("mouthPress_L") +
+                                           table.shapes_of_au.at(24).at("mouthPress_L")));
     const auto heavy = ict_shape_weights(table, {{4, 1.0}, {9, 1.0}, {10, 1.0}, {15, 1.0}});
     EXPECT_DOUBLE_EQ(heavy.at("mouthFrown_L"), max_ict_shape_weight); // 2.4 + 1.1 + 1.4 > 4
 }

@@ -5,8 +5,8 @@
 
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
-#include "quadface/fdt.hpp"
 #include "quadface/facs_prototypes.hpp"
+#include "quadface/fdt.hpp"
 #include "quadface/fdt_recipes.hpp"
 #include "quadface/greta.hpp"
 #include "quadface/head.hpp"
@@ -198,8 +198,9 @@ const Registrar fit_command{Command{
      {"head", true, "head asset to deform for a recipe (--greta, --ict)"},
      {"greta", true, "recipe: Greta's AU->FAP values of EXPRESSION through the head's FAP path"},
      {"ict", true, "recipe: ICT-FaceKit's sculpted shapes for EXPRESSION's AUs (ICT head)"},
-     {"prototypes", true, "the expressions' FACS AUs and intensities for a recipe (default "
-                          "scenes/expressions/facs-prototypes.json)"},
+     {"prototypes", true,
+      "the expressions' FACS AUs and intensities for a recipe (default "
+      "scenes/expressions/facs-prototypes.json)"},
      {"source", true, "ICT-FaceKit archive or FaceXModel folder (default ../shared/heads)"},
      {"cache", true, "where the ICT archive is extracted (default a temp dir)"},
      {"min-rcond", true, "smallest reciprocal condition number a model may have (default 1e-3)"}},

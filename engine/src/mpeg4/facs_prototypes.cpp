@@ -33,7 +33,8 @@ bool has_string(const json& object, const char* key) {
 
 FacsPrototypes load_facs_prototypes(const std::string& path) {
     const json doc = read_json_file(path);
-    if (!doc.is_object() || !doc.contains("schema") || doc["schema"] != "quadface.facs-prototypes") {
+    if (!doc.is_object() || !doc.contains("schema") ||
+        doc["schema"] != "quadface.facs-prototypes") {
         throw_input(path + ": schema must be \"quadface.facs-prototypes\"");
     }
     if (!doc.contains("version") || doc["version"] != 1) {
