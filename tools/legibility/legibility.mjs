@@ -5,10 +5,13 @@
 //
 //   node legibility.mjs run --modules DIR --quadface BIN --out DIR --head NAME=HEADDIR ...
 //        [--fdt DIR] [--set frontal1|frontal|full] [--look painted|grey] [--size N] [--reuse]
+//        [--batch]   (one `quadface sheet` per head and pose, cut into the cases: the same
+//                     renderer and camera, one process per pose instead of one per case)
 //   node legibility.mjs classify --modules DIR [--expect CLASS] IMAGE.png ...
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
+import { createRequire } from 'node:module';
 import { CLASSES, loadClassifier } from './classifier.mjs';
 
 const EXPRESSIONS = ['smile', 'sad', 'fear', 'surprise', 'anger', 'disgust'];
@@ -30,7 +33,7 @@ function parseArgs(argv) {
     const a = argv[i];
     if (!a.startsWith('--')) { options.positional.push(a); continue; }
     const key = a.slice(2);
-    if (key === 'reuse') { options.reuse = true; continue; }
+    if (key === 'reuse' || key === 'batch') { options[key] = true; continue; }
     if (i + 1 >= argv.length) fail(`${a} needs a value`);
     const value = argv[++i];
     if (key === 'head') options.head.push(value); else options[key] = value;
@@ -97,6 +100,36 @@ function caseTable(rows) {
   return lines.join('\n');
 }
 
+
+// Renders every case of one pose as one sheet (rows: neutral and the six; columns: the set's t
+// values; no padding) and cuts it into one PNG per case. With --pad 0 the tiles fill the sheet
+// right and bottom of the label bands, so their origin is the sheet size minus the tiles.
+async function renderPoseSheet(o, dir, imageDir, grid, pose, PNG) {
+  const size = Number(o.size ?? 512);
+  const rows = ['neutral', ...EXPRESSIONS];
+  const sheetFile = path.join(imageDir, `sheet_y${pose.yaw}_p${pose.pitch}.png`);
+  const args = ['sheet', '--head', dir, '--rows', rows.join(','), '--t', grid.t.join(','),
+    '--yaw', String(pose.yaw), '--pitch', String(pose.pitch), '--tile', String(size),
+    '--pad', '0', '--label-size', '6', '--png-level', '0', '--look', o.look ?? 'painted',
+    '-o', sheetFile, '--quiet'];
+  if (o.fdt) args.push('--fdt', o.fdt);
+  await render(o.quadface, args);
+  const sheet = PNG.sync.read(fs.readFileSync(sheetFile));
+  const left = sheet.width - grid.t.length * size;
+  const top = sheet.height - rows.length * size;
+  if (left < 0 || top < 0) throw new Error(`${sheetFile}: ${sheet.width}x${sheet.height} is smaller than its tiles`);
+  for (let r = 0; r < rows.length; ++r) {
+    for (let c = 0; c < grid.t.length; ++c) {
+      if (rows[r] === 'neutral' && c > 0) continue;
+      const tile = new PNG({ width: size, height: size });
+      PNG.bitblt(sheet, tile, left + c * size, top + r * size, size, size, 0, 0);
+      const spec = { expression: rows[r], t: rows[r] === 'neutral' ? 0 : grid.t[c], ...pose };
+      fs.writeFileSync(path.join(imageDir, caseFile(spec)), PNG.sync.write(tile));
+    }
+  }
+  fs.unlinkSync(sheetFile);
+}
+
 async function runCases(o) {
   for (const k of ['modules', 'quadface', 'out']) if (!o[k]) fail(`run needs --${k}`);
   if (o.head.length === 0) fail('run needs at least one --head NAME=HEADDIR');
@@ -121,6 +154,17 @@ async function runCases(o) {
       await render(o.quadface, args);
       return file;
     };
+    if (o.batch) {
+      const grid = SETS[o.set ?? 'frontal1'];
+      const { PNG } = createRequire(path.join(path.resolve(o.modules), 'node_modules', 'x.js'))('pngjs');
+      for (const yaw of grid.yaw) {
+        for (const pitch of grid.pitch) {
+          const probe = path.join(imageDir, caseFile({ expression: 'neutral', t: 0, yaw, pitch }));
+          if (!(o.reuse && fs.existsSync(probe))) await renderPoseSheet(o, dir, imageDir, grid, { yaw, pitch }, PNG);
+        }
+      }
+      o = { ...o, reuse: true };
+    }
     let next = renderCase(list[0]);
     for (let i = 0; i < list.length; ++i) {
       const file = await next;
