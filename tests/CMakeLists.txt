@@ -82,3 +82,10 @@ add_test(NAME head_assets_gltf_valid
         ${PROJECT_BINARY_DIR}/gltf ${PROJECT_BINARY_DIR}/heads/makehuman
         ${PROJECT_SOURCE_DIR}/../shared/heads/ict-facekit-light.tar.xz)
 set_tests_properties(head_assets_gltf_valid PROPERTIES LABELS "gltf;import" TIMEOUT 600)
+
+# The legibility instrument on two images (tools/legibility: @vladmandic/human's emotion model,
+# npm packages installed by the script into the build tree from tools/legibility/package-lock.json).
+add_test(NAME legibility_smoke
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tools/legibility/smoke.sh $<TARGET_FILE:quadface>
+        ${PROJECT_BINARY_DIR}/heads/makehuman ${PROJECT_BINARY_DIR}/legibility)
+set_tests_properties(legibility_smoke PROPERTIES LABELS "e2e;vulkan" TIMEOUT 300)
