@@ -4,7 +4,7 @@ include(GoogleTest)
 # Unit tests: no device needed. One executable for all of tests/unit/*_test.cpp.
 file(GLOB QUADFACE_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
 add_executable(quadface_unit_tests ${QUADFACE_UNIT_TESTS})
-target_link_libraries(quadface_unit_tests PRIVATE quadface_engine quadface_import
+target_link_libraries(quadface_unit_tests PRIVATE quadface_app quadface_import
     nlohmann_json::nlohmann_json
     Eigen3::Eigen GTest::gtest GTest::gtest_main)
 target_include_directories(quadface_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src
@@ -20,7 +20,9 @@ if(QUADFACE_CLI_TESTS)
     add_executable(quadface_cli_tests ${QUADFACE_CLI_TESTS})
     # zlib: the interruption test inflates the frames left behind to prove them complete.
     find_package(ZLIB REQUIRED)
-    target_link_libraries(quadface_cli_tests PRIVATE nlohmann_json::nlohmann_json
+    # The engine: a test reads the images the binary wrote and projects feature points with the
+    # renderer's camera to check where the head was drawn.
+    target_link_libraries(quadface_cli_tests PRIVATE quadface_engine nlohmann_json::nlohmann_json
         GTest::gtest GTest::gtest_main ZLIB::ZLIB)
     target_compile_definitions(quadface_cli_tests PRIVATE
         QUADFACE_BINARY="$<TARGET_FILE:quadface>"
@@ -36,7 +38,7 @@ endif()
 file(GLOB QUADFACE_GPU_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*_test.cpp)
 if(QUADFACE_GPU_TESTS)
     add_executable(quadface_gpu_tests ${QUADFACE_GPU_TESTS})
-    target_link_libraries(quadface_gpu_tests PRIVATE quadface_engine GTest::gtest GTest::gtest_main)
+    target_link_libraries(quadface_gpu_tests PRIVATE quadface_app GTest::gtest GTest::gtest_main)
     target_include_directories(quadface_gpu_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
     target_compile_definitions(quadface_gpu_tests PRIVATE
         QUADFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -55,8 +57,10 @@ if(QUADFACE_SERVE_TESTS)
         GTest::gtest_main)
     target_compile_definitions(quadface_serve_tests PRIVATE
         QUADFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        QUADFACE_BINARY="$<TARGET_FILE:quadface>"
         QUADFACE_MAKEHUMAN_HEAD_DIR="${PROJECT_BINARY_DIR}/heads/makehuman")
-    add_dependencies(quadface_serve_tests quadface_default_head)
+    # The agreement test runs the quadface binary beside the in-process ServeApp.
+    add_dependencies(quadface_serve_tests quadface quadface_default_head)
     quadface_warnings(quadface_serve_tests)
     gtest_discover_tests(quadface_serve_tests PROPERTIES LABELS "vulkan;serve"
         DISCOVERY_TIMEOUT 60)
@@ -69,3 +73,19 @@ add_test(NAME serve_e2e_chromium
         ${PROJECT_BINARY_DIR}/e2e)
 set_tests_properties(serve_e2e_chromium PROPERTIES LABELS "e2e;vulkan" TIMEOUT 300
     RUN_SERIAL TRUE)
+
+# Every head asset the importers write is valid glTF (issue 13): the Khronos glTF Validator from
+# npm (tests/gltf/package-lock.json, installed by the script into the build tree) over the
+# MakeHuman head of the build and an ICT head the script imports from ../shared/heads.
+add_test(NAME head_assets_gltf_valid
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gltf/run.sh $<TARGET_FILE:quadface>
+        ${PROJECT_BINARY_DIR}/gltf ${PROJECT_BINARY_DIR}/heads/makehuman
+        ${PROJECT_SOURCE_DIR}/../shared/heads/ict-facekit-light.tar.xz)
+set_tests_properties(head_assets_gltf_valid PROPERTIES LABELS "gltf;import" TIMEOUT 600)
+
+# The legibility instrument on two images (tools/legibility: @vladmandic/human's emotion model,
+# npm packages installed by the script into the build tree from tools/legibility/package-lock.json).
+add_test(NAME legibility_smoke
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tools/legibility/smoke.sh $<TARGET_FILE:quadface>
+        ${PROJECT_BINARY_DIR}/heads/makehuman ${PROJECT_BINARY_DIR}/legibility)
+set_tests_properties(legibility_smoke PROPERTIES LABELS "e2e;vulkan" TIMEOUT 300)

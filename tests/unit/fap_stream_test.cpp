@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <unistd.h>
 
 using namespace quadface;
 
@@ -117,7 +118,8 @@ TEST(FapStream, WriterIsStrict) {
 }
 
 TEST(FapStream, FileRoundTripIsAtomicAndLossless) {
-    const auto dir = std::filesystem::temp_directory_path() / "quadface_fap_stream_test";
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("quadface_fap_stream_test_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     const std::string path = (dir / "clip.fap").string();
     const FapStream original = random_stream(7);
@@ -223,8 +225,11 @@ TEST(FapStreamDialects, HeaderlessStream) {
     const FapStream s = parse_fap_stream(text, "dir/example2.fap");
     EXPECT_EQ(s.name, "example2");
     EXPECT_EQ(s.fps, 25.0);
+    EXPECT_TRUE(s.fps_assumed) << "the 25 fps is assumed, not read";
     ASSERT_EQ(s.frames.size(), 2u);
     EXPECT_EQ(value_of(s.frames[1], 48), 200);
+    EXPECT_FALSE(parse_fap_stream("2.1 x 25 1\n" + mask_line({48}) + "\n0 100\n", "h.fap")
+                     .fps_assumed);
 }
 
 TEST(FapStreamDialects, DecimalValuesAndAbsoluteFrameNumbers) {

@@ -1,10 +1,11 @@
 #include "scene.hpp"
 
 #include "quadface/error.hpp"
-#include "quadface/jobs.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 
 namespace quadface::cli {
 namespace fs = std::filesystem;
@@ -58,7 +59,7 @@ void apply_look_options(const Args& args, RendererOptions& options,
     options.samples = static_cast<unsigned>(samples);
 }
 
-HeadAsset load_scene_head(const Args& args) {
+std::string scene_head_dir(const Args& args) {
     std::string dir;
     if (auto given = args.get("head")) {
         dir = *given;
@@ -76,8 +77,10 @@ HeadAsset load_scene_head(const Args& args) {
     if (!fs::is_directory(dir)) {
         throw_input(dir + ": not a head directory (make one with 'quadface import')");
     }
-    return load_head(dir);
+    return dir;
 }
+
+HeadAsset load_scene_head(const Args& args) { return load_head(scene_head_dir(args)); }
 
 FdtLibrary load_scene_library(const Args& args) {
     if (auto given = args.get("fdt")) {
@@ -88,6 +91,17 @@ FdtLibrary load_scene_library(const Args& args) {
         return load_fdt_library(dir);
     }
     return {};
+}
+
+Expressions load_scene_expressions(const Args& args) {
+    FdtLibrary library = load_scene_library(args);
+    std::string path = args.get_or("fdt", "");
+    if (path.empty() && library.size() > 0) {
+        path = data_dir() + "/fdt";
+    }
+    return Expressions(std::move(library), std::move(path),
+                       read_whissell_file(args.get_or("whissell", data_dir() + "/affect/whissell.json")),
+                       read_plutchik_file(args.get_or("plutchik", data_dir() + "/affect/plutchik.json")));
 }
 
 std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args& args,
@@ -102,13 +116,37 @@ std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args&
     } else {
         throw_usage("--backend: '" + backend + "' is not gpu or cpu");
     }
-    options.fap_axes = standard_fap_axes(head.fapu);
     apply_look_options(args, options, default_framing);
-    auto renderer = std::make_unique<Renderer>(head, options);
+    auto renderer =
+        on_device_flag(args, [&] { return std::make_unique<Renderer>(head, options); });
     if (!args.has("quiet") && !args.has("json")) {
         std::fprintf(stderr, "device: %s\n", renderer->device_description().c_str());
     }
     return renderer;
+}
+
+double RenderSetup::seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+RenderSetup open_render_setup(const Args& args, const std::vector<std::string>& expressions,
+                              std::string_view default_framing) {
+    RenderSetup setup;
+    setup.head = load_scene_head(args);
+    setup.library = load_scene_library(args);
+    for (const auto& name : expressions) {
+        (void)expression_fdt(setup.library, name);
+    }
+    setup.renderer = make_scene_renderer(setup.head, args, default_framing);
+    return setup;
+}
+
+void print_report(const Args& args, const nlohmann::json& report, const std::string& line) {
+    if (args.has("json")) {
+        std::cout << report.dump(2) << "\n";
+    } else if (!args.has("quiet")) {
+        std::cerr << line << "\n";
+    }
 }
 
 } // namespace quadface::cli
