@@ -214,8 +214,10 @@ struct Renderer::Impl {
         render::FrameSlot& s = ring.slot(ring.index_of(ticket));
         if (s.ticket != ticket || !s.in_flight)
             throw_usage("frame " + std::to_string(ticket) + " is not in flight");
-        const auto t0 = std::chrono::steady_clock::now();
         ring.wait(s);
+        // Host readback: making the buffer visible and copying it out (the fence wait is the
+        // frame itself, timed by its stamps).
+        const auto t0 = std::chrono::steady_clock::now();
         s.readback.invalidate();
         ImageRGBA8 image;
         image.width = static_cast<int>(s.width);
