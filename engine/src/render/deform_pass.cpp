@@ -77,8 +77,8 @@ public:
             normals_pipe_ = ctx.compute_pipeline(normals_pl_.get(), module, spec);
         }
         const std::array<VkDescriptorPoolSize, 3> sizes{
-            VkDescriptorPoolSize{texel, 3 * slots + 2}, VkDescriptorPoolSize{storage, slots + 1},
-            VkDescriptorPoolSize{storage_texel, slots + 1}};
+            VkDescriptorPoolSize{texel, 3 * slots + 3}, VkDescriptorPoolSize{storage, slots + 1},
+            VkDescriptorPoolSize{storage_texel, slots}};
         descriptors_ = vk::DescriptorAllocator(ctx, sizes, slots + 1);
         const VkDevice dev = ctx.device();
         for (std::uint32_t i = 0; i < slots; ++i) {
