@@ -40,16 +40,28 @@ qf::Fdt translated(const std::string& name,
     return fdt;
 }
 
-/// smile passes AU6 + AU12 of Fig. 3: cheeks up, lip corners up and out, inner lips apart.
+/// The lips widened about the midline (x scaled by 1.15): the head's lip corners and inner lip
+/// corners lie in the lip regions by their region weights, not in the mouth-corner regions.
+qf::Fdt stretched_lips(qf::Fdt fdt) {
+    fdt.map(qf::Region::UpperLip).a[3] = 1.15;
+    fdt.map(qf::Region::LowerLip).a[3] = 1.15;
+    return fdt;
+}
+
+/// smile passes AU6 + AU12 of Fig. 3 on the head's neutral face (with its region weights, as
+/// `quadface check` sees it): cheeks and lower lids up (AU6's 5.3/5.4 lie in the lid regions),
+/// lip corners up and out, inner lips apart.
 std::vector<qf::Fdt> test_fdts() {
     using R = qf::Region;
     return {
-        translated("smile", {{R::CheekLeft, 0.0, 0.08},
-                             {R::CheekRight, 0.0, 0.08},
-                             {R::MouthCornerLeft, 0.10, 0.08},
-                             {R::MouthCornerRight, -0.10, 0.08},
-                             {R::UpperLip, 0.0, -0.02},
-                             {R::LowerLip, 0.0, 0.02}}),
+        stretched_lips(translated("smile", {{R::CheekLeft, 0.0, 0.08},
+                                            {R::CheekRight, 0.0, 0.08},
+                                            {R::LowerEyelidLeft, 0.0, 0.05},
+                                            {R::LowerEyelidRight, 0.0, 0.05},
+                                            {R::MouthCornerLeft, 0.10, 0.08},
+                                            {R::MouthCornerRight, -0.10, 0.08},
+                                            {R::UpperLip, 0.0, -0.02},
+                                            {R::LowerLip, 0.0, 0.02}})),
         translated("surprise", {{R::BrowLeft, 0.0, 0.12},
                                 {R::BrowRight, 0.0, 0.12},
                                 {R::UpperEyelidLeft, 0.0, 0.05},
