@@ -75,9 +75,10 @@ void blit(ImageRGBA8& dst, const ImageRGBA8& src, int x, int y) {
     if (x1 <= x0 || y1 <= y0) {
         return;
     }
-    // Clipped to dst first: a wrapped buffer cannot grow, as paste would grow its own.
+    // Source (0, 0) lands on (x, y); the source region is clipped to dst first, as a wrapped
+    // buffer cannot grow (paste would grow one of its own).
     OIIO::ImageBuf to = wrap(dst);
-    if (!OIIO::ImageBufAlgo::paste(to, x0, y0, 0, 0, wrap(src),
+    if (!OIIO::ImageBufAlgo::paste(to, x, y, 0, 0, wrap(src),
                                    OIIO::ROI(x0 - x, x1 - x, y0 - y, y1 - y, 0, 1, 0, 4))) {
         throw Error(ErrorKind::Runtime, "blit: " + to.geterror());
     }
