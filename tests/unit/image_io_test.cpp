@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <filesystem>
 #include <unistd.h>
 
@@ -80,7 +82,9 @@ TEST(ImageIo, BadExtensionAndUnwritableDirectory) {
         EXPECT_NE(std::string(e.what()).find("a.gifx"), std::string::npos);
     }
     try {
-        quadface::write_image(dir / "missing" / "a.png", image);
+        // A missing folder is made (issue 13); a regular file in the way cannot be.
+        std::ofstream(dir / "in-the-way") << "x";
+        quadface::write_image(dir / "in-the-way" / "a.png", image);
         FAIL();
     } catch (const Error& e) {
         EXPECT_EQ(e.kind(), ErrorKind::Output);
@@ -88,6 +92,7 @@ TEST(ImageIo, BadExtensionAndUnwritableDirectory) {
     ImageRGBA8 broken = image;
     broken.pixels.pop_back();
     EXPECT_THROW(quadface::write_image(dir / "b.png", broken), Error);
+    fs::remove(dir / "in-the-way");
     EXPECT_TRUE(files_in(dir).empty());
     fs::remove_all(dir);
 }
@@ -110,7 +115,8 @@ TEST(ImageWritePool, FirstErrorReachesTheCaller) {
     const auto dir = fresh_dir("poolerr");
     quadface::ImageWritePool pool(1, 2);
     pool.submit(dir / "ok.png", gradient(8, 8));
-    pool.submit(dir / "nodir" / "bad.png", gradient(8, 8));
+    std::ofstream(dir / "a-file") << "x"; // a missing folder would be made (issue 13)
+    pool.submit(dir / "a-file" / "bad.png", gradient(8, 8));
     bool thrown = false;
     try {
         for (int i = 0; i < 50; ++i) {
