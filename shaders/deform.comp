@@ -10,7 +10,8 @@
 //   u_ids      RGBA32UI, N texels        x: 4 region ids (u8 each), y, z: FAP ids 0-3, 4-7
 //                                        (u8 each, 0xff = none), w: part (quadface::Part)
 //   u_params   RGBA32F, 128 texels/head  [0, 48) 16 regions × 3: displacement-map coefficients
-//                                        [48, 116) 68 FAP displacements (model space)
+//                                        [48, 116) 68 FAP displacements (model space); lid FAPs
+//                                        19-22: eyeball centre xyz, turn w (deform.hpp)
 //                                        [116, 128) jaw, left eye, right eye, head: 3x4 rows
 //   out_pos    SSBO vec4, head-major     out_pos[h·N + v] for the heads of this batch
 // One invocation handles one vertex for HEADS_PER_INVOCATION heads (workgroup y picks the
@@ -71,6 +72,28 @@ vec2 region(uint base, uint r, vec3 m2, vec3 m1) {
 
 vec3 fap(uint base, uint f) { return texelFetch(u_params, int(base + f)).xyz; }
 
+// ---- FAP stage (issue 14; the CPU twin is deform_cpu and turn_lid in deform.cpp) ----------
+// Slots 0-6 are displacements. Slot 7 is a displacement too, or, for the lid FAPs 19-22 (ids
+// 18-21), a turn about the eyeball centre held in the lid's texel xyz by weight × texel.w radians
+// around the face frame's x axis: the lid slides over the eye and meets the other lid.
+vec3 lid_turn(vec3 p, vec4 lid, float weight) {
+    float angle = weight * lid.w;
+    vec3 q = p - lid.xyz;
+    float qy = dot(q, pc.frame_y.xyz), qz = dot(q, pc.frame_z.xyz);
+    float c = cos(angle) - 1.0, s = sin(angle);
+    return p + (qy * c - qz * s) * pc.frame_y.xyz + (qy * s + qz * c) * pc.frame_z.xyz;
+}
+
+vec3 fap_stage(uint fb0, vec3 p, vec4 fw0, vec4 fw1, uvec4 fa, uvec4 fb) {
+    p += fw0.x * fap(fb0, fa.x) + fw0.y * fap(fb0, fa.y) + fw0.z * fap(fb0, fa.z) +
+         fw0.w * fap(fb0, fa.w) + fw1.x * fap(fb0, fb.x) + fw1.y * fap(fb0, fb.y) +
+         fw1.z * fap(fb0, fb.z);
+    vec4 last = texelFetch(u_params, int(fb0 + fb.w));
+    if (fb.w >= 18u && fb.w <= 21u) return lid_turn(p, last, fw1.w);
+    return p + fw1.w * last.xyz;
+}
+// ---- end of the FAP stage -------------------------------------------------------------------
+
 void main() {
     uint v = gl_GlobalInvocationID.x;
     if (v >= pc.vertex_count) return;
@@ -113,10 +136,7 @@ void main() {
             p += d.x * sx + d.y * sy;
         }
         if (USE_FAP && has_fap) {
-            uint fb0 = base + FAP_TEXEL;
-            p += fw0.x * fap(fb0, fa.x) + fw0.y * fap(fb0, fa.y) + fw0.z * fap(fb0, fa.z) +
-                 fw0.w * fap(fb0, fa.w) + fw1.x * fap(fb0, fb.x) + fw1.y * fap(fb0, fb.y) +
-                 fw1.z * fap(fb0, fb.z) + fw1.w * fap(fb0, fb.w);
+            p = fap_stage(base + FAP_TEXEL, p, fw0, fw1, fa, fb);
         }
         if (USE_RIGID) {
             uint rigid = base + RIGID_TEXEL;

@@ -1,5 +1,6 @@
 // Head assets: both heads import, FAPUs, region weights, FAP influence areas, file validation.
 #include "import.hpp"
+#include "unit/head_fixture.hpp"
 #include "quadface/error.hpp"
 #include "quadface/head.hpp"
 
@@ -28,40 +29,9 @@ fs::path temp_dir(const std::string& name) {
     return dir;
 }
 
-HeadAsset annotated(HeadAsset head) {
-    const FdpFile fdp = read_fdp_file(source_dir + "/scenes/heads/" + head.name + "/fdp.json",
-                                      head.mesh.vertex_count());
-    head.fdp_vertex = fdp.fdp_vertex;
-    head.has_ears = fdp.ears;
-    derive_head_data(head, head.name);
-    return head;
-}
-
-const HeadAsset& makehuman() {
-    static const HeadAsset head =
-        annotated(import::import_makehuman(import::makehuman_default_source));
-    return head;
-}
-
-const HeadAsset* ict() {
-    static const std::unique_ptr<HeadAsset> head = []() -> std::unique_ptr<HeadAsset> {
-        const fs::path archive = shared_dir / "heads" / "ict-facekit-light.tar.xz";
-        if (!fs::exists(archive)) {
-            return nullptr;
-        }
-        return std::make_unique<HeadAsset>(
-            annotated(import::import_ict(archive, temp_dir("ict-cache-" + std::to_string(::getpid())))));
-    }();
-    return head.get();
-}
-
-std::vector<const HeadAsset*> heads() {
-    std::vector<const HeadAsset*> all{&makehuman()};
-    if (ict() != nullptr) {
-        all.push_back(ict());
-    }
-    return all;
-}
+const HeadAsset& makehuman() { return test::makehuman_head(); }
+const HeadAsset* ict() { return test::ict_head(); }
+std::vector<const HeadAsset*> heads() { return test::both_heads(); }
 
 TEST(Head, IctImportsOrSkipsWithoutShared) {
     if (!fs::exists(shared_dir)) {

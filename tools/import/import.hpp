@@ -16,6 +16,16 @@ inline constexpr const char* makehuman_default_source = "/usr/share/assimp/model
 /// The MakeHuman body cut at the neck: head, neck and eyeballs, neck cut capped.
 HeadAsset import_makehuman(const std::filesystem::path& source);
 
+/// MakeHuman's mouth (issue 14): the skin behind the inner lip contour becomes Part::MouthSocket
+/// and simple upper (Part::Teeth) and lower (Part::TeethLower) tooth rows are appended behind
+/// the lips. Needs the feature points: call after read_fdp_file and before derive_head_data.
+/// Vertex numbers of the existing mesh do not change. Throws Error(Input) naming the head.
+struct InnerMouthReport {
+    std::size_t socket_vertices = 0;
+    std::size_t teeth_vertices = 0;
+};
+InnerMouthReport add_inner_mouth(HeadAsset& head);
+
 /// ICT-FaceKit Light from its archive (ict-facekit-light.tar.xz, checked against the .sha256
 /// beside it and extracted under `cache_dir`) or from a FaceXModel/ folder (or its parent).
 HeadAsset import_ict(const std::filesystem::path& source, const std::filesystem::path& cache_dir);

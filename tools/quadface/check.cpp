@@ -1,5 +1,6 @@
 // quadface check FDT... : conformity of FDTs with the FACS AU rules of the paper's Fig. 3 (§V).
 // Exit codes: 0 every rule of every expression passes, 1 a rule fails, 2 bad input.
+#include "check_fap.hpp"
 #include "cli.hpp"
 #include "scene.hpp"
 
@@ -167,6 +168,9 @@ nlohmann::json to_json(const std::vector<Checked>& all, const std::string& neutr
 }
 
 int run_check(const Args& args) {
+    if (args.has("fap")) {
+        return run_check_fap(args);
+    }
     if (args.positional().empty()) {
         throw_usage("check needs at least one FDT file or directory");
     }
@@ -220,14 +224,20 @@ int run_check(const Args& args) {
 const Registrar check_command{Command{
     "check",
     "check FDTs against the FACS AU rules of the paper's Fig. 3",
-    "quadface check FDT... [--head DIR | --fdps FILE] [--tolerance T] [--json]\n\n"
+    "quadface check FDT... [--head DIR | --fdps FILE] [--tolerance T] [--json]\n"
+    "quadface check --fap STREAM.fap [--head DIR] [--json]\n\n"
     "FDT... are FDT files or directories of them (*.json). Each expression's FDT is applied to\n"
     "the neutral feature points and every Fig. 3 rule of the AUs of that expression is\n"
     "evaluated (displacements in the face frame, unit ES0: x = the face's left, y = up).\n"
     "Expressions: smile (joy), sad (sadness), fear, surprise, anger, disgust.\n"
-    "Exit codes: 0 all rules pass, 1 a rule fails, 2 bad input.",
+    "With --fap, plays the stream on the head without rendering and reports per frame the\n"
+    "face triangles that flip, the edge stretch against neutral (limits 0.3 .. 2.5), the lip\n"
+    "order and each eye's lid gap in IRISD0 (at most 0.05 where the FAPs close the lids).\n"
+    "Exit codes: 0 all rules pass (every frame good), 1 a rule fails (a frame has a defect),\n"
+    "2 bad input.",
     {
         {"head", true, "head whose neutral FDPs are used (default: the embedded default head)"},
+        {"fap", true, "an MPEG-4 FAP stream to check frame by frame on the head"},
         {"fdps", true, "neutral feature points: quadface.fdps JSON, FDP -> [x,y,z] in model space"},
         {"tolerance", true, "a rule passes when its signed displacement exceeds this (ES0; "
                             "default 1e-6)"},

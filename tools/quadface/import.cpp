@@ -46,6 +46,9 @@ int run_import(const Args& args) {
         head.has_ears = fdp.ears;
         head.provenance["fdp"] = fs::path(fdp_path).filename().string() + " (scenes/heads/" +
                                  head.name + ")";
+        if (kind == "makehuman") {
+            import::add_inner_mouth(head); // its mouth is skin inside, and it has no teeth
+        }
         derive_head_data(head, fdp_path);
         AppearanceOptions look;
         look.skin = args.get_or("skin", look.skin);

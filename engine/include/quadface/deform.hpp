@@ -10,7 +10,10 @@
 //          (z is kept in the face frame: the maps only move x and y)
 //   d_a  = FAP path: Σ_k w_k · D_h[fap_k] over the vertex's ≤ 8 influences, where D_h[i] =
 //          value_i × FAPU_i × direction_i (model space) is precomputed per head on the host
-//   p1   = p0 + d_f + d_a
+//   p1   = p0 + d_f + d_a, then, when the last slot holds a lid FAP (19-22), p1 turned about the
+//          lid's eyeball centre c around the face frame's x axis by w_7 · a_h (lid_turn)
+//   lid_turn: q = p − c; (qy, qz) = q in the face frame's y, z; p += Δy·y_axis + Δz·z_axis with
+//          Δy = qy (cos α − 1) − qz sin α, Δz = qy sin α + qz (cos α − 1): exactly p at α = 0
 //   p2   = p1 + jaw_w · (J_h p1 − p1)          jaw: rotation about the jaw pivot (FAP 3)
 //   p3   = E_h p2 for eyeball vertices         eyes: yaw/pitch about the eye centre (FAPs 23-26)
 //   p4   = p3 + head_w · (H_h p3 − p3)         head: pitch/yaw/roll about 7.1 (FAPs 48-50)
@@ -33,7 +36,10 @@ inline constexpr std::size_t head_param_floats = head_param_texels * 4;
 /// 16 regions × 3 texels: (a1 a2 a3 a4−1) (a5 a6 b1 b2) (b3 b4 b5−1 b6). The identity is stored as
 /// exact zeros, so a neutral map yields an exactly zero displacement.
 inline constexpr std::size_t param_fdt_texel = 0;
-/// 68 texels: xyz = model-space displacement of FAP i+1 at this head's value, w = 0.
+/// 68 texels: xyz = model-space displacement of FAP i+1 at this head's value, w = 0; except the
+/// lid FAPs 19-22 (issue 14): xyz = the eyeball centre the lid turns about, w = the turn a_h of a
+/// weight-1 vertex in radians (+ closes upper lids downwards, − lower lids upwards), all zero
+/// when the FAP is 0.
 inline constexpr std::size_t param_fap_texel = 48;
 /// 4 matrices × 3 row texels (3×4 affine, row-major): jaw, left eye, right eye, head.
 inline constexpr std::size_t param_rigid_texel = 116;
@@ -72,6 +78,16 @@ struct DeformMesh {
 /// Packs a head's annotations. Throws Error(Input) naming the head when per-vertex arrays have the
 /// wrong size, indices are out of range or values are not finite.
 DeformMesh make_deform_mesh(const HeadAsset& head);
+
+/// The lid turn of the FAP stage (the shader's lid_turn): `frame` is DeformMesh::frame, `lid` the
+/// lid FAP's texel, `p` is turned in place.
+void turn_lid(const float* frame, const float* lid, float weight, float p[3]);
+
+/// The other contour's FAP for the same lip point: inner 4-13 <-> outer 51-60 (4 <-> 51, ...,
+/// 13 <-> 60); 0 for other FAPs. pack_head_params gives a zero (or absent) lip FAP its twin's
+/// value, as Xface does (reference/mpeg4.md §5.1, FapFile::adjustFAPs): a stream that moves
+/// one contour moves the lip.
+int lip_twin_fap(int fap_number);
 
 /// Fills one head's 512-float block. `fdt` must already be interpolated/blended. `axes` is empty
 /// (only rigid FAPs may then be non-zero) or holds all 68 FAPs. Contract: out.size() ==

@@ -40,6 +40,10 @@ inline constexpr std::size_t max_regions_per_vertex = 4;
 inline constexpr std::size_t max_faps_per_vertex = 8;
 inline constexpr std::uint8_t no_region = 0xff;
 inline constexpr std::uint8_t no_fap = 0xff;
+/// Radians per unit lid weight at lid FAP value 1024 (a weight of 1 would be a quarter turn).
+inline constexpr double lid_turn_unit = 1.5707963267948966;
+/// FAPs 19-22 (close_t/b_l/r_eyelid): turns of the lid about the eyeball centre.
+constexpr bool is_lid_fap(int fap_number) { return fap_number >= 19 && fap_number <= 22; }
 
 /// ≤ 4 soft region weights per vertex, summing to 1 on face vertices (0 elsewhere).
 struct RegionWeights {
@@ -49,7 +53,9 @@ struct RegionWeights {
 };
 
 /// ≤ 8 (FAP index 0..67, weight) influences per vertex: how much the vertex follows that FAP's
-/// feature point displacement.
+/// feature point displacement. The eyelid FAPs 19-22 are turns about the eyeball centre instead:
+/// a vertex has at most one, in the last slot, and its weight is the angle (in units of
+/// lid_turn_unit) that FAP value 1024, the closed lid, turns it by.
 struct FapInfluences {
     std::array<std::uint8_t, max_faps_per_vertex> fap{no_fap, no_fap, no_fap, no_fap,
                                                       no_fap, no_fap, no_fap, no_fap};

@@ -52,6 +52,28 @@ void write_identity_rows(float* rows) {
     for (int i = 0; i < 12; ++i) rows[i] = (i % 5 == 0) ? 1.0f : 0.0f;
 }
 
+// The kernels turn the lid FAP of the last slot only (head.hpp): heads written before lids
+// turned may hold one elsewhere, and any second lid FAP is dropped.
+FapInfluences lid_in_last_slot(FapInfluences in) {
+    constexpr std::size_t last = max_faps_per_vertex - 1;
+    std::size_t lid = max_faps_per_vertex;
+    for (std::size_t k = 0; k < max_faps_per_vertex; ++k) {
+        if (in.fap[k] == no_fap || !is_lid_fap(in.fap[k] + 1)) continue;
+        if (lid == max_faps_per_vertex || in.weight[k] > in.weight[lid]) {
+            if (lid != max_faps_per_vertex) in.fap[lid] = no_fap, in.weight[lid] = 0.0f;
+            lid = k;
+        } else {
+            in.fap[k] = no_fap;
+            in.weight[k] = 0.0f;
+        }
+    }
+    if (lid != max_faps_per_vertex && lid != last) {
+        std::swap(in.fap[lid], in.fap[last]);
+        std::swap(in.weight[lid], in.weight[last]);
+    }
+    return in;
+}
+
 } // namespace
 
 std::vector<FapAxis> standard_fap_axes(const Fapu& fapu) {
@@ -59,6 +81,12 @@ std::vector<FapAxis> standard_fap_axes(const Fapu& fapu) {
     axes.reserve(fap_count);
     for (const FapInfo& info : fap_table()) axes.push_back({info.direction, fapu.unit(info.unit)});
     return axes;
+}
+
+int lip_twin_fap(int fap_number) {
+    if ((fap_number >= 4 && fap_number <= 13)) return fap_number + 47;
+    if (fap_number >= 51 && fap_number <= 60) return fap_number - 47;
+    return 0;
 }
 
 bool is_rigid_fap(int fap_number) {
@@ -118,10 +146,11 @@ DeformMesh make_deform_mesh(const HeadAsset& head) {
             id[0] = packed;
         }
         if (!head.influences.empty()) {
+            const FapInfluences slots = lid_in_last_slot(head.influences[v]);
             std::uint32_t packed[2] = {0, 0};
             for (std::size_t k = 0; k < max_faps_per_vertex; ++k) {
-                std::uint8_t f = head.influences[v].fap[k];
-                float weight = head.influences[v].weight[k];
+                std::uint8_t f = slots.fap[k];
+                float weight = slots.weight[k];
                 check_weight(weight, "FAP weight");
                 if (f != no_fap && f >= fap_count)
                     throw_input(who + ": vertex " + std::to_string(v) + " names FAP index " +
@@ -186,7 +215,7 @@ void pack_head_params(const DeformMesh& mesh, const Fdt& fdt, const FapFrame& fa
         for (int c = 0; c < 12; ++c) t[c] = static_cast<float>(values[c]);
     }
 
-    auto value = [&](int number) {
+    auto raw = [&](int number) {
         // FapFrame::get's rule, inlined: a masked-out FAP is 0.
         const auto i = static_cast<std::size_t>(number - 1);
         const double v = faps.mask.test(i) ? faps.value[i] : 0.0;
@@ -194,9 +223,29 @@ void pack_head_params(const DeformMesh& mesh, const Fdt& fdt, const FapFrame& fa
             throw_usage("FAP " + std::to_string(number) + " has a non-finite value");
         return v;
     };
+    auto value = [&](int number) {
+        // One lip, one motion: where a stream moves only the inner or only the outer contour of
+        // a lip point, the other contour follows (Xface's FapFile::adjustFAPs rule), so the red
+        // of the lip is carried, not torn between a moving and a resting contour.
+        const double v = raw(number);
+        if (v != 0.0) return v;
+        if (const int twin = lip_twin_fap(number); twin != 0) return raw(twin);
+        return 0.0;
+    };
     for (int number = 1; number <= static_cast<int>(fap_count); ++number) {
         const double v = value(number);
         if (is_rigid_fap(number) || v == 0.0) continue;
+        if (is_lid_fap(number)) {
+            // A turn about the eyeball centre (xyz) by w × this angle (deform.hpp); closing is
+            // downwards for the upper lids (+x turn), upwards for the lower ones.
+            float* t = &out[(param_fap_texel + static_cast<std::size_t>(number - 1)) * 4];
+            const glm::dvec3& c = mesh.eye_centre[(number - 19) % 2];
+            t[0] = static_cast<float>(c.x);
+            t[1] = static_cast<float>(c.y);
+            t[2] = static_cast<float>(c.z);
+            t[3] = static_cast<float>((number <= 20 ? 1.0 : -1.0) * v / 1024.0 * lid_turn_unit);
+            continue;
+        }
         if (axes.empty())
             throw_usage("FAP " + std::to_string(number) +
                         " is set but no FAP direction table was given to the deformer");
@@ -254,6 +303,20 @@ inline void apply_rows(const float* m, const float p[3], float out[3]) {
 
 } // namespace
 
+void turn_lid(const float* frame, const float* lid, float weight, float p[3]) {
+    const float angle = weight * lid[3];
+    const float q[3] = {p[0] - lid[0], p[1] - lid[1], p[2] - lid[2]};
+    const float qy = q[0] * frame[8] + q[1] * frame[9] + q[2] * frame[10];
+    const float qz = q[0] * frame[12] + q[1] * frame[13] + q[2] * frame[14];
+    const float c = std::cos(angle) - 1.0f, s = std::sin(angle);
+    const float dy = qy * c - qz * s, dz = qy * s + qz * c;
+    for (int i = 0; i < 3; ++i) p[i] += dy * frame[8 + i] + dz * frame[12 + i];
+}
+
+namespace {
+
+} // namespace
+
 void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span<float> out,
                 unsigned threads) {
     const std::size_t n = mesh.vertex_count;
@@ -288,11 +351,18 @@ void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span
                 float p[3];
                 for (int c = 0; c < 3; ++c)
                     p[c] = p0[c] + s * (dx * fr[4 + c] + dy * fr[8 + c]);
-                for (unsigned k = 0; k < 8; ++k) {
+                for (unsigned k = 0; k < 7; ++k) {
                     const std::uint32_t f = (id[1 + k / 4] >> (8 * (k % 4))) & 0xffu;
                     if (f == 0xffu) continue;
                     const float* d = hp + (param_fap_texel + f) * 4;
                     for (int c = 0; c < 3; ++c) p[c] += w[4 + k] * d[c];
+                }
+                if (const std::uint32_t f = id[2] >> 24; f != 0xffu) {
+                    const float* d = hp + (param_fap_texel + f) * 4;
+                    if (is_lid_fap(static_cast<int>(f) + 1))
+                        turn_lid(fr, d, w[11], p);
+                    else
+                        for (int c = 0; c < 3; ++c) p[c] += w[11] * d[c];
                 }
                 const float* rigid = hp + param_rigid_texel * 4;
                 float q[3];

@@ -35,6 +35,7 @@ struct alignas(64) Block {
     Vec fdt[fdt_vecs];     // region r, coefficient c (deform.hpp order) at r * 12 + c
     Vec fap[fap_vecs];     // FAP i, model-space xyz at i * 3 + c
     Vec rigid[rigid_vecs]; // jaw, left eye, right eye, head: 3 rows of 4 each
+    Vec lid_turn[4];       // FAPs 19-22: the turn of a weight-1 vertex (texel w)
     std::size_t first = 0, count = 0;
     bool region_used[region_count]{}; // some lane has a non-zero coefficient
     bool fap_used[fap_count]{};       // some lane has a non-zero displacement
@@ -60,6 +61,7 @@ void fill_block(std::span<const float> params, std::size_t first, std::size_t co
                 b.fap_used[f] = b.fap_used[f] || value != 0.0f;
             }
         }
+        for (std::size_t i = 0; i < 4; ++i) b.lid_turn[i][l] = p[(param_fap_texel + 18 + i) * 4 + 3];
         for (std::size_t m = 0; m < 4; ++m) {
             for (std::size_t i = 0; i < 12; ++i) {
                 const float value = p[param_rigid_texel * 4 + m * 12 + i];
@@ -166,12 +168,24 @@ struct Job {
                 z += dx * sx[2] + dy * sy[2];
             }
 
-            // FAP displacements.
+            // FAP displacements; a lid FAP in the last slot is a turn (deform_cpu's turn_lid,
+            // per lane: few vertices are lids).
             for (unsigned k = 0; k < 8; ++k) {
                 const std::uint32_t f = (id[1 + k / 4] >> (8 * (k % 4))) & 0xffu;
                 const float wk = w[4 + k];
                 if (f == 0xffu || wk == 0.0f || !b.fap_used[f]) continue;
                 const Vec* d = &b.fap[f * 3];
+                if (k == 7 && is_lid_fap(static_cast<int>(f) + 1)) {
+                    for (std::size_t l = 0; l < b.count; ++l) {
+                        const float lid[4] = {d[0][l], d[1][l], d[2][l], b.lid_turn[f - 18][l]};
+                        float q[3] = {x[l], y[l], z[l]};
+                        turn_lid(fr, lid, wk, q);
+                        x[l] = q[0];
+                        y[l] = q[1];
+                        z[l] = q[2];
+                    }
+                    continue;
+                }
                 x += wk * d[0];
                 y += wk * d[1];
                 z += wk * d[2];

@@ -8,6 +8,7 @@
 #include "quadface/error.hpp"
 #include "quadface/head.hpp"
 
+#include "head/fap_fields.hpp"
 #include "head/geodesic.hpp"
 
 #include <Eigen/Dense>
@@ -236,151 +237,6 @@ std::vector<RegionWeights> region_weights(const Context& c, const ZoneField& f) 
     return out;
 }
 
-// ---- FAP influences ------------------------------------------------------------------------
-
-enum class Side { Mid, Left, Right };
-
-struct FapArea {
-    int fap;                  ///< FAP number
-    double radius;            ///< ES0 units: the raised cosine reaches 0 here
-    std::vector<Zone> excluded; ///< zones the FAP must never move (weight > 0 there: no influence)
-    Side side;
-    int sibling_group;        ///< FAPs of one group share their weight (partition of unity); 0 none
-};
-
-// The FAP areas. Exclusions keep each FAP on its own side of the mouth and eye openings (an
-// upper-lip FAP never moves the lower lip, DESIGN.md); radii are a fraction of ES0 chosen so
-// neighbouring points on one contour overlap (lips ~MW0/4, eyelids ~ the eye's half width).
-std::vector<FapArea> fap_areas() {
-    const std::vector<Zone> upper_lip_only{LowerLipZone, ChinZone};
-    const std::vector<Zone> lower_lip_only{UpperLipZone, NoseZone};
-    const std::vector<Zone> mouth_corner{NoseZone, UpperLid, LowerLid, Brow, Forehead};
-    const std::vector<Zone> upper_lid{LowerLid, Cheek};
-    const std::vector<Zone> lower_lid{UpperLid, Brow, Forehead};
-    const std::vector<Zone> brow{LowerLid, Cheek, UpperLipZone, LowerLipZone};
-    const std::vector<Zone> cheek{Brow, Forehead, UpperLid, LowerLipZone, ChinZone};
-    const std::vector<Zone> nose{LowerLipZone, ChinZone, UpperLid, LowerLid, Forehead};
-    return {
-        {4, 0.30, upper_lip_only, Side::Mid, 1},     {5, 0.30, lower_lip_only, Side::Mid, 2},
-        {6, 0.35, mouth_corner, Side::Left, 0},      {7, 0.35, mouth_corner, Side::Right, 0},
-        {8, 0.25, upper_lip_only, Side::Mid, 1},     {9, 0.25, upper_lip_only, Side::Mid, 1},
-        {10, 0.25, lower_lip_only, Side::Mid, 2},    {11, 0.25, lower_lip_only, Side::Mid, 2},
-        {12, 0.35, mouth_corner, Side::Left, 0},     {13, 0.35, mouth_corner, Side::Right, 0},
-        {16, 0.30, lower_lip_only, Side::Mid, 0},    {17, 0.30, upper_lip_only, Side::Mid, 0},
-        {18, 0.35, lower_lip_only, Side::Mid, 0},    {19, 0.22, upper_lid, Side::Left, 0},
-        {20, 0.22, upper_lid, Side::Right, 0},       {21, 0.18, lower_lid, Side::Left, 0},
-        {22, 0.18, lower_lid, Side::Right, 0},       {31, 0.25, brow, Side::Left, 3},
-        {32, 0.25, brow, Side::Right, 4},            {33, 0.25, brow, Side::Left, 3},
-        {34, 0.25, brow, Side::Right, 4},            {35, 0.25, brow, Side::Left, 3},
-        {36, 0.25, brow, Side::Right, 4},            {37, 0.25, brow, Side::Left, 0},
-        {38, 0.25, brow, Side::Right, 0},            {39, 0.40, cheek, Side::Left, 0},
-        {40, 0.40, cheek, Side::Right, 0},           {41, 0.35, cheek, Side::Left, 0},
-        {42, 0.35, cheek, Side::Right, 0},           {51, 0.30, upper_lip_only, Side::Mid, 5},
-        {52, 0.30, lower_lip_only, Side::Mid, 6},    {53, 0.35, mouth_corner, Side::Left, 0},
-        {54, 0.35, mouth_corner, Side::Right, 0},    {55, 0.25, upper_lip_only, Side::Mid, 5},
-        {56, 0.25, upper_lip_only, Side::Mid, 5},    {57, 0.25, lower_lip_only, Side::Mid, 6},
-        {58, 0.25, lower_lip_only, Side::Mid, 6},    {59, 0.35, mouth_corner, Side::Left, 0},
-        {60, 0.35, mouth_corner, Side::Right, 0},    {61, 0.18, nose, Side::Left, 0},
-        {62, 0.18, nose, Side::Right, 0},            {63, 0.22, nose, Side::Mid, 0},
-        {64, 0.22, nose, Side::Mid, 0},
-    };
-}
-constexpr int ear_faps[] = {65, 66, 67, 68};
-constexpr double ear_radius = 0.35;
-
-std::vector<FapInfluences> fap_influences(const Context& c, const ZoneField& f) {
-    const std::size_t n = c.head.mesh.vertex_count();
-    auto areas = fap_areas();
-    if (c.head.has_ears) {
-        for (int fap : ear_faps) {
-            areas.push_back({fap, ear_radius, {}, fap % 2 == 1 ? Side::Left : Side::Right, 0});
-        }
-    }
-    // Per FAP: raw raised-cosine weights (sparse as a dense vector; n × ~44 floats is small).
-    std::vector<std::vector<float>> raw(areas.size());
-    std::vector<std::vector<float>> dist(areas.size());
-    for (std::size_t a = 0; a < areas.size(); ++a) {
-        const FapArea& area = areas[a];
-        const FapInfo& info = fap_info(area.fap);
-        if (!info.fdp) {
-            continue;
-        }
-        const auto fv = c.head.fdp_vertex.find(*info.fdp);
-        if (fv == c.head.fdp_vertex.end()) {
-            throw_input(c.source + ": FAP " + std::to_string(area.fap) + " needs feature point " +
-                        info.fdp->to_string());
-        }
-        std::vector<std::uint8_t> allowed = c.skin;
-        const bool ear = area.fap >= 65;
-        for (std::size_t v = 0; v < n; ++v) {
-            if (allowed[v] == 0) {
-                continue;
-            }
-            if (ear) {
-                // Ears move only off the face proper.
-                allowed[v] = f.mask[v] > 0.0f ? 0 : 1;
-                continue;
-            }
-            for (Zone z : area.excluded) {
-                if (f.weight[v][z] > 0.0f) {
-                    allowed[v] = 0;
-                }
-            }
-        }
-        allowed[fv->second] = c.skin[fv->second];
-        const double radius = area.radius * c.es0;
-        const std::uint32_t seed[] = {fv->second};
-        const auto d = head_detail::geodesic_distances(c.graph, seed, allowed, radius);
-        raw[a].assign(n, 0.0f);
-        dist[a].assign(n, 0.0f);
-        for (std::size_t v = 0; v < n; ++v) {
-            if (d[v] == unreachable) {
-                continue;
-            }
-            dist[a][v] = static_cast<float>(d[v] / c.es0);
-            double w = raised_cosine(d[v] / radius);
-            if (area.side != Side::Mid) {
-                const double left = ramp(c.side_x(v), -midline_half_width, midline_half_width);
-                w *= area.side == Side::Left ? left : 1.0 - left;
-            }
-            raw[a][v] = static_cast<float>(w);
-        }
-    }
-    std::vector<FapInfluences> out(n);
-    for (std::size_t v = 0; v < n; ++v) {
-        // Siblings along one contour share the skin between their points: inverse-square-distance
-        // shares (exactly 1 at a FAP's own point) times the largest raised cosine of the group, so
-        // moving every point of a contour by the same amount moves the skin between them by that
-        // amount, not by the sum of the overlapping falloffs.
-        std::map<int, std::pair<float, float>> group; // share sum, envelope
-        for (std::size_t a = 0; a < areas.size(); ++a) {
-            if (!raw[a].empty() && raw[a][v] > 0.0f && areas[a].sibling_group != 0) {
-                auto& g = group[areas[a].sibling_group];
-                g.first += 1.0f / (dist[a][v] * dist[a][v] + 1e-8f);
-                g.second = std::max(g.second, raw[a][v]);
-            }
-        }
-        std::vector<std::pair<float, int>> w;
-        for (std::size_t a = 0; a < areas.size(); ++a) {
-            if (raw[a].empty() || raw[a][v] <= 0.0f) {
-                continue;
-            }
-            float x = raw[a][v];
-            if (areas[a].sibling_group != 0) {
-                const auto& g = group[areas[a].sibling_group];
-                x = g.second / (dist[a][v] * dist[a][v] + 1e-8f) / g.first;
-            }
-            w.emplace_back(x, areas[a].fap);
-        }
-        std::sort(w.begin(), w.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-        for (std::size_t k = 0; k < std::min(w.size(), max_faps_per_vertex); ++k) {
-            out[v].fap[k] = static_cast<std::uint8_t>(w[k].second - 1);
-            out[v].weight[k] = std::min(1.0f, w[k].first);
-        }
-    }
-    return out;
-}
-
 // ---- rigid parts ---------------------------------------------------------------------------
 
 // Least-squares sphere through the eyeball's vertices (|p|² = 2 c·p + k); the vertex centroid
@@ -409,7 +265,7 @@ glm::vec3 sphere_centre(const HeadMesh& mesh, Part part, const std::string& sour
     return glm::vec3(glm::dvec3(x(0), x(1), x(2)));
 }
 
-void rigid_parts(const Context& c, const ZoneField& f, RigidParts& rigid) {
+void rigid_parts(const Context& c, const head_detail::FeatureSides& sides, RigidParts& rigid) {
     const HeadMesh& mesh = c.head.mesh;
     const std::size_t n = mesh.vertex_count();
     rigid.eye_centre[0] = sphere_centre(mesh, Part::EyeLeft, c.source);
@@ -431,11 +287,14 @@ void rigid_parts(const Context& c, const ZoneField& f, RigidParts& rigid) {
     rigid.jaw_pivot = glm::vec3(pivot);
 
     // Jaw weights: everything below the lip line, seen from the pivot in the sagittal plane,
-    // follows the jaw; the lip zones override (the whole lower lip follows, the upper lip never).
+    // follows the jaw. Near the mouth the lip split decides instead (the whole lower lip follows,
+    // the upper lip never): a smooth step in the difference of the geodesic distances to the two
+    // lips, which is large across the mouth opening and passes through 0 only beside the corners.
     const glm::dvec3 lip_line = mid(c.fdp(2, 2), c.fdp(2, 3));
     const double lip_angle = std::atan2(lip_line.y - pivot.y, lip_line.z - pivot.z);
     constexpr double angle_band = 8.0 * std::numbers::pi / 180.0;
     const double chin_y = c.fdp(2, 1).y;
+    const double split_band = 0.2 * c.es0, mouth_reach = 0.7 * c.es0;
     rigid.jaw_weight.assign(n, 0.0f);
     for (std::size_t v = 0; v < n; ++v) {
         const Part part = mesh.parts[v];
@@ -452,10 +311,13 @@ void rigid_parts(const Context& c, const ZoneField& f, RigidParts& rigid) {
         w *= ramp(p.z - pivot.z, -0.1 * c.es0, 0.25 * c.es0); // nothing behind the joint
         if (part == Part::Skin) {
             w *= ramp(p.y - chin_y, -0.8 * c.es0, 0.0); // the throat follows less and less
-            const auto& z = f.weight[v];
-            const double mask = f.mask[v];
-            w *= std::clamp(1.0 - mask * (z[UpperLipZone] + z[NoseZone]), 0.0, 1.0);
-            w = std::max(w, mask * (z[LowerLipZone] + z[ChinZone]));
+            const double up = sides.upper_lip[v], lo = sides.lower_lip[v];
+            const double near = std::min(up, lo);
+            if (near < mouth_reach) {
+                const double split = ramp(up - lo, -split_band, split_band);
+                const double lambda = raised_cosine(near / mouth_reach);
+                w = lambda * split + (1.0 - lambda) * w;
+            }
         }
         rigid.jaw_weight[v] = static_cast<float>(std::clamp(w, 0.0, 1.0));
     }
@@ -499,8 +361,10 @@ void derive_head_data(HeadAsset& head, std::string_view source) {
     }
     const ZoneField f = zone_field(c);
     head.regions = region_weights(c, f);
-    head.influences = fap_influences(c, f);
-    rigid_parts(c, f, head.rigid);
+    const head_detail::FieldContext fields{head, c.graph, c.skin, c.es0, src};
+    const head_detail::FeatureSides sides = head_detail::feature_sides(fields);
+    rigid_parts(c, sides, head.rigid);
+    head.influences = head_detail::fap_field_influences(fields, sides, f.mask);
 }
 
 } // namespace quadface

@@ -53,13 +53,28 @@ EdgeGraph build_edge_graph(std::span<const glm::vec3> positions,
 
 std::vector<double> geodesic_distances(const EdgeGraph& graph, std::span<const std::uint32_t> seeds,
                                        std::span<const std::uint8_t> allowed, double max_distance) {
+    return geodesic_field(graph, seeds, allowed, max_distance).distance;
+}
+
+namespace {
+
+// Dijkstra over allowed vertices; `parent` receives the predecessor of each reached vertex and
+// `nearest` the index of its nearest seed. Stops early once `target` is settled.
+void dijkstra(const EdgeGraph& graph, std::span<const std::uint32_t> seeds,
+              std::span<const std::uint8_t> allowed, double max_distance, std::uint32_t target,
+              std::vector<double>& dist, std::vector<std::uint32_t>& nearest,
+              std::vector<std::uint32_t>& parent) {
     const std::size_t n = graph.offsets.size() - 1;
-    std::vector<double> dist(n, unreachable);
+    dist.assign(n, unreachable);
+    nearest.assign(n, no_seed);
+    parent.assign(n, no_seed);
     using Item = std::pair<double, std::uint32_t>;
     std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-    for (std::uint32_t s : seeds) {
+    for (std::size_t i = 0; i < seeds.size(); ++i) {
+        const std::uint32_t s = seeds[i];
         if (s < n && allowed[s] != 0 && dist[s] > 0.0) {
             dist[s] = 0.0;
+            nearest[s] = static_cast<std::uint32_t>(i);
             queue.emplace(0.0, s);
         }
     }
@@ -69,16 +84,47 @@ std::vector<double> geodesic_distances(const EdgeGraph& graph, std::span<const s
         if (d > dist[v]) {
             continue;
         }
+        if (v == target) {
+            return;
+        }
         for (std::uint32_t e = graph.offsets[v]; e < graph.offsets[v + 1]; ++e) {
             const std::uint32_t u = graph.neighbours[e];
             const double nd = d + graph.lengths[e];
             if (allowed[u] != 0 && nd < dist[u] && nd <= max_distance) {
                 dist[u] = nd;
+                nearest[u] = nearest[v];
+                parent[u] = v;
                 queue.emplace(nd, u);
             }
         }
     }
-    return dist;
+}
+
+} // namespace
+
+GeodesicField geodesic_field(const EdgeGraph& graph, std::span<const std::uint32_t> seeds,
+                             std::span<const std::uint8_t> allowed, double max_distance) {
+    GeodesicField f;
+    std::vector<std::uint32_t> parent;
+    dijkstra(graph, seeds, allowed, max_distance, no_seed, f.distance, f.nearest, parent);
+    return f;
+}
+
+std::vector<std::uint32_t> geodesic_path(const EdgeGraph& graph, std::uint32_t from,
+                                         std::uint32_t to, std::span<const std::uint8_t> allowed) {
+    std::vector<double> dist;
+    std::vector<std::uint32_t> nearest, parent;
+    const std::uint32_t seed[] = {from};
+    dijkstra(graph, seed, allowed, unreachable, to, dist, nearest, parent);
+    std::vector<std::uint32_t> path;
+    if (to >= dist.size() || dist[to] == unreachable) {
+        return path;
+    }
+    for (std::uint32_t v = to; v != no_seed; v = parent[v]) {
+        path.push_back(v);
+    }
+    std::reverse(path.begin(), path.end());
+    return path;
 }
 
 } // namespace quadface::head_detail

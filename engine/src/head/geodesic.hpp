@@ -30,4 +30,19 @@ EdgeGraph build_edge_graph(std::span<const glm::vec3> positions,
 std::vector<double> geodesic_distances(const EdgeGraph& graph, std::span<const std::uint32_t> seeds,
                                        std::span<const std::uint8_t> allowed, double max_distance);
 
+/// geodesic_distances plus, per reached vertex, the index into `seeds` of its nearest seed
+/// (feature-line fields take the arc length of the nearest line vertex); no_seed elsewhere.
+inline constexpr std::uint32_t no_seed = 0xffffffffu;
+struct GeodesicField {
+    std::vector<double> distance;
+    std::vector<std::uint32_t> nearest;
+};
+GeodesicField geodesic_field(const EdgeGraph& graph, std::span<const std::uint32_t> seeds,
+                             std::span<const std::uint8_t> allowed, double max_distance);
+
+/// The shortest path from `from` to `to` through allowed vertices, both ends included; empty when
+/// `to` cannot be reached.
+std::vector<std::uint32_t> geodesic_path(const EdgeGraph& graph, std::uint32_t from,
+                                         std::uint32_t to, std::span<const std::uint8_t> allowed);
+
 } // namespace quadface::head_detail

@@ -1,0 +1,555 @@
+// FAP influence fields along feature lines: see fap_fields.hpp. Lengths in the constants below
+// are in ES0 (pupil distance) or in distances between FDPs of the head itself, so they suit any
+// head size.
+#include "head/fap_fields.hpp"
+
+#include "quadface/error.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace quadface::head_detail {
+
+namespace fap_fields_impl {
+
+// 1 at t <= 0, 0 at t >= 1, a raised cosine between (C1 at both ends).
+double fall(double t) {
+    if (t <= 0.0) {
+        return 1.0;
+    }
+    if (t >= 1.0) {
+        return 0.0;
+    }
+    return 0.5 * (1.0 + std::cos(3.141592653589793 * t));
+}
+double smooth(double t) {
+    t = std::clamp(t, 0.0, 1.0);
+    return t * t * (3.0 - 2.0 * t);
+}
+
+// Face's left (+x) share: 0 right of the midline band, 1 left of it (as derive.cpp's regions).
+constexpr double midline_half_width = 0.08;
+double left_share(double x) { return 1.0 - fall((x + midline_half_width) / (2 * midline_half_width)); }
+
+FdpId id(int g, int i) { return FdpId{static_cast<std::uint8_t>(g), static_cast<std::uint8_t>(i)}; }
+
+struct Line {
+    std::vector<std::uint32_t> vertices;
+    std::vector<double> arc;      ///< model units from the first knot
+    std::vector<double> knot_arc; ///< arc length of each knot
+};
+
+struct Helper {
+    const FieldContext& c;
+    std::size_t n() const { return c.head.mesh.vertex_count(); }
+    std::uint32_t vertex(FdpId f) const {
+        const auto it = c.head.fdp_vertex.find(f);
+        if (it == c.head.fdp_vertex.end()) {
+            throw_input(c.source + ": the FAP fields need feature point " + f.to_string());
+        }
+        return it->second;
+    }
+    glm::dvec3 pos(std::size_t v) const { return glm::dvec3(c.head.mesh.positions[v]); }
+    glm::dvec3 face(std::size_t v) const { return c.head.frame.to_face(pos(v)); }
+    double fdp_distance(FdpId a, FdpId b) const { return glm::distance(pos(vertex(a)), pos(vertex(b))); }
+
+    Line trace(std::span<const FdpId> knots, std::vector<std::uint8_t> allowed) const {
+        Line line;
+        for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
+            const std::uint32_t a = vertex(knots[k]), b = vertex(knots[k + 1]);
+            allowed[a] = allowed[b] = 1;
+            const auto path = geodesic_path(c.graph, a, b, allowed);
+            if (path.empty()) {
+                throw_input(c.source + ": no skin path from feature point " + knots[k].to_string() +
+                            " to " + knots[k + 1].to_string());
+            }
+            if (line.vertices.empty()) {
+                line.vertices.push_back(a);
+                line.arc.push_back(0.0);
+                line.knot_arc.push_back(0.0);
+            }
+            for (std::size_t i = 1; i < path.size(); ++i) {
+                line.arc.push_back(line.arc.back() + glm::distance(pos(path[i - 1]), pos(path[i])));
+                line.vertices.push_back(path[i]);
+            }
+            line.knot_arc.push_back(line.arc.back());
+        }
+        return line;
+    }
+};
+
+// A FAP's profile along a line: `coef` per knot, blended with a C1 smoothstep between adjacent
+// knots, so coefficients that are all 1 give exactly 1 everywhere (partition of unity).
+double profile(const Line& line, std::span<const double> coef, double s) {
+    const auto& k = line.knot_arc;
+    if (s <= k.front()) {
+        return coef.front();
+    }
+    for (std::size_t i = 0; i + 1 < k.size(); ++i) {
+        if (s <= k[i + 1]) {
+            const double span = k[i + 1] - k[i];
+            const double h = span > 0.0 ? smooth((s - k[i]) / span) : 1.0;
+            return coef[i] * (1.0 - h) + coef[i + 1] * h;
+        }
+    }
+    return coef.back();
+}
+
+struct LineField {
+    std::vector<double> d;              ///< geodesic distance to the line
+    std::vector<std::uint32_t> nearest; ///< index into Line::vertices (no_seed where unreached)
+};
+LineField line_field(const Helper& h, const Line& line, std::span<const std::uint8_t> allowed,
+                     double reach) {
+    auto f = geodesic_field(h.c.graph, line.vertices, allowed, reach);
+    return {std::move(f.distance), std::move(f.nearest)};
+}
+
+struct LineFap {
+    int fap;
+    std::vector<double> coef; ///< per knot
+};
+
+// Dense accumulator: n × 68 weights.
+struct Accumulator {
+    std::size_t n;
+    std::vector<float> w;
+    explicit Accumulator(std::size_t count) : n(count), w(count * fap_count, 0.0f) {}
+    void add(std::size_t v, int fap, double weight) {
+        if (weight > 0.0) {
+            w[v * fap_count + static_cast<std::size_t>(fap - 1)] += static_cast<float>(weight);
+        }
+    }
+};
+
+std::vector<std::uint8_t> side_mask(const FieldContext& c, const std::vector<double>& own,
+                                    const std::vector<double>& other, double tolerance) {
+    std::vector<std::uint8_t> m(c.skin.begin(), c.skin.end());
+    for (std::size_t v = 0; v < m.size(); ++v) {
+        if (own[v] == unreachable || own[v] > other[v] + tolerance) {
+            m[v] = 0;
+        }
+    }
+    return m;
+}
+
+std::vector<std::uint8_t> strict_side(const FieldContext& c, const std::vector<double>& own,
+                                      const std::vector<double>& other) {
+    return side_mask(c, own, other, 0.0);
+}
+
+// Never the lower lid, the cheek below it or the lips.
+std::vector<std::uint8_t> brow_allowed(const FieldContext& c, const FeatureSides& sides, int side) {
+    std::vector<std::uint8_t> allowed(c.skin.begin(), c.skin.end());
+    for (std::size_t v = 0; v < allowed.size(); ++v) {
+        if (sides.lower_lid[side][v] < sides.upper_lid[side][v] ||
+            sides.upper_lip[v] < 0.6 * c.es0 || sides.lower_lip[v] < 0.6 * c.es0) {
+            allowed[v] = 0;
+        }
+    }
+    return allowed;
+}
+
+std::array<FdpId, 3> brow_knots(int side) {
+    return side == 0 ? std::array{id(4, 1), id(4, 3), id(4, 5)}
+                     : std::array{id(4, 2), id(4, 4), id(4, 6)};
+}
+
+std::array<FdpId, 3> lid_knots(int eye, int m) {
+    const bool left = eye == 0;
+    const FdpId mid = m == 0 ? (left ? id(3, 1) : id(3, 2)) : (left ? id(3, 3) : id(3, 4));
+    return {left ? id(3, 7) : id(3, 12), mid, left ? id(3, 11) : id(3, 8)};
+}
+
+std::array<std::vector<std::uint8_t>, 2> lid_allowed(const FieldContext& c,
+                                                     const FeatureSides& sides, int eye) {
+    const double tolerance = 0.3 * c.es0;
+    return {side_mask(c, sides.upper_lid[eye], sides.lower_lid[eye], tolerance),
+            side_mask(c, sides.lower_lid[eye], sides.upper_lid[eye], tolerance)};
+}
+
+// Brows: one line per brow through 4.1-4.3-4.5 (left) and 4.2-4.4-4.6 (right). The forehead
+// follows a raised brow further than the lid below it.
+void brows(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
+    const auto& c = h.c;
+    for (int side = 0; side < 2; ++side) {
+        const bool left = side == 0;
+        const std::array<FdpId, 3> knots = brow_knots(side);
+        const std::vector<LineFap> faps =
+            left ? std::vector<LineFap>{{31, {1, 0, 0}}, {33, {0, 1, 0}}, {35, {0, 0, 1}},
+                                        {37, {1, 0.6, 0.2}}}
+                 : std::vector<LineFap>{{32, {1, 0, 0}}, {34, {0, 1, 0}}, {36, {0, 0, 1}},
+                                        {38, {1, 0.6, 0.2}}};
+        const auto allowed = brow_allowed(c, sides, side);
+        const Line line = h.trace(knots, allowed);
+        const double above = 0.7 * c.es0;
+        const FdpId lid = left ? id(3, 1) : id(3, 2);
+        const double below =
+            0.9 * (h.face(h.vertex(knots[1])).y - h.face(h.vertex(lid)).y) * c.head.frame.scale;
+        const LineField f = line_field(h, line, allowed, std::max(above, below));
+        for (std::size_t v = 0; v < h.n(); ++v) {
+            if (f.nearest[v] == no_seed) {
+                continue;
+            }
+            const std::uint32_t at = line.vertices[f.nearest[v]];
+            const double dy = h.face(v).y - h.face(at).y;
+            const double off = fall(f.d[v] / (dy > 0.0 ? above : below));
+            const double share = left ? left_share(h.face(v).x) : 1.0 - left_share(h.face(v).x);
+            const double s = line.arc[f.nearest[v]];
+            for (const LineFap& lf : faps) {
+                acc.add(v, lf.fap, profile(line, lf.coef, s) * off * share);
+            }
+        }
+    }
+}
+
+// Lips: per lip an inner (2.x) and an outer (8.x) contour. Across the red of the lip a vertex
+// blends the two contours by where it lies between them, so equal inner and outer values move
+// the lip as one; beyond the outer contour the outer profile falls off towards nose or chin,
+// beyond the inner one the inner profile falls off into the mouth.
+void lips(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
+    const auto& c = h.c;
+    // The lines reach a little past the split (the corners lie on it); the fields are shared
+    // between the lips over a narrower band.
+    // (MakeHuman's 2.4/2.5 lie on the upper lip, a quarter ES0 nearer to it than to the lower
+    // one along the skin: the lower contour runs round the true commissure to reach them.)
+    const double tolerance = 0.4 * c.es0, band = 0.1 * c.es0;
+    for (int lip = 0; lip < 2; ++lip) {
+        const bool upper = lip == 0;
+        const auto allowed = upper ? side_mask(c, sides.upper_lip, sides.lower_lip, tolerance)
+                                   : side_mask(c, sides.lower_lip, sides.upper_lip, tolerance);
+        const std::array<FdpId, 5> inner_knots =
+            upper ? std::array{id(2, 5), id(2, 7), id(2, 2), id(2, 6), id(2, 4)}
+                  : std::array{id(2, 5), id(2, 9), id(2, 3), id(2, 8), id(2, 4)};
+        const std::array<FdpId, 5> outer_knots =
+            upper ? std::array{id(8, 4), id(8, 6), id(8, 1), id(8, 5), id(8, 3)}
+                  : std::array{id(8, 4), id(8, 8), id(8, 2), id(8, 7), id(8, 3)};
+        const std::vector<LineFap> inner_faps{
+            {7, {1, 0, 0, 0, 0}},           {13, {1, 0, 0, 0, 0}},
+            {upper ? 9 : 11, {0, 1, 0, 0, 0}}, {upper ? 4 : 5, {0, 0, 1, 0, 0}},
+            {upper ? 8 : 10, {0, 0, 0, 1, 0}}, {6, {0, 0, 0, 0, 1}},
+            {12, {0, 0, 0, 0, 1}}};
+        const std::vector<LineFap> outer_faps{
+            {54, {1, 0, 0, 0, 0}},            {60, {1, 0, 0, 0, 0}},
+            {upper ? 56 : 58, {0, 1, 0, 0, 0}}, {upper ? 51 : 52, {0, 0, 1, 0, 0}},
+            {upper ? 55 : 57, {0, 0, 0, 1, 0}}, {53, {0, 0, 0, 0, 1}},
+            {59, {0, 0, 0, 0, 1}}};
+        const Line inner = h.trace(inner_knots, allowed);
+        const Line outer = h.trace(outer_knots, allowed);
+        // Upper: stop short of the nose base; lower: the chin has FAP 18 of its own.
+        // Beyond the corners (the cheek) both lips reach as far, so the skin beside the mouth
+        // moves alike above and below the split.
+        const double r_mid = upper ? std::min(0.30 * c.es0, 0.85 * h.fdp_distance(id(8, 1), id(9, 15)))
+                                   : 0.35 * c.es0;
+        const double r_corner = 0.35 * c.es0;
+        auto r_out_at = [&](double s) {
+            const double e = std::abs(2.0 * s / outer.arc.back() - 1.0);
+            return r_mid + (r_corner - r_mid) * smooth((e - 0.4) / 0.6);
+        };
+        const double r_in = 0.12 * c.es0;
+        const double reach = 0.8 * c.es0;
+        const LineField fi = line_field(h, inner, allowed, reach);
+        const LineField fo = line_field(h, outer, allowed, reach);
+        // The lip's height at each inner-contour vertex: its distance to the outer contour.
+        std::vector<double> height(inner.vertices.size(), 0.0);
+        for (std::size_t k = 0; k < inner.vertices.size(); ++k) {
+            height[k] = fo.d[inner.vertices[k]];
+        }
+        for (std::size_t v = 0; v < h.n(); ++v) {
+            const bool has_i = fi.nearest[v] != no_seed, has_o = fo.nearest[v] != no_seed;
+            if (!has_i && !has_o) {
+                continue;
+            }
+            // Beside the corners the two lips' skin is one: split it smoothly between them
+            // (across the mouth opening the share is exactly 0 or 1).
+            const double own = upper ? sides.upper_lip[v] : sides.lower_lip[v];
+            const double other = upper ? sides.lower_lip[v] : sides.upper_lip[v];
+            const double share = smooth((other - own) / (2.0 * band) + 0.5);
+            if (share <= 0.0) {
+                continue;
+            }
+            double t = 1.0;
+            if (has_i && has_o) {
+                const double hh = height[fi.nearest[v]];
+                t = hh > 1e-12 ? std::clamp(((fi.d[v] - fo.d[v]) / hh + 1.0) * 0.5, 0.0, 1.0)
+                               : (fi.d[v] <= fo.d[v] ? 0.0 : 1.0);
+            } else if (has_i) {
+                t = 0.0;
+            }
+            const double b = smooth(t);
+            if (has_i && b < 1.0) {
+                const double off = t <= 0.0 ? fall(fi.d[v] / r_in) : 1.0;
+                const double s = inner.arc[fi.nearest[v]];
+                for (const LineFap& lf : inner_faps) {
+                    acc.add(v, lf.fap, share * (1.0 - b) * off * profile(inner, lf.coef, s));
+                }
+            }
+            if (has_o && b > 0.0) {
+                const double s = outer.arc[fo.nearest[v]];
+                const double off = t >= 1.0 ? fall(fo.d[v] / r_out_at(s)) : 1.0;
+                for (const LineFap& lf : outer_faps) {
+                    acc.add(v, lf.fap, share * b * off * profile(outer, lf.coef, s));
+                }
+            }
+        }
+    }
+}
+
+// Angle of a face-frame point about the eye centre in the y-z plane, from +z towards +y.
+double elevation(glm::dvec3 p) { return std::atan2(p.y, p.z); }
+
+// The other margin's elevation at face-frame x, or nothing where x is outside its span.
+bool elevation_at(const std::vector<glm::dvec3>& margin, double x, double& out) {
+    for (std::size_t i = 0; i + 1 < margin.size(); ++i) {
+        const double x0 = margin[i].x, x1 = margin[i + 1].x;
+        if ((x - x0) * (x - x1) <= 0.0 && x0 != x1) {
+            const double f = (x - x0) / (x1 - x0);
+            out = elevation(margin[i] + f * (margin[i + 1] - margin[i]));
+            return true;
+        }
+    }
+    return false;
+}
+
+// Lids: the margins 3.7-3.1-3.11 / 3.7-3.3-3.11 (left) and 3.12-3.2-3.8 / 3.12-3.4-3.8 (right).
+// Each margin vertex's weight is its share of the angle that separates it from the other margin
+// (seen from the eyeball centre), so a closing value turns every column of the lid exactly onto
+// the other lid; the tarsal skin behind the margin turns with it, then the weight fades.
+void lids(const Helper& h, const FeatureSides& sides, Accumulator& acc,
+          std::array<std::vector<double>, 2>& lower_lid_field) {
+    const auto& c = h.c;
+    for (int eye = 0; eye < 2; ++eye) {
+        const bool left = eye == 0;
+        const glm::dvec3 centre = c.head.frame.to_face(glm::dvec3(c.head.rigid.eye_centre[eye]));
+        struct Margin {
+            Line line;
+            std::vector<glm::dvec3> face; ///< line vertices relative to the eye centre
+        };
+        std::array<Margin, 2> margin; // [0] upper, [1] lower
+        const auto allowed = lid_allowed(c, sides, eye);
+        for (int m = 0; m < 2; ++m) {
+            margin[m].line = h.trace(lid_knots(eye, m), allowed[m]);
+            for (auto v : margin[m].line.vertices) {
+                margin[m].face.push_back(h.face(v) - centre);
+            }
+        }
+        const double upper_fold = h.fdp_distance(left ? id(3, 1) : id(3, 2), left ? id(3, 13) : id(3, 14));
+        const double lower_fold = h.fdp_distance(left ? id(3, 3) : id(3, 4), left ? id(3, 9) : id(3, 10));
+        for (int m = 0; m < 2; ++m) {
+            const Margin& own = margin[m];
+            const Margin& other = margin[1 - m];
+            std::vector<double> weight(own.face.size(), 0.0);
+            for (std::size_t k = 0; k < own.face.size(); ++k) {
+                double e = 0.0;
+                if (elevation_at(other.face, own.face[k].x, e)) {
+                    const double gap = m == 0 ? elevation(own.face[k]) - e : e - elevation(own.face[k]);
+                    weight[k] = std::clamp(gap / lid_turn_unit, 0.0, 1.0);
+                }
+            }
+            const double flat = (m == 0 ? 0.45 : 0.3) * (m == 0 ? upper_fold : lower_fold);
+            const double fade = (m == 0 ? 1.0 : 0.9) * (m == 0 ? upper_fold : lower_fold);
+            const LineField f = line_field(h, own.line, allowed[m], flat + fade);
+            const int fap = m == 0 ? (left ? 19 : 20) : (left ? 21 : 22);
+            if (m == 1) {
+                // How far from the lower margin, for the cheek FAPs (their own, wider reach).
+                lower_lid_field[eye] = line_field(h, own.line, allowed[m], 0.3 * c.es0).d;
+            }
+            const auto& own_d = m == 0 ? sides.upper_lid[eye] : sides.lower_lid[eye];
+            const auto& other_d = m == 0 ? sides.lower_lid[eye] : sides.upper_lid[eye];
+            const double band = 0.03 * c.es0;
+            for (std::size_t v = 0; v < h.n(); ++v) {
+                if (f.nearest[v] == no_seed) {
+                    continue;
+                }
+                // Past the corners the lids' skin is one: share it smoothly between them.
+                const double share = smooth((other_d[v] - own_d[v]) / (2.0 * band) + 0.5);
+                const double off = share * fall((f.d[v] - flat) / fade);
+                acc.add(v, fap, weight[f.nearest[v]] * off);
+            }
+        }
+    }
+}
+
+// FAPs of single points: a raised cosine of geodesic distance from the point, on its own side
+// of the mouth, and on its own side of the face for the bilateral ones.
+struct PointFap {
+    int fap;
+    double radius; ///< ES0
+    int lip;       ///< +1 upper side only, -1 lower side only, 0 either
+    int side;      ///< +1 left, -1 right, 0 midline
+};
+
+void points(const Helper& h, const FeatureSides& sides, std::span<const float> face_mask,
+            const std::array<std::vector<double>, 2>& lower_lid_field, Accumulator& acc) {
+    const auto& c = h.c;
+    std::vector<PointFap> list{
+        {16, 0.30, -1, 0}, {17, 0.30, +1, 0}, {18, 0.35, -1, 0}, {39, 0.50, 0, +1},
+        {40, 0.50, 0, -1}, {41, 0.55, 0, +1}, {42, 0.55, 0, -1}, {61, 0.30, +1, +1},
+        {62, 0.30, +1, -1}, {63, 0.32, +1, 0}, {64, 0.32, +1, 0}};
+    if (c.head.has_ears) {
+        for (int fap : {65, 66, 67, 68}) {
+            list.push_back({fap, 0.35, 0, fap % 2 == 1 ? +1 : -1});
+        }
+    }
+    const auto upper = strict_side(c, sides.upper_lip, sides.lower_lip);
+    const auto lower = strict_side(c, sides.lower_lip, sides.upper_lip);
+    for (const PointFap& p : list) {
+        const FapInfo& info = fap_info(p.fap);
+        const std::uint32_t seed[] = {h.vertex(*info.fdp)};
+        std::vector<std::uint8_t> allowed(c.skin.begin(), c.skin.end());
+        for (std::size_t v = 0; v < allowed.size(); ++v) {
+            if ((p.lip > 0 && upper[v] == 0 && sides.upper_lip[v] < c.es0) ||
+                (p.lip < 0 && lower[v] == 0 && sides.lower_lip[v] < c.es0) ||
+                (p.fap >= 65 && face_mask[v] > 0.0f)) {
+                allowed[v] = 0; // ears move only off the face proper
+            }
+        }
+        allowed[seed[0]] = c.skin[seed[0]];
+        const double radius = p.radius * c.es0;
+        const auto d = geodesic_distances(c.graph, seed, allowed, radius);
+        for (std::size_t v = 0; v < h.n(); ++v) {
+            if (d[v] == unreachable) {
+                continue;
+            }
+            double w = fall(d[v] / radius);
+            if (p.side != 0) {
+                const double l = left_share(h.face(v).x);
+                w *= p.side > 0 ? l : 1.0 - l;
+            }
+            if (p.fap == 41 || p.fap == 42) {
+                // The lower lid has FAPs of its own: a lifted cheek stops short of its margin.
+                // (Distance from the lower lid margin, over a quarter ES0.)
+                const auto& lid = lower_lid_field[p.fap == 41 ? 0 : 1];
+                if (!lid.empty()) {
+                    w *= smooth(lid[v] / (0.25 * c.es0));
+                }
+            }
+            acc.add(v, p.fap, w);
+        }
+    }
+}
+
+std::vector<FapInfluences> pack(const Accumulator& acc) {
+    std::vector<FapInfluences> out(acc.n);
+    for (std::size_t v = 0; v < acc.n; ++v) {
+        std::vector<std::pair<float, int>> w;
+        std::pair<float, int> lid{0.0f, 0};
+        for (int f = 1; f <= static_cast<int>(fap_count); ++f) {
+            const float x = std::min(1.0f, acc.w[v * fap_count + static_cast<std::size_t>(f - 1)]);
+            if (x <= 1e-6f) {
+                continue;
+            }
+            if (is_lid_fap(f)) {
+                lid = std::max(lid, std::pair{x, f});
+            } else {
+                w.emplace_back(x, f);
+            }
+        }
+        std::sort(w.begin(), w.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+        const std::size_t room = max_faps_per_vertex - (lid.second != 0 ? 1 : 0);
+        for (std::size_t k = 0; k < std::min(w.size(), room); ++k) {
+            out[v].fap[k] = static_cast<std::uint8_t>(w[k].second - 1);
+            out[v].weight[k] = w[k].first;
+        }
+        if (lid.second != 0) {
+            out[v].fap[max_faps_per_vertex - 1] = static_cast<std::uint8_t>(lid.second - 1);
+            out[v].weight[max_faps_per_vertex - 1] = lid.first;
+        }
+    }
+    return out;
+}
+
+// Eyelashes ride on the lid margin: each takes the influences of the nearest lid skin vertex.
+void lashes(const Helper& h, std::vector<FapInfluences>& out) {
+    const auto& mesh = h.c.head.mesh;
+    std::vector<std::uint32_t> lid;
+    for (std::size_t v = 0; v < h.n(); ++v) {
+        const auto f = out[v].fap[max_faps_per_vertex - 1];
+        if (h.c.skin[v] != 0 && f != no_fap && is_lid_fap(f + 1)) {
+            lid.push_back(static_cast<std::uint32_t>(v));
+        }
+    }
+    if (lid.empty()) {
+        return;
+    }
+    const double reach = 0.15 * h.c.es0;
+    for (std::size_t v = 0; v < h.n(); ++v) {
+        if (mesh.parts[v] != Part::Eyelashes) {
+            continue;
+        }
+        double best = reach;
+        std::uint32_t from = no_seed;
+        for (auto u : lid) {
+            const double d = glm::distance(h.pos(v), h.pos(u));
+            if (d < best) {
+                best = d;
+                from = u;
+            }
+        }
+        if (from != no_seed) {
+            out[v] = out[from];
+        }
+    }
+}
+
+} // namespace fap_fields_impl
+
+FeatureSides feature_sides(const FieldContext& c) {
+    using fap_fields_impl::id;
+    const fap_fields_impl::Helper h{c};
+    auto distances = [&](std::initializer_list<FdpId> ids, double reach) {
+        std::vector<std::uint32_t> seeds;
+        for (FdpId f : ids) {
+            seeds.push_back(h.vertex(f));
+        }
+        return geodesic_distances(c.graph, seeds, c.skin, reach);
+    };
+    FeatureSides s;
+    const double lip_reach = 1.5 * c.es0;
+    s.upper_lip = distances({id(2, 2), id(2, 6), id(2, 7), id(8, 1), id(8, 5), id(8, 6)}, lip_reach);
+    s.lower_lip = distances({id(2, 3), id(2, 8), id(2, 9), id(8, 2), id(8, 7), id(8, 8)}, lip_reach);
+    const double lid_reach = 0.8 * c.es0;
+    s.upper_lid[0] = distances({id(3, 1), id(3, 13)}, lid_reach);
+    s.lower_lid[0] = distances({id(3, 3), id(3, 9)}, lid_reach);
+    s.upper_lid[1] = distances({id(3, 2), id(3, 14)}, lid_reach);
+    s.lower_lid[1] = distances({id(3, 4), id(3, 10)}, lid_reach);
+    return s;
+}
+
+std::vector<std::uint32_t> feature_line(const FieldContext& c, std::span<const FdpId> knots,
+                                        std::vector<std::uint8_t> allowed) {
+    return fap_fields_impl::Helper{c}.trace(knots, std::move(allowed)).vertices;
+}
+
+std::array<std::vector<std::uint32_t>, 2> lid_margins(const FieldContext& c,
+                                                      const FeatureSides& sides, int eye) {
+    using namespace fap_fields_impl;
+    const auto allowed = lid_allowed(c, sides, eye);
+    return {feature_line(c, lid_knots(eye, 0), allowed[0]),
+            feature_line(c, lid_knots(eye, 1), allowed[1])};
+}
+
+std::vector<std::uint32_t> brow_line(const FieldContext& c, const FeatureSides& sides, int side) {
+    using namespace fap_fields_impl;
+    return feature_line(c, brow_knots(side), brow_allowed(c, sides, side));
+}
+
+std::vector<FapInfluences> fap_field_influences(const FieldContext& c, const FeatureSides& sides,
+                                                std::span<const float> face_mask) {
+    using namespace fap_fields_impl;
+    const Helper h{c};
+    Accumulator acc(h.n());
+    std::array<std::vector<double>, 2> lower_lid_field;
+    brows(h, sides, acc);
+    lips(h, sides, acc);
+    lids(h, sides, acc, lower_lid_field);
+    points(h, sides, face_mask, lower_lid_field, acc);
+    auto out = pack(acc);
+    lashes(h, out);
+    return out;
+}
+
+} // namespace quadface::head_detail
