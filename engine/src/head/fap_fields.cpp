@@ -249,7 +249,7 @@ void lips(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
             const double e = std::abs(2.0 * s / outer.arc.back() - 1.0);
             return r_mid + (r_corner - r_mid) * smooth((e - 0.4) / 0.6);
         };
-        const double r_in = 0.12 * c.es0;
+        const double r_in = 0.25 * c.es0;
         const double reach = 0.8 * c.es0;
         const LineField fi = line_field(h, inner, allowed, reach);
         const LineField fo = line_field(h, outer, allowed, reach);
