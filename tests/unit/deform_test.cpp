@@ -74,17 +74,49 @@ TEST(Deform, FapPathAddsWeightedDisplacements) {
     const auto mesh = qf::make_deform_mesh(head);
     const auto axes = qf::testing::synthetic_fap_axes(head.fapu.es0 / 1024);
     qf::FapFrame faps;
-    set_fap(faps, 19, 300.0); // close_t_l_eyelid
+    set_fap(faps, 31, 300.0); // raise_l_i_eyebrow
     set_fap(faps, 53, -120.0);
     const auto out = run(mesh, qf::Fdt::neutral(), faps, axes);
     for (std::size_t v = 0; v < mesh.vertex_count; ++v) {
         glm::dvec3 expect(head.mesh.positions[v]);
         for (std::size_t k = 0; k < 8; ++k) {
             const auto id = head.influences[v].fap[k];
-            if (id == 18) expect += double(head.influences[v].weight[k]) * 300.0 * axes[18].unit * axes[18].direction;
+            if (id == 30) expect += double(head.influences[v].weight[k]) * 300.0 * axes[30].unit * axes[30].direction;
             if (id == 52) expect -= double(head.influences[v].weight[k]) * 120.0 * axes[52].unit * axes[52].direction;
+            // FAP 6 is 53's inner twin: a zero lip FAP takes its twin's value (lip_twin_fap).
+            if (id == 5) expect -= double(head.influences[v].weight[k]) * 120.0 * axes[5].unit * axes[5].direction;
         }
         ASSERT_NEAR(glm::length(at(out, v) - expect), 0.0, 2e-6) << v;
+    }
+}
+
+// Lid FAPs turn their vertices about the eyeball centre around the face frame's x axis (issue
+// 14): the distance to the centre and the x coordinate stay; the elevation drops by
+// weight × value/1024 × lid_turn_unit.
+TEST(Deform, LidFapsTurnAboutTheEyeCentre) {
+    auto head = make_synthetic_head();
+    for (auto& inf : head.influences) {
+        inf = qf::FapInfluences{};
+    }
+    const std::size_t v = 7;
+    head.influences[v].fap[2] = 18; // close_t_l_eyelid, moved to the last slot by the packer
+    head.influences[v].weight[2] = 0.5f;
+    const auto mesh = qf::make_deform_mesh(head);
+    qf::FapFrame faps;
+    set_fap(faps, 19, 512.0);
+    const auto out = run(mesh, qf::Fdt::neutral(), faps, {});
+    const auto& f = head.frame;
+    const glm::dvec3 c = f.to_face(glm::dvec3(head.rigid.eye_centre[0]));
+    const glm::dvec3 before = f.to_face(glm::dvec3(head.mesh.positions[v])) - c;
+    const glm::dvec3 after = f.to_face(at(out, v)) - c;
+    EXPECT_NEAR(after.x, before.x, 1e-5);
+    EXPECT_NEAR(glm::length(after), glm::length(before), 1e-5);
+    const double turned = std::atan2(before.y, before.z) - std::atan2(after.y, after.z);
+    EXPECT_NEAR(turned, 0.5 * 0.5 * qf::lid_turn_unit, 1e-5);
+    for (std::size_t u = 0; u < mesh.vertex_count; ++u) {
+        if (u != v) {
+            ASSERT_EQ(at(out, u), glm::dvec3(head.mesh.positions[u])) << u;
+        }
     }
 }
 
@@ -209,7 +241,7 @@ TEST(Deform, BadInputIsAnError) {
     std::vector<float> params(qf::head_param_floats);
     EXPECT_THROW(qf::pack_head_params(mesh, fdt, {}, {}, params), qf::Error);
     qf::FapFrame faps;
-    set_fap(faps, 19, 10.0);
+    set_fap(faps, 31, 10.0);
     EXPECT_THROW(qf::pack_head_params(mesh, qf::Fdt::neutral(), faps, {}, params), qf::Error);
     const std::uint32_t bad[3] = {0, 1, 999999};
     EXPECT_THROW((void)qf::build_adjacency(bad, 10), qf::Error);

@@ -1,6 +1,8 @@
 // Head assets: both heads import, FAPUs, region weights, FAP influence areas, file validation.
 #include "import.hpp"
 #include "unit/head_fixture.hpp"
+#include "head/fap_fields.hpp"
+#include "head/geodesic.hpp"
 #include "quadface/error.hpp"
 #include "quadface/head.hpp"
 
@@ -57,7 +59,9 @@ TEST(Head, MakehumanImportsWithEyesAndClosedNeck) {
     };
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges, index_edges;
     for (std::size_t t = 0; t < h.mesh.indices.size(); t += 3) {
-        if (h.mesh.parts[h.mesh.indices[t]] != Part::Skin) {
+        // Skin and the mouth socket it turns into (issue 14) are one closed surface.
+        const Part part = h.mesh.parts[h.mesh.indices[t]];
+        if (part != Part::Skin && part != Part::MouthSocket) {
             continue;
         }
         for (std::size_t k = 0; k < 3; ++k) {
@@ -169,15 +173,30 @@ TEST(Head, UpperLipFapsNeverMoveTheLowerLipAndTheReverse) {
     const int lower[] = {5, 10, 11, 16, 52, 57, 58};
     for (const HeadAsset* h : heads()) {
         SCOPED_TRACE(h->name);
+        // The lip split of the mesh (issue 14): the mouth opening separates the lips along the
+        // skin; beside the corners they share a band of 0.1 ES0 (fap_fields.cpp).
+        std::vector<std::uint8_t> skin(h->mesh.vertex_count());
+        for (std::size_t v = 0; v < skin.size(); ++v) {
+            skin[v] = h->mesh.parts[v] == Part::Skin ? 1 : 0;
+        }
+        const auto graph = head_detail::build_edge_graph(h->mesh.positions, h->mesh.indices);
+        const head_detail::FieldContext fields{*h, graph, skin, h->fapu.es0, h->name};
+        const auto sides = head_detail::feature_sides(fields);
+        const double band = 0.101 * h->fapu.es0;
         std::size_t lower_lip = 0, upper_lip = 0;
         for (std::size_t v = 0; v < h->mesh.vertex_count(); ++v) {
-            if (region_weight(*h, v, Region::LowerLip) > 0) {
+            if (skin[v] == 0) {
+                continue;
+            }
+            if (sides.lower_lip[v] + band < sides.upper_lip[v] &&
+                region_weight(*h, v, Region::LowerLip) > 0) {
                 ++lower_lip;
                 for (int f : upper) {
                     EXPECT_EQ(influence(*h, v, f), 0.0f) << "FAP " << f << " vertex " << v;
                 }
             }
-            if (region_weight(*h, v, Region::UpperLip) > 0) {
+            if (sides.upper_lip[v] + band < sides.lower_lip[v] &&
+                region_weight(*h, v, Region::UpperLip) > 0) {
                 ++upper_lip;
                 for (int f : lower) {
                     EXPECT_EQ(influence(*h, v, f), 0.0f) << "FAP " << f << " vertex " << v;
