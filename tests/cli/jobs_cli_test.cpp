@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -34,6 +35,7 @@ Result run(const std::string& args, const std::string& env = "") {
 TEST(JobsCli, BadArgumentsFailBeforeRenderingAndLeaveNothing) {
     const auto dir = fresh_dir("badargs");
     const std::string d = dir.string();
+    std::ofstream(dir / "a_file") << "x"; // no folder can be made under it
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"turntable -o " + d + "/t.png", "####"},                    // no placeholder
         {"turntable -o " + d + "/t_##_##.png", "more than one"},     // two placeholders
@@ -41,7 +43,7 @@ TEST(JobsCli, BadArgumentsFailBeforeRenderingAndLeaveNothing) {
         {"turntable -o " + d + "/t_####.png --frames -3", ">= 0"},
         {"turntable -o " + d + "/t_####.png --frame-count 10 --frames 1-11", "outside"},
         {"turntable -o " + d + "/t_####.gifx", "extension"},
-        {"turntable -o " + d + "/nodir/t_####.png", "does not exist"},
+        {"turntable -o " + d + "/a_file/t_####.png", "is not a directory"},
         {"turntable --video " + d + "/t.avi", "video extension"},
         {"turntable", "no output"},
         {"turntable -o " + d + "/t_####.png --motion spin", "--motion"},
@@ -59,6 +61,7 @@ TEST(JobsCli, BadArgumentsFailBeforeRenderingAndLeaveNothing) {
         EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
         EXPECT_NE(r.out.find(expected), std::string::npos) << args << "\n" << r.out;
     }
+    fs::remove(dir / "a_file");
     EXPECT_TRUE(fs::is_empty(dir));
     fs::remove_all(dir);
 }
@@ -80,12 +83,18 @@ TEST(JobsCli, ExampleJobFilesAreValid) {
     // Every example in scenes/jobs parses against its command's options; a bad key would fail
     // with file:line before anything runs. Running them needs a head, so only the
     // validation step is checked here: a missing head is the first error a valid job can hit.
+    // The examples are whatever the folder holds, and together they show every job command.
     const fs::path jobs = fs::path(QUADFACE_SOURCE_DIR) / "scenes" / "jobs";
-    std::size_t count = 0;
-    for (const char* name : {"sheet.json", "turntable.json", "play.json", "crowd.json"}) {
-        ASSERT_TRUE(fs::exists(jobs / name)) << name;
-        const auto dir = fresh_dir(std::string("example_") + name);
-        const Result r = run("job " + (jobs / name).string(),
+    std::set<std::string> commands;
+    for (const auto& entry : fs::directory_iterator(jobs)) {
+        if (entry.path().extension() != ".json") {
+            continue;
+        }
+        const std::string name = entry.path().filename().string();
+        std::ifstream in(entry.path());
+        commands.insert(nlohmann::json::parse(in).at("command").get<std::string>());
+        const auto dir = fresh_dir("example_" + name);
+        const Result r = run("job " + entry.path().string(),
                              "cd " + dir.string() + " && QUADFACE_HEAD=" + dir.string() +
                                  "/no-head");
         EXPECT_EQ(r.code, 2) << name << "\n" << r.out;
@@ -94,9 +103,9 @@ TEST(JobsCli, ExampleJobFilesAreValid) {
                     r.out.find("smile.fap") != std::string::npos)
             << name << "\n" << r.out;
         fs::remove_all(dir);
-        ++count;
     }
-    EXPECT_EQ(count, 4u);
+    EXPECT_EQ(commands, (std::set<std::string>{"crowd", "play", "sheet", "turntable"}))
+        << "an example job file per job command";
 }
 
 TEST(JobsCli, JobFileValueErrorsNameTheLine) {
