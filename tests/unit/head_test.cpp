@@ -1,6 +1,9 @@
 // Head assets: both heads import, FAPUs, region weights, FAP influence areas, file validation.
 #include "support/scratch.hpp"
 #include "import.hpp"
+#include "unit/head_fixture.hpp"
+#include "head/fap_fields.hpp"
+#include "head/geodesic.hpp"
 #include "quadface/error.hpp"
 #include "quadface/head.hpp"
 
@@ -26,40 +29,9 @@ fs::path temp_dir(const std::string& name) {
     return quadface::testing::fresh_dir("head_test_" + name);
 }
 
-HeadAsset annotated(HeadAsset head) {
-    const FdpFile fdp = read_fdp_file(source_dir + "/scenes/heads/" + head.name + "/fdp.json",
-                                      head.mesh.vertex_count());
-    head.fdp_vertex = fdp.fdp_vertex;
-    head.has_ears = fdp.ears;
-    derive_head_data(head, head.name);
-    return head;
-}
-
-const HeadAsset& makehuman() {
-    static const HeadAsset head =
-        annotated(import::import_makehuman(import::makehuman_default_source));
-    return head;
-}
-
-const HeadAsset* ict() {
-    static const std::unique_ptr<HeadAsset> head = []() -> std::unique_ptr<HeadAsset> {
-        const fs::path archive = shared_dir / "heads" / "ict-facekit-light.tar.xz";
-        if (!fs::exists(archive)) {
-            return nullptr;
-        }
-        return std::make_unique<HeadAsset>(
-            annotated(import::import_ict(archive, temp_dir("ict-cache-" + std::to_string(::getpid())))));
-    }();
-    return head.get();
-}
-
-std::vector<const HeadAsset*> heads() {
-    std::vector<const HeadAsset*> all{&makehuman()};
-    if (ict() != nullptr) {
-        all.push_back(ict());
-    }
-    return all;
-}
+const HeadAsset& makehuman() { return test::makehuman_head(); }
+const HeadAsset* ict() { return test::ict_head(); }
+std::vector<const HeadAsset*> heads() { return test::both_heads(); }
 
 TEST(Head, IctImportsOrSkipsWithoutShared) {
     if (!fs::exists(shared_dir)) {
@@ -85,7 +57,9 @@ TEST(Head, MakehumanImportsWithEyesAndClosedNeck) {
     };
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges, index_edges;
     for (std::size_t t = 0; t < h.mesh.indices.size(); t += 3) {
-        if (h.mesh.parts[h.mesh.indices[t]] != Part::Skin) {
+        // Skin and the mouth socket it turns into (issue 14) are one closed surface.
+        const Part part = h.mesh.parts[h.mesh.indices[t]];
+        if (part != Part::Skin && part != Part::MouthSocket) {
             continue;
         }
         for (std::size_t k = 0; k < 3; ++k) {
@@ -197,15 +171,30 @@ TEST(Head, UpperLipFapsNeverMoveTheLowerLipAndTheReverse) {
     const int lower[] = {5, 10, 11, 16, 52, 57, 58};
     for (const HeadAsset* h : heads()) {
         SCOPED_TRACE(h->name);
+        // The lip split of the mesh (issue 14): the mouth opening separates the lips along the
+        // skin; beside the corners they share a band of 0.1 ES0 (fap_fields.cpp).
+        std::vector<std::uint8_t> skin(h->mesh.vertex_count());
+        for (std::size_t v = 0; v < skin.size(); ++v) {
+            skin[v] = h->mesh.parts[v] == Part::Skin ? 1 : 0;
+        }
+        const auto graph = head_detail::build_edge_graph(h->mesh.positions, h->mesh.indices);
+        const head_detail::FieldContext fields{*h, graph, skin, h->fapu.es0, h->name};
+        const auto sides = head_detail::feature_sides(fields);
+        const double band = 0.101 * h->fapu.es0;
         std::size_t lower_lip = 0, upper_lip = 0;
         for (std::size_t v = 0; v < h->mesh.vertex_count(); ++v) {
-            if (region_weight(*h, v, Region::LowerLip) > 0) {
+            if (skin[v] == 0) {
+                continue;
+            }
+            if (sides.lower_lip[v] + band < sides.upper_lip[v] &&
+                region_weight(*h, v, Region::LowerLip) > 0) {
                 ++lower_lip;
                 for (int f : upper) {
                     EXPECT_EQ(influence(*h, v, f), 0.0f) << "FAP " << f << " vertex " << v;
                 }
             }
-            if (region_weight(*h, v, Region::UpperLip) > 0) {
+            if (sides.upper_lip[v] + band < sides.lower_lip[v] &&
+                region_weight(*h, v, Region::UpperLip) > 0) {
                 ++upper_lip;
                 for (int f : lower) {
                     EXPECT_EQ(influence(*h, v, f), 0.0f) << "FAP " << f << " vertex " << v;
