@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -84,8 +85,10 @@ TEST(ImageIo, BadExtensionAndUnwritableDirectory) {
         EXPECT_EQ(e.kind(), ErrorKind::Usage);
         EXPECT_NE(std::string(e.what()).find("a.gifx"), std::string::npos);
     }
+    // A missing folder is made (issue 13); one under a file cannot be.
+    std::ofstream(dir / "a_file") << "x";
     try {
-        quadface::write_image(dir / "missing" / "a.png", image);
+        quadface::write_image(dir / "a_file" / "missing" / "a.png", image);
         FAIL();
     } catch (const Error& e) {
         EXPECT_EQ(e.kind(), ErrorKind::Output);
@@ -93,6 +96,7 @@ TEST(ImageIo, BadExtensionAndUnwritableDirectory) {
     ImageRGBA8 broken = image;
     broken.pixels.pop_back();
     EXPECT_THROW(quadface::write_image(dir / "b.png", broken), Error);
+    fs::remove(dir / "a_file");
     EXPECT_TRUE(files_in(dir).empty());
     fs::remove_all(dir);
 }
@@ -115,7 +119,8 @@ TEST(ImageWritePool, FirstErrorReachesTheCaller) {
     const auto dir = fresh_dir("poolerr");
     quadface::ImageWritePool pool(1, 2);
     pool.submit(dir / "ok.png", gradient(8, 8));
-    pool.submit(dir / "nodir" / "bad.png", gradient(8, 8));
+    std::ofstream(dir / "a_file") << "x"; // no folder can be made under it
+    pool.submit(dir / "a_file" / "nodir" / "bad.png", gradient(8, 8));
     bool thrown = false;
     try {
         for (int i = 0; i < 50; ++i) {
