@@ -95,6 +95,15 @@ try {
     viewport: { width: 1400, height: 900 },
   });
   const page = context.pages()[0] || (await context.newPage());
+  // The server's Content-Security-Policy (issue 18) must fit the page: Chromium reports every
+  // blocked script, style, image or fetch on the console.
+  const violations = [];
+  page.on("console", (m) => {
+    if (/Content Security Policy|Refused to/i.test(m.text())) violations.push(m.text());
+  });
+  page.on("pageerror", (e) => violations.push("page error: " + e.message));
+  let pageHeaders = {};
+  page.on("response", (r) => { if (new URL(r.url()).pathname === "/") pageHeaders = r.headers(); });
   const frameNumber = () => page.$eval("#frame", (img) => Number(img.dataset.frame || 0));
   const waitFrameAfter = async (n, param) => {
     await page.waitForFunction(([previous, p]) => {
@@ -150,12 +159,19 @@ try {
     assert((await shown()) === before, "the last good frame stays");
     await page.locator("#t-value").fill("abc");
     await page.waitForFunction(() =>
-      document.getElementById("error").textContent.includes("'abc' is not a finite number"),
+      document.getElementById("error").textContent.includes("'abc' is not a decimal number"),
       null, { timeout: 30000 });
     const n = await frameNumber();
     await page.locator("#t-value").fill("0.5");
     await waitFrameAfter(n, "t=0.5");
     assert(await page.isHidden("#error"), "a good value clears the error");
+  });
+
+  await check("the page runs under its Content-Security-Policy, which forbids framing", async () => {
+    const csp = pageHeaders["content-security-policy"] || "";
+    assert(csp.includes("frame-ancestors 'none'") && csp.includes("default-src 'none'"),
+      "policy sent: " + csp);
+    assert(violations.length === 0, "violations: " + violations.join(" | "));
   });
 
   const shots = process.env.QUADFACE_E2E_SHOTS;

@@ -75,8 +75,8 @@ protected:
             return;
         }
         auto server = std::make_unique<Server>();
-        server->dir = fs::temp_directory_path() /
-                      ("quadface-serve-test-" + std::to_string(::getpid()));
+        server->dir =
+            fs::temp_directory_path() / ("quadface-serve-test-" + std::to_string(::getpid()));
         fs::create_directories(server->dir / "fdt");
         for (const auto& fdt : test_fdts()) {
             qf::write_fdt_file((server->dir / "fdt" / (fdt.expression + ".json")).string(), fdt);
@@ -208,8 +208,8 @@ TEST_F(ServeApi, ListsTheSixWhissellWordsAndPlutchikBlendsWithTheirAvailability)
     for (const auto& b : doc["blends"]) {
         blends[b["name"]] = b["available"];
     }
-    EXPECT_TRUE(blends.at("delight"));  // joy + surprise
-    EXPECT_FALSE(blends.at("awe"));     // fear + surprise: no fear FDT
+    EXPECT_TRUE(blends.at("delight"));   // joy + surprise
+    EXPECT_FALSE(blends.at("awe"));      // fear + surprise: no fear FDT
     EXPECT_EQ(blends.count("love"), 0u); // joy + trust: trust has no expression
 }
 
@@ -254,12 +254,15 @@ TEST_F(ServeApi, ReportsRenderTimings) {
 }
 
 TEST_F(ServeApi, BadParametersAre400WithOneLineNamingThem) {
-    expect_400("/api/render?expr=smile&t=abc", "t: 'abc' is not a finite number");
+    expect_400("/api/render?expr=smile&t=abc", "t: 'abc' is not a decimal number");
     expect_400("/api/render?expr=smile&t=5", "t: 5 is out of range [0, 2]");
     expect_400("/api/render?expr=smile&t=-0.1", "out of range");
-    expect_400("/api/render?expr=smile&t=nan", "not a finite number");
-    expect_400("/api/render?expr=smile&t=1e999", "not a finite number");
-    expect_400("/api/render?expr=smile&t=", "not a finite number");
+    expect_400("/api/render?expr=smile&t=nan", "not a decimal number");
+    expect_400("/api/render?expr=smile&t=0x1p1", "not a decimal number");
+    expect_400("/api/render?expr=smile&t=1%00abc", "not a decimal number");
+    expect_400("/api/render?expr=smile&t=1e999", "t: '1e999' is out of range [0, 2]");
+    expect_400("/api/render?expr=smile&t=1e-400", "out of range [0, 2] (too small");
+    expect_400("/api/render?expr=smile&t=", "not a decimal number");
     expect_400("/api/render?expr=smile&size=4096", "size: 4096 is out of range [64, 1024]");
     expect_400("/api/render?expr=smile&size=12.5", "size: '12.5' is not a whole number");
     expect_400("/api/render?expr=smile&yaw=200", "yaw");
@@ -313,7 +316,8 @@ TEST_F(ServeApi, AnswersOnlyGetAndLoopbackHostsAndBoundsTheRequestLine) {
     auto rebound = client().Get("/api/heads", {{"Host", "attacker.example:8080"}});
     ASSERT_TRUE(rebound);
     EXPECT_EQ(rebound->status, 403);
-    auto local = client().Get("/api/heads", {{"Host", "localhost:1234"}});
+    auto local =
+        client().Get("/api/heads", {{"Host", "localhost:" + std::to_string(g_server->port)}});
     ASSERT_TRUE(local);
     EXPECT_EQ(local->status, 200);
 

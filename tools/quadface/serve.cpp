@@ -1,9 +1,9 @@
 // quadface serve: the interactive viewer, a local web page with the paper's sliders (issue 8).
 // The server is tools/serve/ (ServeApp, HttpServer); this file only resolves the defaults, prints
 // the address, and runs until Ctrl-C. --bench measures the frame latency over HTTP instead.
+#include "serve.hpp"
 #include "cli.hpp"
 #include "scene.hpp"
-#include "serve.hpp"
 
 #include "quadface/error.hpp"
 #include "quadface/interrupt.hpp"
@@ -113,20 +113,18 @@ int run_bench(const Args& args, serve::ServeApp& app, serve::HttpServer& server)
         const double t = 2.0 * static_cast<double>(i % 21) / 20.0;
         const double yaw = -30.0 + 60.0 * static_cast<double>(i % 13) / 12.0;
         const std::string target = "/api/render?expr=" + expr + "&t=" + std::to_string(t) +
-                                   "&yaw=" + std::to_string(yaw) +
-                                   "&size=" + std::to_string(size) +
+                                   "&yaw=" + std::to_string(yaw) + "&size=" + std::to_string(size) +
                                    "&path=" + args.get_or("path", "fdt");
         const auto start = std::chrono::steady_clock::now();
         auto res = client.Get(target.c_str());
-        const double ms = std::chrono::duration<double, std::milli>(
-                              std::chrono::steady_clock::now() - start)
-                              .count();
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
         if (!res || res->status != 200) {
             server.stop();
-            throw Error(ErrorKind::Runtime,
-                        "bench request failed: " +
-                            (res ? std::to_string(res->status) + " " + res->body
-                                 : std::string("no answer")));
+            throw Error(ErrorKind::Runtime, "bench request failed: " +
+                                                (res ? std::to_string(res->status) + " " + res->body
+                                                     : std::string("no answer")));
         }
         total.push_back(ms);
         render.push_back(std::stod(res->get_header_value("X-Quadface-Render-Ms")));
@@ -166,7 +164,18 @@ int run_serve(const Args& args) {
     serve::HttpOptions http;
     http.bind = args.get_or("bind", "127.0.0.1");
     http.port = static_cast<int>(args.get_int("port", 8080, 0, 65535));
-    http.threads = static_cast<std::size_t>(args.get_int("threads", 8, 1, 64));
+    http.threads = static_cast<std::size_t>(args.get_int("threads", 16, 1, 64));
+    http.token = args.get_or("token", "");
+    http.host_names = args.get_all("host-name");
+    const bool loopback = serve::is_loopback_bind(http.bind);
+    http.require_token = !loopback;
+    if (loopback && (args.has("token") || !http.host_names.empty())) {
+        throw_usage(std::string(args.has("token") ? "--token" : "--host-name") +
+                    ": only with a non-loopback --bind (loopback answers only its own names)");
+    }
+    if (!http.token.empty() && http.token.size() < 16) {
+        throw_usage("--token: at least 16 characters");
+    }
     const serve::ServeOptions options = serve_options(args);
     const auto app_ptr =
         on_device_flag(args, [&] { return std::make_unique<serve::ServeApp>(options); });
@@ -180,10 +189,19 @@ int run_serve(const Args& args) {
     serve::HttpServer server(app, http);
     install_interrupt_handler();
     const int port = server.start();
-    const std::string host = http.bind.find(':') != std::string::npos ? "[" + http.bind + "]"
-                                                                       : http.bind;
+    std::string host = http.bind.find(':') != std::string::npos ? "[" + http.bind + "]" : http.bind;
+    if (!http.host_names.empty()) {
+        host = http.host_names.front();
+    }
+    if (!loopback) {
+        std::fprintf(stderr,
+                     "quadface serve: warning: listening on %s, reachable from other machines; "
+                     "every request needs the token in the URL below\n",
+                     http.bind.c_str());
+    }
     // The address line goes to stdout (scripts and the e2e test read it), flushed at once.
-    std::printf("quadface serve: http://%s:%d/\n", host.c_str(), port);
+    std::printf("quadface serve: http://%s:%d/%s\n", host.c_str(), port,
+                server.needs_token() ? ("?token=" + server.token()).c_str() : "");
     std::fflush(stdout);
     if (!args.has("quiet")) {
         std::string names;
@@ -205,20 +223,29 @@ const Registrar serve_command{Command{
     "serve",
     "interactive viewer: a local web page with the paper's sliders",
     "quadface serve [--port 8080] [--bind 127.0.0.1] [--head DIR]... [--fdt PATH]\n"
+    "               [--bind ADDRESS [--token T] [--host-name NAME]...]\n"
     "       quadface serve --bench [N] [--size 512] [--expr NAME] [--path fdt|fap] [--json]\n\n"
     "Serves the page and its HTTP API (docs/serve.md) until Ctrl-C. Loopback only unless --bind\n"
-    "names another local address. One renderer per head, one render worker: a newer frame of a\n"
+    "names another local address: then every request needs a token (printed in the URL). One "
+    "renderer per head, one render worker: a newer frame of a\n"
     "session replaces its waiting one, so a slider drag never queues a backlog.\n"
     "--bench N renders N frames over HTTP on loopback and reports the latency.",
     {
         {"port", true, "TCP port (default 8080; 0 = any free port)"},
         {"bind", true, "local address to listen on (default 127.0.0.1)"},
-        {"head", true, "head directory made by 'quadface import' (repeatable; default: the "
-                       "imported heads of the build tree)", true},
+        {"head", true,
+         "head directory made by 'quadface import' (repeatable; default: the "
+         "imported heads of the build tree)",
+         true},
         {"fdt", true, "FDT file or directory of FDT files (default scenes/fdt)"},
         {"device", true, "Vulkan device: index or part of its name"},
         {"backend", true, "deformation on the gpu (default) or the cpu"},
-        {"threads", true, "connection threads (default 8)"},
+        {"threads", true, "request workers (default 16; idle connections take none)"},
+        {"token", true, "non-loopback --bind: the token requests need (default: generated)"},
+        {"host-name", true,
+         "non-loopback --bind: a Host name to answer besides the address "
+         "(repeatable)",
+         true},
         {"web", true, "folder of the page's files (default tools/serve/web of the source tree)"},
         {"bench", true, "measure: render N frames over HTTP and report the latency"},
         {"size", true, "--bench: frame size in pixels (default 512)"},

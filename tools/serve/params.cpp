@@ -35,17 +35,54 @@ std::string shown(std::string_view value) {
     return out + "'";
 }
 
+/// Plain decimal only: [+-]digits[.digits][e[+-]digits]. strtod alone also takes hex floats,
+/// "inf", "nan", leading blanks, and stops at an embedded NUL (t=1%00abc read as 1).
+bool is_decimal(const std::string& text) {
+    std::size_t i = 0;
+    auto digits = [&] {
+        const std::size_t from = i;
+        while (i < text.size() && text[i] >= '0' && text[i] <= '9') {
+            ++i;
+        }
+        return i - from;
+    };
+    if (i < text.size() && (text[i] == '+' || text[i] == '-')) {
+        ++i;
+    }
+    std::size_t mantissa = digits();
+    if (i < text.size() && text[i] == '.') {
+        ++i;
+        mantissa += digits();
+    }
+    if (mantissa == 0) {
+        return false;
+    }
+    if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+        ++i;
+        if (i < text.size() && (text[i] == '+' || text[i] == '-')) {
+            ++i;
+        }
+        if (digits() == 0) {
+            return false;
+        }
+    }
+    return i == text.size();
+}
+
 double number(const std::string& name, const std::string& text, double min, double max) {
-    char* end = nullptr;
+    char range[64];
+    std::snprintf(range, sizeof range, "[%g, %g]", min, max);
+    if (!is_decimal(text)) {
+        throw_usage(name + ": " + shown(text) + " is not a decimal number");
+    }
     errno = 0;
-    const double value = std::strtod(text.c_str(), &end);
-    if (text.empty() || end == nullptr || *end != '\0' || errno == ERANGE ||
-        !std::isfinite(value) || std::isspace(static_cast<unsigned char>(text[0]))) {
-        throw_usage(name + ": " + shown(text) + " is not a finite number");
+    const double value = std::strtod(text.c_str(), nullptr);
+    if (errno == ERANGE) {
+        // Too large is beyond any range here; too small (1e-400) has no double either.
+        throw_usage(name + ": " + shown(text) + " is out of range " + range +
+                    (std::fabs(value) < 1.0 ? " (too small to represent)" : ""));
     }
     if (value < min || value > max) {
-        char range[64];
-        std::snprintf(range, sizeof range, "[%g, %g]", min, max);
         throw_usage(name + ": " + text + " is out of range " + range);
     }
     return value;
@@ -53,9 +90,9 @@ double number(const std::string& name, const std::string& text, double min, doub
 
 std::uint32_t integer(const std::string& name, const std::string& text, std::uint32_t min,
                       std::uint32_t max) {
-    const bool digits = !text.empty() && text.size() <= 9 &&
-                        std::all_of(text.begin(), text.end(),
-                                    [](char c) { return c >= '0' && c <= '9'; });
+    const bool digits =
+        !text.empty() && text.size() <= 9 &&
+        std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
     if (!digits) {
         throw_usage(name + ": " + shown(text) + " is not a whole number");
     }

@@ -181,11 +181,22 @@ private:
 struct HttpOptions {
     std::string bind = "127.0.0.1";
     int port = 8080;                ///< 0 = an ephemeral port
-    std::size_t threads = 8;        ///< connection workers (bounded concurrency)
+    std::size_t threads = 16;       ///< request workers (idle connections take none)
     std::size_t max_uri_bytes = 4096;
+    /// Every request needs `token` (the CLI sets this for a non-loopback bind, which needs it
+    /// anyway); "" = generate one.
+    bool require_token = false;
+    std::string token;
+    /// Beyond loopback: Host names answered besides the bound address and the loopback names.
+    std::vector<std::string> host_names;
 };
 
-/// cpp-httplib in front of a ServeApp. Only GET and HEAD are answered.
+/// 127.0.0.0/8, ::1, localhost.
+bool is_loopback_bind(const std::string& address);
+/// 32 hex digits from the system's random source.
+std::string make_token();
+
+/// cpp-httplib in front of a ServeApp. Only GET and HEAD are answered (others 405).
 class HttpServer {
 public:
     HttpServer(ServeApp& app, HttpOptions options);
@@ -200,6 +211,9 @@ public:
     /// bind() + run() on a thread of its own; returns the port.
     int start();
     void stop();
+    /// Whether requests need the token (a non-loopback bind), and the token.
+    bool needs_token() const;
+    const std::string& token() const;
 
 private:
     struct Impl;
