@@ -183,6 +183,7 @@ int run_serve(const Args& args) {
     if (args.has("bench")) {
         http.bind = "127.0.0.1";
         http.port = 0;
+        http.require_token = false;
         serve::HttpServer server(app, http);
         return run_bench(args, app, server);
     }
