@@ -218,10 +218,14 @@ InnerMouthReport add_inner_mouth(HeadAsset& head) {
     const double lip = thickness[thickness.size() / 2];
     // Behind the inner contour: the way out passes the inner contour first, so the outer one is
     // a lip's thickness further than the inner one. The lip's own inner face stays skin.
+    // Socket vertices carry no FDT region weights (those are skin-only), so the lips' inner faces
+    // that FDT expressions move (anger's pressed lips, fear's stretch) must stay skin: only the
+    // cavity deeper than this behind the inner contour turns dark.
+    const double socket_depth = 0.2 * es0;
     InnerMouthReport report;
     for (std::size_t v = 0; v < n; ++v) {
         if (mesh.parts[v] == Part::Skin && std::isfinite(d_in[v]) &&
-            (!std::isfinite(d_out[v]) || d_out[v] - d_in[v] > 0.6 * lip) && d_in[v] > 0.04 * es0) {
+            (!std::isfinite(d_out[v]) || d_out[v] - d_in[v] > 0.6 * lip) && d_in[v] > socket_depth) {
             mesh.parts[v] = Part::MouthSocket;
             ++report.socket_vertices;
         }
@@ -232,8 +236,10 @@ InnerMouthReport add_inner_mouth(HeadAsset& head) {
 
     // Teeth just behind the lips, meeting at the lip line (the neutral face's closed teeth).
     const double lip_y = 0.5 * (pos(2, 2).y + pos(2, 3).y);
-    const double front = std::min(pos(2, 2).z, pos(2, 3).z) - 0.07 * es0;
-    const double half = 0.36 * mw0, depth = 0.30 * es0;
+    // Narrow and deeply curved, so the row's ends stay behind the mouth corners when an
+    // expression narrows the mouth (anger's pressed lips showed the ends of a 0.36 MW0 row).
+    const double front = std::min(pos(2, 2).z, pos(2, 3).z) - 0.09 * es0;
+    const double half = 0.30 * mw0, depth = 0.42 * es0;
     const double height = 0.15 * es0, bar = 0.05 * es0;
     const double x0 = 0.5 * (pos(8, 3).x + pos(8, 4).x);
     const std::size_t before = mesh.vertex_count();
