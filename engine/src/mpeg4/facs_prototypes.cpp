@@ -1,6 +1,7 @@
 #include "quadface/facs_prototypes.hpp"
 
 #include "io/json_file.hpp"
+#include "mpeg4/number_key.hpp"
 #include "quadface/error.hpp"
 
 #include <cmath>
@@ -11,17 +12,7 @@ using nlohmann::json;
 namespace {
 
 int au_number(const std::string& key, const std::string& where) {
-    std::size_t used = 0;
-    int value = 0;
-    try {
-        value = std::stoi(key, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    if (used != key.size() || value < 1 || value > 99) {
-        throw_input(where + ": '" + key + "' is not an AU number in [1, 99]");
-    }
-    return value;
+    return mpeg4_detail::parse_number_key(key, where, 1, 99, "an AU number");
 }
 
 bool has_string(const json& object, const char* key) {

@@ -1,5 +1,7 @@
 #include "quadface/greta.hpp"
 
+#include "mpeg4/number_key.hpp"
+
 #include "io/json_file.hpp"
 #include "quadface/error.hpp"
 
@@ -11,20 +13,7 @@ using nlohmann::json;
 
 namespace {
 
-int parse_number_key(const std::string& key, const std::string& where, int min, int max) {
-    std::size_t used = 0;
-    int value = 0;
-    try {
-        value = std::stoi(key, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    if (used != key.size() || value < min || value > max) {
-        throw_input(where + ": '" + key + "' is not a number in [" + std::to_string(min) + ", " +
-                    std::to_string(max) + "]");
-    }
-    return value;
-}
+using mpeg4_detail::parse_number_key;
 
 double finite_number(const json& value, const std::string& where) {
     if (!value.is_number() || !std::isfinite(value.get<double>())) {
