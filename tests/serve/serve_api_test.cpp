@@ -19,7 +19,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <thread>
+#include <vector>
 
 namespace qf = quadface;
 namespace qs = quadface::serve;
@@ -99,7 +101,8 @@ protected:
         options.whissell_path = QUADFACE_SOURCE_DIR "/scenes/affect/whissell.json";
         options.plutchik_path = QUADFACE_SOURCE_DIR "/scenes/affect/plutchik.json";
         options.web_dir = QUADFACE_SOURCE_DIR "/tools/serve/web";
-        options.max_pending = 2;
+        options.render.max_pending = 2;
+        options.render.admit_wait = std::chrono::milliseconds(1000);
         try {
             server->app = std::make_unique<qs::ServeApp>(options);
         } catch (const qf::Error& e) {
@@ -363,6 +366,38 @@ TEST_F(ServeApi, FapValuesAreTheStandardMappingAndLinearInT) {
     EXPECT_GT(by_number.at(54), 0.0);
 }
 
+TEST_F(ServeApi, EachFapHasAFixedRangeOverTInZeroToTwo) {
+    // The page's bars are drawn on these scales, so they must not depend on t: at every t they
+    // are the values at t = 2 (and 0), and with a second expression the corners of both.
+    const json half = get_json("/api/faps?expr=smile&t=0.5");
+    const json two = get_json("/api/faps?expr=smile&t=2");
+    EXPECT_EQ(half["range_over"], "t and t2 in [0, 2]");
+    ASSERT_EQ(half["faps"].size(), two["faps"].size());
+    int moving = 0;
+    for (std::size_t i = 0; i < half["faps"].size(); ++i) {
+        const json& f = half["faps"][i];
+        SCOPED_TRACE(f["name"].get<std::string>());
+        ASSERT_TRUE(f.contains("range"));
+        EXPECT_EQ(f["range"], two["faps"][i]["range"]);
+        const double lo = f["range"][0], hi = f["range"][1];
+        const double at2 = two["faps"][i]["value"];
+        EXPECT_NEAR(lo, std::min(0.0, at2), 1e-9);
+        EXPECT_NEAR(hi, std::max(0.0, at2), 1e-9);
+        EXPECT_LE(lo, f["value"].get<double>());
+        EXPECT_GE(hi, f["value"].get<double>());
+        moving += hi - lo > 1.0 ? 1 : 0;
+    }
+    EXPECT_GT(moving, 5);
+    const json blend = get_json("/api/faps?expr=smile&t=0.3&expr2=surprise&t2=0.1");
+    const json corner = get_json("/api/faps?expr=smile&t=2&expr2=surprise&t2=2");
+    for (std::size_t i = 0; i < blend["faps"].size(); ++i) {
+        const double lo = blend["faps"][i]["range"][0], hi = blend["faps"][i]["range"][1];
+        const double both = corner["faps"][i]["value"];
+        EXPECT_LE(lo, both + 1e-9);
+        EXPECT_GE(hi, both - 1e-9);
+    }
+}
+
 TEST_F(ServeApi, ChecksConformityOfTheCurrentExpression) {
     const json smile = get_json("/api/check?expr=smile&t=1");
     ASSERT_EQ(smile["checks"].size(), 1u);
@@ -458,31 +493,108 @@ TEST_F(ServeApi, ANewerRenderOfASessionSupersedesItsWaitingOne) {
     EXPECT_EQ(third.load(), 200);
 }
 
-TEST_F(ServeApi, RequestsWithoutASessionQueueBoundedThenGet503) {
+TEST_F(ServeApi, AFullRenderQueueWaitsBoundedThenAnswers503) {
     auto& queue = g_server->app->render_queue();
     queue.pause();
     std::atomic<int> s1{0}, s2{0};
     std::thread a([&] {
-        auto r = get("/api/render?expr=smile&size=64&t=0.3");
+        auto r = get("/api/render?expr=smile&size=64&t=0.3&session=a");
         s1 = r ? r->status : -1;
     });
     std::thread b([&] {
-        auto r = get("/api/render?expr=smile&size=64&t=0.7");
+        auto r = get("/api/render?expr=smile&size=64&t=0.7&session=b");
         s2 = r ? r->status : -1;
     });
     for (int i = 0; i < 500 && queue.pending() != 2; ++i) {
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     ASSERT_EQ(queue.pending(), 2u);
-    auto busy = get("/api/render?expr=smile&size=64&t=0.9");
+    // The queue holds 2: a third waits for room (1 s here), and no room comes while paused.
+    const auto start = std::chrono::steady_clock::now();
+    auto busy = get("/api/render?expr=smile&size=64&t=0.9&session=c");
+    const double waited =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ASSERT_TRUE(busy);
     EXPECT_EQ(busy->status, 503);
     EXPECT_EQ(busy->get_header_value("Retry-After"), "1");
+    EXPECT_GE(waited, 0.9) << "a bounded wait, not an instant refusal";
+    // When a slot frees within the wait, the waiting request gets its frame.
+    std::atomic<int> s3{0};
+    std::thread c([&] {
+        auto r = get("/api/render?expr=smile&size=64&t=1.1&session=c");
+        s3 = r ? r->status : -1;
+    });
+    for (int i = 0; i < 500 && queue.admitting() != 1; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    EXPECT_EQ(queue.admitting(), 1u);
     queue.resume();
     a.join();
     b.join();
+    c.join();
     EXPECT_EQ(s1.load(), 200);
     EXPECT_EQ(s2.load(), 200);
+    EXPECT_EQ(s3.load(), 200);
+}
+
+TEST(RenderQueue, ServesClientsInTurnNotInArrivalOrder) {
+    qs::RenderLimits limits;
+    limits.max_pending = 8;
+    limits.per_client = 4;
+    qs::RenderQueue queue(limits);
+    queue.pause();
+    std::mutex m;
+    std::vector<std::string> order;
+    std::vector<std::thread> clients;
+    auto send = [&](const std::string& client, const std::string& name) {
+        const std::size_t before = queue.pending();
+        clients.emplace_back([&, client, name] {
+            EXPECT_EQ(queue.run(client, false,
+                                [&] {
+                                    std::lock_guard lock(m);
+                                    order.push_back(name);
+                                }),
+                      qs::RenderQueue::Status::Done);
+        });
+        for (int i = 0; i < 500 && queue.pending() == before; ++i) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        }
+    };
+    // A sends three frames back to back before B asks for one: B's is second, not fourth.
+    send("A", "a1");
+    send("A", "a2");
+    send("A", "a3");
+    send("B", "b1");
+    send("C", "c1");
+    ASSERT_EQ(queue.pending(), 5u);
+    queue.resume();
+    for (auto& t : clients) {
+        t.join();
+    }
+    EXPECT_EQ(order, (std::vector<std::string>{"a1", "b1", "c1", "a2", "a3"}));
+}
+
+TEST(RenderQueue, AClientWithoutASessionWaitsForRoomInItsOwnLane) {
+    qs::RenderLimits limits;
+    limits.max_pending = 8;
+    limits.per_client = 1;
+    limits.admit_wait = std::chrono::milliseconds(200);
+    qs::RenderQueue queue(limits);
+    queue.pause();
+    std::thread first([&] { EXPECT_EQ(queue.run("A", false, [] {}), qs::RenderQueue::Status::Done); });
+    for (int i = 0; i < 500 && queue.pending() == 0; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    // A's lane is full (1): A's second waits and is refused; B, with room, is queued.
+    EXPECT_EQ(queue.run("A", false, [] {}), qs::RenderQueue::Status::Busy);
+    std::thread other([&] { EXPECT_EQ(queue.run("B", false, [] {}), qs::RenderQueue::Status::Done); });
+    for (int i = 0; i < 500 && queue.pending() < 2; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    EXPECT_EQ(queue.pending(), 2u);
+    queue.resume();
+    first.join();
+    other.join();
 }
 
 TEST(ServeParams, DefaultsAndRanges) {

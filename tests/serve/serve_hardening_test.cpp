@@ -12,10 +12,12 @@
 #include <httplib.h>
 
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -39,6 +41,15 @@ double ms_since(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+int status_of(const std::string& response);
+
+std::string lower_text(std::string s) {
+    for (char& c : s) {
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    }
+    return s;
+}
+
 struct Socket {
     int fd = -1;
     Socket() = default;
@@ -53,7 +64,7 @@ struct Socket {
             fd = -1;
         }
     }
-    Socket(Socket&& o) noexcept : fd(std::exchange(o.fd, -1)) {}
+    Socket(Socket&& o) noexcept : fd(std::exchange(o.fd, -1)), pending(std::move(o.pending)) {}
     Socket& operator=(Socket&&) = delete;
     ~Socket() {
         if (fd >= 0) {
@@ -88,6 +99,38 @@ struct Socket {
             out.append(buf, static_cast<std::size_t>(n));
         }
     }
+    /// One whole response on a kept-alive connection (head, then Content-Length bytes): its
+    /// status, or -1 on close or after `timeout_ms`.
+    int read_response(int timeout_ms) {
+        const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
+        std::size_t need = std::string::npos;
+        for (;;) {
+            const auto head_end = pending.find("\r\n\r\n");
+            if (head_end != std::string::npos && need == std::string::npos) {
+                const std::string head = lower_text(pending.substr(0, head_end));
+                const auto at = head.find("content-length: ");
+                need = head_end + 4 +
+                       (at == std::string::npos ? 0 : std::stoul(head.substr(at + 16)));
+            }
+            if (need != std::string::npos && pending.size() >= need) {
+                const int status = status_of(pending);
+                pending.erase(0, need);
+                return status;
+            }
+            const int left = static_cast<int>(std::max<double>(0, -ms_since(deadline)));
+            pollfd p{fd, POLLIN, 0};
+            if (left == 0 || ::poll(&p, 1, left) <= 0) {
+                return -1;
+            }
+            char buf[65536];
+            const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+            if (n <= 0) {
+                return -1;
+            }
+            pending.append(buf, static_cast<std::size_t>(n));
+        }
+    }
+    std::string pending; ///< read past the last whole response
     /// Whether the peer has closed (EOF or reset) by now, without waiting.
     bool peer_closed() const {
         pollfd p{fd, POLLIN, 0};
@@ -270,13 +313,14 @@ TEST_F(Hardening, IdleAndTricklingClientsDoNotStallItAndTricklersAreClosed) {
 
 TEST_F(Hardening, AFullServerAnswers503AtOnceNeverSilence) {
     qs::HttpOptions options;
-    options.threads = 1; // one worker, a queue of 4
+    options.threads = 1; // one worker (besides those kept for renders), a queue of 4
     start(options);
     std::vector<Socket> slow;
-    for (int i = 0; i < 5; ++i) {
+    const std::size_t workers = 1 + app->render_queue().max_blocked();
+    for (std::size_t i = 0; i < workers + 4; ++i) {
         slow.emplace_back(port);
         ASSERT_TRUE(slow.back().send_all("GET / HTTP/1.1\r\n"));
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     const auto probe = Clock::now();
@@ -284,6 +328,62 @@ TEST_F(Hardening, AFullServerAnswers503AtOnceNeverSilence) {
     EXPECT_EQ(status_of(busy), 503) << busy.substr(0, 200);
     EXPECT_NE(busy.find("Retry-After: 1"), std::string::npos);
     EXPECT_LT(ms_since(probe), 1000.0);
+}
+
+TEST_F(Hardening, AClientSpammingRendersCannotStarveAnotherClientsRender) {
+    start();
+    const std::string host = "Host: 127.0.0.1:" + std::to_string(port) + "\r\n\r\n";
+    std::atomic<bool> stop{false};
+    std::atomic<int> spam_frames{0}, spam_refused{0};
+    // One client on 16 kept-alive connections, each sending its next render the moment the last
+    // is answered: 12 without a session and 4 sharing one. That is more than the old queue of 8
+    // held, so the old server answered nearly everyone else 503.
+    std::vector<std::thread> spammers;
+    for (int i = 0; i < 16; ++i) {
+        spammers.emplace_back([&, i] {
+            const std::string target = "/api/render?expr=smile&size=64&t=" +
+                                       std::to_string(0.1 * (i % 10)) +
+                                       (i >= 12 ? "&session=spam" : "");
+            while (!stop.load()) {
+                Socket s(port);
+                int answered = 0;
+                while (!stop.load() && s.send_all("GET " + target + " HTTP/1.1\r\n" + host)) {
+                    const int status = s.read_response(30000);
+                    if (status < 0) {
+                        break; // the connection's 100 requests are spent: a new one
+                    }
+                    ++(status == 200 ? spam_frames : spam_refused);
+                    ++answered;
+                }
+                if (answered == 0) {
+                    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+                }
+            }
+        });
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    // Another client (a page: one session) asks for five frames, one after the other.
+    Socket page(port);
+    std::vector<int> statuses;
+    double slowest = 0;
+    for (int k = 0; k < 5; ++k) {
+        const auto asked = Clock::now();
+        ASSERT_TRUE(page.send_all("GET /api/render?expr=smile&size=64&session=page&t=" +
+                                  std::to_string(0.3 + 0.2 * k) + " HTTP/1.1\r\n" + host));
+        statuses.push_back(page.read_response(30000));
+        slowest = std::max(slowest, ms_since(asked));
+    }
+    const int spam_before = spam_frames.load();
+    stop = true;
+    for (auto& t : spammers) {
+        t.join();
+    }
+    EXPECT_EQ(statuses, std::vector<int>(5, 200)) << "slowest frame " << slowest << " ms";
+    // Loose: a frame of the other client waits about one round of the lanes, not 30 s.
+    EXPECT_LT(slowest, 20000.0);
+    EXPECT_GT(spam_before, 0) << "the spammer is served too, only not before everyone else";
+    std::cerr << "spammer: " << spam_frames.load() << " frames, " << spam_refused.load()
+              << " refused (409/503); the page's slowest frame " << slowest << " ms\n";
 }
 
 TEST_F(Hardening, KeepAliveIsBoundedInRequestsAndIdleTime) {

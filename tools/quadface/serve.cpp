@@ -241,7 +241,9 @@ const Registrar serve_command{Command{
         {"fdt", true, "FDT file or directory of FDT files (default scenes/fdt)"},
         {"device", true, "Vulkan device: index or part of its name"},
         {"backend", true, "deformation on the gpu (default) or the cpu"},
-        {"threads", true, "request workers (default 16; idle connections take none)"},
+        {"threads", true,
+         "request workers (default 16; idle connections take none; renders waiting for "
+         "the render worker get workers of their own)"},
         {"token", true, "non-loopback --bind: the token requests need (default: generated)"},
         {"host-name", true,
          "non-loopback --bind: a Host name to answer besides the address "

@@ -7,6 +7,7 @@
 #include "quadface/error.hpp"
 #include "quadface/fap_stream.hpp"
 #include "quadface/job_plan.hpp"
+#include "quadface/mpeg4.hpp"
 #include "quadface/reports.hpp"
 
 #include <algorithm>
@@ -105,7 +106,7 @@ std::string attachment(const std::string& file_name) {
 
 } // namespace
 
-ServeApp::ServeApp(const ServeOptions& options) : options_(options), queue_(options.max_pending) {
+ServeApp::ServeApp(const ServeOptions& options) : options_(options), queue_(options.render) {
     if (options_.heads.empty()) {
         throw_usage("serve needs at least one head");
     }
@@ -316,6 +317,35 @@ json ServeApp::check_json(const FrameParams& params) const {
             {"passed", passed}};
 }
 
+std::map<int, std::pair<double, double>> ServeApp::fap_ranges(const FrameParams& params) const {
+    const SceneHead& head = *head_for(params).head;
+    // The maps are linear in their coefficients and a blend is linear in t and t2, so each FAP
+    // is linear in them too, and its range over [0, 2] x [0, 2] lies at the corners (0 is the
+    // neutral corner). The scale is the same at every t: the page's bars grow with t.
+    std::vector<std::pair<double, double>> corners{{2.0, 0.0}};
+    if (!params.expr2.empty()) {
+        corners.insert(corners.end(), {{0.0, 2.0}, {2.0, 2.0}});
+    }
+    std::map<int, std::pair<double, double>> ranges;
+    for (const auto& [t, t2] : corners) {
+        FrameParams corner = params;
+        corner.t = t;
+        corner.t2 = t2;
+        const FapFrame frame = scene_.faps(head, frame_fdt(corner));
+        for (const FapInfo& info : fap_table()) {
+            if (!frame.has(info.number)) {
+                continue;
+            }
+            const double v = frame.get(info.number);
+            auto [it, fresh] = ranges.try_emplace(info.number, std::min(0.0, v), std::max(0.0, v));
+            if (!fresh) {
+                it->second = {std::min(it->second.first, v), std::max(it->second.second, v)};
+            }
+        }
+    }
+    return ranges;
+}
+
 std::string ServeApp::fap_stream_text(const FrameParams& params) const {
     const SceneHead& head = *head_for(params).head;
     const auto parts = frame_parts(params);
@@ -332,7 +362,8 @@ std::string ServeApp::fap_stream_text(const FrameParams& params) const {
 }
 
 std::optional<std::string> ServeApp::render_png(const FrameParams& params, FrameTimes* times,
-                                                RenderQueue::Status* status) {
+                                                RenderQueue::Status* status,
+                                                const std::string& client) {
     const auto start = Clock::now();
     HeadState& state = head_for(params);
     HeadInstance instance;
@@ -346,7 +377,12 @@ std::optional<std::string> ServeApp::render_png(const FrameParams& params, Frame
     }
     ImageRGBA8 image;
     FrameTimes t;
-    const RenderQueue::Status s = queue_.run(params.session, [&] {
+    // A session is one page (its frames supersede each other); without one, the client's
+    // address is the lane, so every request it sends shares one turn of the round.
+    const bool session = !params.session.empty();
+    const RenderQueue::Status s = queue_.run(session ? "session:" + params.session
+                                                     : "client:" + client,
+                                             session, [&] {
         t.queue_ms = ms_since(start);
         const auto render_start = Clock::now();
         if (!state.renderer) {
@@ -374,7 +410,8 @@ std::optional<std::string> ServeApp::render_png(const FrameParams& params, Frame
     return png;
 }
 
-Response ServeApp::route(const std::string& path, const Query& query) {
+Response ServeApp::route(const std::string& path, const Query& query,
+                         const std::string& client) {
     if (path == "/api/heads") {
         require_no_parameters(query, path);
         return json_response(heads_json());
@@ -387,13 +424,14 @@ Response ServeApp::route(const std::string& path, const Query& query) {
         const FrameParams params = parse_frame_params(query);
         FrameTimes times;
         RenderQueue::Status status = RenderQueue::Status::Done;
-        auto png = render_png(params, &times, &status);
+        auto png = render_png(params, &times, &status, client);
         if (status == RenderQueue::Status::Superseded) {
             return text_response(409, "superseded by a newer request of session '" +
                                           params.session + "'");
         }
         if (status == RenderQueue::Status::Busy || !png) {
-            Response busy = text_response(503, "busy: too many render requests waiting");
+            Response busy = text_response(
+                503, "busy: too many render requests waiting; try again in a second");
             busy.headers.push_back({"Retry-After", "1"});
             return busy;
         }
@@ -409,7 +447,17 @@ Response ServeApp::route(const std::string& path, const Query& query) {
         return r;
     }
     if (path == "/api/faps") {
-        return json_response(faps_json(parse_frame_params(query)));
+        const FrameParams params = parse_frame_params(query);
+        json doc = faps_json(params);
+        const auto ranges = fap_ranges(params);
+        for (auto& f : doc["faps"]) {
+            const auto it = ranges.find(f["number"].get<int>());
+            if (it != ranges.end()) {
+                f["range"] = {it->second.first, it->second.second};
+            }
+        }
+        doc["range_over"] = "t and t2 in [0, 2]";
+        return json_response(doc);
     }
     if (path == "/api/check") {
         return json_response(check_json(parse_frame_params(query)));
@@ -431,7 +479,10 @@ Response ServeApp::route(const std::string& path, const Query& query) {
     }
     // The page: only the files read from the web folder at start, by exact name. No request
     // path ever reaches the file system, so "..", "%2e%2e" or absolute paths find nothing.
-    const std::string name = path == "/" ? "index.html" : path.substr(path.empty() ? 0 : 1);
+    // Browsers ask for /favicon.ico whatever the page links; both get the page's own SVG.
+    const std::string name = path == "/"              ? "index.html"
+                             : path == "/favicon.ico" ? "favicon.svg"
+                                                      : path.substr(path.empty() ? 0 : 1);
     if (auto it = web_.find(name); it != web_.end()) {
         Response r;
         r.content_type = it->second.content_type;
@@ -442,7 +493,7 @@ Response ServeApp::route(const std::string& path, const Query& query) {
 }
 
 Response ServeApp::handle(const std::string& method, const std::string& path,
-                          const Query& query) {
+                          const Query& query, const std::string& client) {
     Response response;
     try {
         if (method != "GET" && method != "HEAD") {
@@ -450,7 +501,7 @@ Response ServeApp::handle(const std::string& method, const std::string& path,
                                               " not allowed (only GET and HEAD)");
             response.headers.push_back({"Allow", "GET, HEAD"});
         } else {
-            response = route(path, query);
+            response = route(path, query, client);
         }
     } catch (const Error& e) {
         const bool client = e.kind() == ErrorKind::Usage;

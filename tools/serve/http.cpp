@@ -169,7 +169,9 @@ struct HttpServer::Impl {
                 query.emplace_back(name, value);
             }
         }
-        const Response r = app.handle(req.method, req.path, query);
+        // The peer's address (not its port: one machine's connections are one client) names the
+        // render lane of requests without a session.
+        const Response r = app.handle(req.method, req.path, query, req.remote_addr);
         res.status = r.status;
         for (const auto& [name, value] : r.headers) {
             res.set_header(name, value);
@@ -270,8 +272,11 @@ struct HttpServer::Impl {
 
     ConnectionLimits limits() const {
         ConnectionLimits l;
-        l.workers = std::max<std::size_t>(1, options.threads);
-        l.max_queued = 4 * l.workers;
+        // Render requests wait for the one render worker inside a request worker; as many more
+        // workers as can wait there keep the cheap requests (the page, FAP values) answered.
+        const std::size_t own = std::max<std::size_t>(1, options.threads);
+        l.workers = own + app.render_queue().max_blocked();
+        l.max_queued = 4 * own;
         return l;
     }
 

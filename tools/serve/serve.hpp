@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -60,38 +61,66 @@ using Query = std::vector<std::pair<std::string, std::string>>;
 /// over-long strings are Error(Usage) with a one-line message naming the parameter.
 FrameParams parse_frame_params(const Query& query);
 
-// ---- The render worker: latest request wins -------------------------------------------------
+// ---- The render worker: a fair share for every client ----------------------------------------
 
-/// One worker thread runs every render, so one Renderer is used by one thread only. A request of
-/// a session supersedes that session's request still waiting (answered Superseded), so a slider
-/// drag never queues a backlog; requests without a session wait in a FIFO of at most
-/// `max_pending` (more are answered Busy).
+/// How many render requests may wait, and for how long a request waits for room.
+struct RenderLimits {
+    std::size_t max_pending = 32;  ///< jobs waiting for the worker, all clients together
+    std::size_t per_client = 4;    ///< jobs waiting of one client without a session
+    std::size_t max_admitting = 16; ///< requests waiting for room (beyond: Busy at once)
+    std::chrono::milliseconds admit_wait{1500}; ///< how long one waits for room, then Busy
+};
+
+/// One worker thread runs every render, so one Renderer is used by one thread only. Each client
+/// has a lane of waiting jobs, and the worker takes one job from each lane in turn (round robin),
+/// so a client that sends renders back to back gets one frame per round and cannot starve
+/// another. A session's lane holds one job: its newer request supersedes the waiting one
+/// (answered Superseded at once), so a slider drag never queues a backlog. When the queue or a
+/// lane is full, a request waits up to `admit_wait` for room before it is answered Busy.
 class RenderQueue {
 public:
     enum class Status { Done, Superseded, Busy };
     using Work = std::function<void()>;
 
-    explicit RenderQueue(std::size_t max_pending);
+    explicit RenderQueue(RenderLimits limits);
     ~RenderQueue();
     RenderQueue(const RenderQueue&) = delete;
     RenderQueue& operator=(const RenderQueue&) = delete;
 
-    /// Runs `work` on the worker and waits for it. Rethrows what `work` threw.
-    Status run(const std::string& session, Work work);
+    /// Runs `work` on the worker and waits for it. `client` names the lane; with `coalesce` (a
+    /// session) the lane holds only the newest job. Rethrows what `work` threw.
+    Status run(const std::string& client, bool coalesce, Work work);
     /// Jobs waiting (not the one running).
     std::size_t pending() const;
+    /// Requests waiting for room.
+    std::size_t admitting() const;
+    const RenderLimits& limits() const { return limits_; }
+    /// The most request threads that can be inside run() at once (waiting, admitting, running):
+    /// the HTTP server keeps that many workers besides its own, so renders never hold them all.
+    std::size_t max_blocked() const {
+        return limits_.max_pending + limits_.max_admitting + 1;
+    }
     /// Blocks the worker until resume() (tests: to fill the queue deterministically).
     void pause();
     void resume();
 
 private:
     struct Job;
+    struct Lane {
+        std::deque<std::shared_ptr<Job>> jobs;
+        bool coalesce = false;
+    };
     void loop();
+    bool has_room(const std::string& client) const;
 
-    std::size_t max_pending_;
+    RenderLimits limits_;
     mutable std::mutex mutex_;
-    std::condition_variable wake_;
-    std::deque<std::shared_ptr<Job>> queue_;
+    std::condition_variable wake_; ///< the worker: a job or stop
+    std::condition_variable room_; ///< admitting requests: a job left the queue
+    std::map<std::string, Lane> lanes_;
+    std::deque<std::string> turns_; ///< lanes with waiting jobs, in the order they are served
+    std::size_t pending_ = 0;
+    std::size_t admitting_ = 0;
     bool paused_ = false;
     bool stopping_ = false;
     std::thread worker_;
@@ -110,7 +139,7 @@ struct ServeOptions {
     std::string plutchik_path;      ///< scenes/affect/plutchik.json
     std::string web_dir;            ///< the page: tools/serve/web
     RendererOptions renderer;       ///< for every head (fap_axes: the renderer's default)
-    std::size_t max_pending = 8;    ///< render requests waiting without a session
+    RenderLimits render;            ///< the render queue's bounds
     int png_compression = 1;        ///< zlib level: 1 is ~2.4x faster than 6 (lavapipe.md §5)
     bool warm_up = true;            ///< render one frame at start (lavapipe JITs the first)
 };
@@ -139,7 +168,10 @@ public:
 
     /// One request: GET or HEAD `path` with its query. Never throws: bad parameters are 400 with
     /// a one-line text message, unknown paths 404, other methods 405, failures 500.
-    Response handle(const std::string& method, const std::string& path, const Query& query);
+    /// `client` names who asks (the peer address): render requests without a session share
+    /// that client's lane of the render queue.
+    Response handle(const std::string& method, const std::string& path, const Query& query,
+                    const std::string& client = "");
 
     std::string device_description() const;
     std::vector<std::string> head_names() const;
@@ -153,9 +185,14 @@ public:
     nlohmann::json faps_json(const FrameParams& params) const;
     nlohmann::json check_json(const FrameParams& params) const;
     std::string fap_stream_text(const FrameParams& params) const;
-    /// Renders on the worker; nullopt when superseded. `times` gets the timings.
+    /// Renders on the worker; nullopt when superseded or busy. `times` gets the timings. The
+    /// lane is the session's if there is one, else `client`'s.
     std::optional<std::string> render_png(const FrameParams& params, FrameTimes* times,
-                                          RenderQueue::Status* status);
+                                          RenderQueue::Status* status,
+                                          const std::string& client = "");
+    /// Each FAP of the frame's expressions over t, t2 in [0, 2]: the fixed scale of the page's
+    /// bars (FAP number -> {lowest, highest}).
+    std::map<int, std::pair<double, double>> fap_ranges(const FrameParams& params) const;
 
 private:
     struct HeadState;
@@ -166,7 +203,7 @@ private:
     HeadState& head_for(const FrameParams& params) const;
     /// The blend parts of expr at t and expr2 at t2, each with an FDT (else Error(Usage)).
     std::vector<BlendPart> frame_parts(const FrameParams& params) const;
-    Response route(const std::string& path, const Query& query);
+    Response route(const std::string& path, const Query& query, const std::string& client);
 
     ServeOptions options_;
     /// The heads, their neutral faces and the expressions: what the command line uses too.

@@ -12,6 +12,19 @@ let dirty = false;
 let frameUrl = null;
 let frames = 0;
 
+// A number as the page shows it: fixed digits, and never "-0" (a value that rounds to zero is
+// zero, whatever its sign before rounding).
+function num(value, digits) {
+  const text = Number(value).toFixed(digits);
+  return /^-0(\.0*)?$/.test(text) ? text.slice(1) : text;
+}
+
+function setStatus(text, kind) {
+  const line = $("status");
+  line.textContent = text;
+  line.className = kind || "";
+}
+
 function showError(message) {
   const box = $("error");
   if (message) {
@@ -47,7 +60,7 @@ function fillExpressionPicker(select, withNone) {
   const groups = [
     ["Expressions", expressions.expressions.map((e) => [e.name, e.name, e.available])],
     ["Whissell words (t = a_I / a_E)", expressions.words.map((w) =>
-      [w.word, `${w.word} (${w.expression}, t×${w.t.toFixed(2)})`, w.available])],
+      [w.word, `${w.word} (${w.expression}, t×${num(w.t, 2)})`, w.available])],
     ["Plutchik blends", expressions.blends.map((b) =>
       [b.name, `${b.name} (${b.emotions.join(" + ")})`, b.available])],
   ];
@@ -64,7 +77,7 @@ function fillExpressionPicker(select, withNone) {
 function describe(name) {
   if (!name) return "";
   const w = expressions.words.find((x) => x.word === name);
-  if (w) return `Whissell: ${w.expression} at t × ${w.t.toFixed(3)} (activation ${w.activation})`;
+  if (w) return `Whissell: ${w.expression} at t × ${num(w.t, 3)} (activation ${w.activation})`;
   const b = expressions.blends.find((x) => x.name === name);
   if (b) return "Plutchik " + b.kind + " dyad: " +
     b.parts.map((p) => `${p.expression} at t × ${p.weight}`).join(" + ");
@@ -99,13 +112,40 @@ function query() {
 }
 
 function label() {
-  let s = `${$("expr").value}-t${Number($("t-value").value).toFixed(2)}`;
-  if ($("expr2").value) s += `+${$("expr2").value}-t${Number($("t2-value").value).toFixed(2)}`;
+  let s = `${$("expr").value}-t${num($("t-value").value, 2)}`;
+  if ($("expr2").value) s += `+${$("expr2").value}-t${num($("t2-value").value, 2)}`;
   return s;
+}
+
+// What the frame shows, in words: "smile at t = 1.50 with surprise at t₂ = 1.00, turned 30° to
+// the face's left, FAP path".
+function sentence(q) {
+  let s = `${q.get("expr")} at t = ${num(q.get("t"), 2)}`;
+  if (q.get("expr2")) s += ` with ${q.get("expr2")} at t₂ = ${num(q.get("t2"), 2)}`;
+  const yaw = Number(q.get("yaw"));
+  if (yaw) s += `, turned ${num(Math.abs(yaw), 0)}° to the face's ${yaw > 0 ? "left" : "right"}`;
+  if (q.get("path") === "fap") s += ", through the FAPs";
+  return s;
+}
+
+// A second expression starts at full weight (t₂ = 1): at 0 it would change nothing. While none
+// is picked, t₂ means nothing and cannot be moved.
+function secondChanged() {
+  const on = $("expr2").value !== "";
+  const wasOn = !$("t2").disabled;
+  if (on && !wasOn) {
+    $("t2").value = "1";
+    $("t2-value").value = "1";
+  }
+  $("t2").disabled = !on;
+  $("t2-value").disabled = !on;
+  if (!on) $("t2-value").classList.remove("bad");
+  changed();
 }
 
 function changed() {
   $("expr-hint").textContent = describe($("expr").value);
+  $("expr2-hint").textContent = describe($("expr2").value);
   dirty = true;
   pump();
 }
@@ -123,18 +163,36 @@ async function pump() {
   }
 }
 
+let retryTimer = null;
+
 async function update(q) {
   const render = new URLSearchParams(q);
   render.set("size", "512");
   render.set("session", session);
   const started = performance.now();
+  setStatus(`Rendering ${sentence(q)}…`, "busy");
+  let res, faps, check;
   try {
-    const [res, faps, check] = await Promise.all([
+    [res, faps, check] = await Promise.all([
       fetch("/api/render?" + render),
       fetch("/api/faps?" + q),
       fetch("/api/check?" + q),
     ]);
-    if (res.status === 409) return; // a newer frame of this page is on its way
+  } catch (e) {
+    setStatus("No answer from the server: is quadface serve still running? " +
+      "Change a value to try again.", "failed");
+    return;
+  }
+  if (res.status === 409) return; // a newer frame of this page is on its way
+  if (res.status === 503) {
+    // Other viewers' frames fill the server; this one is asked for again, not given up.
+    const wait = Math.min(10, Math.max(1, Number(res.headers.get("Retry-After")) || 1));
+    setStatus(`The server is busy with other frames; asking again in ${wait} s…`, "busy");
+    clearTimeout(retryTimer);
+    retryTimer = setTimeout(() => { dirty = true; pump(); }, wait * 1000);
+    return;
+  }
+  try {
     for (const r of [res, faps, check]) {
       if (!r.ok) throw new Error((await r.text()).trim() || `${r.status} ${r.statusText}`);
     }
@@ -157,10 +215,11 @@ async function update(q) {
     $("dl-fap").download = label() + ".fap";
     $("dl-fdt").href = "/api/fdt?" + q;
     $("dl-fdt").download = label() + ".fdt.json";
-    const total = (performance.now() - started).toFixed(0);
-    $("status").textContent = `frame ${frames}: ${total} ms in the page, render ` +
-      `${res.headers.get("X-Quadface-Render-Ms")} ms + PNG ${res.headers.get("X-Quadface-Encode-Ms")} ms ` +
-      `on the server`;
+    const total = performance.now() - started;
+    const server = Number(res.headers.get("X-Quadface-Total-Ms"));
+    const took = total < 1000 ? `${num(total, 0)} ms` : `${num(total / 1000, 1)} s`;
+    setStatus(`Showing ${sentence(q)}. This frame took ${took}` +
+      (Number.isFinite(server) ? ` (${num(server, 0)} ms of it drawing on the server).` : "."));
     showError("");
     for (const id of ["t", "t2", "yaw"]) $(id + "-value").classList.remove("bad");
     // Last, so that a frame number seen from outside means the whole page shows that frame
@@ -168,36 +227,48 @@ async function update(q) {
     $("frame").dataset.frame = String(frames);
     $("frame").dataset.query = q.toString();
   } catch (e) {
-    showError(e.message);
     const m = /^(t2|t|yaw):/.exec(e.message);
     if (m) $(m[1] + "-value").classList.add("bad");
+    showError("Not accepted: " + e.message);
+    setStatus(m ? `Not rendered: the ${m[1] === "t2" ? "t₂" : m[1]} value marked in red was ` +
+      "refused (see above); the last good frame stays." :
+      "Not rendered (see the message above); the last good frame stays.", "failed");
   }
 }
 
+// Each FAP on its own fixed scale: its range over t, t₂ ∈ [0, 2] for the expressions picked
+// (from the server), so a bar grows as t grows and its length compares across frames.
 function drawFaps(doc) {
   const box = $("faps");
   box.replaceChildren();
   const list = doc.faps;
   $("fap-count").textContent = `(${list.length} FAPs, standard units)`;
-  const max = Math.max(1, ...list.map((f) => Math.abs(f.value)));
+  $("fap-scale").textContent = "Each bar on its FAP's own scale: the range these expressions " +
+    "give it over t, t₂ from 0 to 2.";
   for (const f of list) {
+    const [lo, hi] = f.range || [Math.min(0, f.value), Math.max(0, f.value)];
+    const span = hi - lo;
+    const at = (v) => (span > 0 ? (100 * (v - lo)) / span : 50);
     const row = document.createElement("div");
     row.className = "bar-row";
-    row.title = `FAP ${f.number} ${f.name}: ${f.value.toFixed(1)} ${f.unit}`;
+    row.title = `FAP ${f.number} ${f.name}: ${num(f.value, 1)} ${f.unit} ` +
+      `(range ${num(lo, 0)} to ${num(hi, 0)})`;
     const name = document.createElement("span");
     name.className = "bar-name";
     name.textContent = `${f.number} ${f.name}`;
     const track = document.createElement("span");
     track.className = "bar-track";
+    const zero = document.createElement("span");
+    zero.className = "zero";
+    zero.style.left = `${at(0)}%`;
     const bar = document.createElement("span");
-    const w = (50 * Math.abs(f.value)) / max;
     bar.className = f.value < 0 ? "bar neg" : "bar";
-    bar.style.left = f.value < 0 ? `${50 - w}%` : "50%";
-    bar.style.width = `${w}%`;
-    track.append(bar);
+    bar.style.left = `${Math.min(at(0), at(f.value))}%`;
+    bar.style.width = `${Math.abs(at(f.value) - at(0))}%`;
+    track.append(bar, zero);
     const value = document.createElement("span");
     value.className = "bar-value";
-    value.textContent = f.value.toFixed(0);
+    value.textContent = num(f.value, 0);
     row.append(name, track, value);
     box.append(row);
   }
@@ -217,12 +288,12 @@ function drawCheck(doc) {
     const verdict = document.createElement("span");
     verdict.className = c.passed ? "pass" : "fail";
     verdict.textContent = c.passed ? "all rules pass" : "a rule fails";
-    h.append(name, ` (weight ${c.weight.toFixed(2)}): `, verdict);
+    h.append(name, ` (weight ${num(c.weight, 2)}): `, verdict);
     const table = document.createElement("table");
     table.innerHTML = "<tr><th>AU</th><th>rule</th><th>displacement</th><th></th></tr>";
     for (const r of c.rules) {
       const tr = document.createElement("tr");
-      const cells = [`AU${r.au}`, r.rule, r.displacement.toFixed(4), r.status];
+      const cells = [`AU${r.au}`, r.rule, num(r.displacement, 4), r.status];
       cells.forEach((text, i) => {
         const td = document.createElement("td");
         td.textContent = text;
@@ -259,14 +330,16 @@ async function start() {
     const wanted = new URLSearchParams(location.search).get("expr");
     $("expr").value = wanted || (firstWithFdt ? firstWithFdt.name : "neutral");
     for (const id of ["t", "t2", "yaw"]) linkRange(id);
-    for (const id of ["head", "expr", "expr2"]) $(id).addEventListener("change", changed);
+    for (const id of ["head", "expr"]) $(id).addEventListener("change", changed);
+    $("expr2").addEventListener("change", secondChanged);
     for (const r of document.querySelectorAll("input[name=path]")) {
       r.addEventListener("change", changed);
     }
     document.body.dataset.ready = "1";
     changed();
   } catch (e) {
-    showError("cannot start: " + e.message);
+    showError("The page could not start: " + e.message);
+    setStatus("Not ready: the server's heads or expressions could not be read.", "failed");
   }
 }
 
