@@ -77,6 +77,7 @@ function startServer(fdtDir) {
 
 const work = mkdtempSync(join(tmpdir(), "quadface-e2e-"));
 let server = null;
+let extra = null;
 let context = null;
 const guard = setTimeout(() => {
   console.log("FAIL the e2e test ran longer than 280 s");
@@ -322,7 +323,10 @@ try {
     const minusZero = /(^|[^\w.])[-\u2212]0(\.0+)?(?![\d.])/;
     await pick("#expr", "sad", "expr=sad");
     for (const t of [0.002, 0.01, 0.02, 0]) {
-      await setT(t);
+      // Typed: the slider's 0.01 steps would snap 0.002 to 0.
+      const n = await frameNumber();
+      await page.locator("#t-value").fill(String(t));
+      await waitFrameAfter(n, "t=" + t);
       const text = await page.evaluate(() => document.body.innerText);
       const hit = minusZero.exec(text);
       assert(!hit, `t = ${t}: "${hit && text.slice(Math.max(0, hit.index - 30), hit.index + 10)}"`);
@@ -361,11 +365,25 @@ try {
     assert(violations.length === 0, "violations: " + violations.join(" | "));
   });
 
+  // Screenshots for people to look at: of this test's FDTs, or of QUADFACE_E2E_SHOTS_FDT (e.g.
+  // scenes/fdt) on a second server.
   const shots = process.env.QUADFACE_E2E_SHOTS;
   if (shots) {
     mkdirSync(shots, { recursive: true });
+    let shown = server;
+    if (process.env.QUADFACE_E2E_SHOTS_FDT) {
+      shown = await startServer(resolve(process.env.QUADFACE_E2E_SHOTS_FDT));
+      extra = shown;
+    }
+    await page.goto(shown.url + "?expr=smile");
+    await page.waitForSelector("body[data-ready='1']", { timeout: 30000 });
+    await waitFrameAfter(0, "expr=smile");
     await setT(1.2);
     await pick("#expr2", "surprise", "expr2=surprise");
+    const n = await frameNumber();
+    await page.locator("#yaw").fill("20");
+    await waitFrameAfter(n, "yaw=20");
+    await page.locator("#t").blur();
     for (const width of [1280, 800]) {
       await page.setViewportSize({ width, height: 900 });
       await page.waitForTimeout(300);
@@ -380,6 +398,7 @@ try {
   clearTimeout(guard);
   if (context) await context.close().catch(() => {});
   if (server) server.child.kill("SIGINT");
+  if (extra) extra.child.kill("SIGINT");
   rmSync(work, { recursive: true, force: true });
 }
 

@@ -504,8 +504,8 @@ Response ServeApp::handle(const std::string& method, const std::string& path,
             response = route(path, query, client);
         }
     } catch (const Error& e) {
-        const bool client = e.kind() == ErrorKind::Usage;
-        response = text_response(client ? 400 : 500, e.what());
+        const bool bad_request = e.kind() == ErrorKind::Usage;
+        response = text_response(bad_request ? 400 : 500, e.what());
     } catch (const std::bad_alloc&) {
         response = text_response(500, "out of memory");
     } catch (const std::exception& e) {

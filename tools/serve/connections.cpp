@@ -8,6 +8,7 @@
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -218,6 +219,10 @@ void ConnectionPool::admit(int fd) {
     ++open_;
     const int flags = ::fcntl(fd, F_GETFL);
     ::fcntl(fd, F_SETFL, flags | O_NONBLOCK);
+    // httplib writes a reply's head and body separately; with Nagle the body waited for the
+    // client's delayed ACK (~40 ms) on every kept-alive request.
+    const int yes = 1;
+    ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
     auto c = std::make_unique<Connection>();
     c->fd = fd;
     c->idle_deadline = SteadyClock::now() + limits_.idle_timeout;

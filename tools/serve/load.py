@@ -35,7 +35,7 @@ def percentile(values, p):
 
 def client(index, port, keep_alive, deadline, out):
     stats = {"client": index, "keep_alive": keep_alive, "status": {}, "errors": 0,
-             "ms": [], "render_ms": [], "renders_200": 0}
+             "ms": [], "render_ms": [], "heads_ms": [], "renders_200": 0, "render_status": {}}
     conn = None
     k = 0
     while time.monotonic() < deadline:
@@ -56,6 +56,9 @@ def client(index, port, keep_alive, deadline, out):
             if render:
                 stats["render_ms"].append(ms)
                 stats["renders_200"] += res.status == 200
+                stats["render_status"][res.status] = stats["render_status"].get(res.status, 0) + 1
+            else:
+                stats["heads_ms"].append(ms)
             if not keep_alive or res.getheader("Connection", "").lower() == "close":
                 conn.close()
                 conn = None
@@ -107,6 +110,11 @@ def main():
     stats = [results[i] for i in range(a.clients)]
     every = [ms for s in stats for ms in s["ms"]]
     renders = [ms for s in stats for ms in s["render_ms"]]
+    heads = [ms for s in stats for ms in s["heads_ms"]]
+    render_status = {}
+    for s in stats:
+        for code, n in s["render_status"].items():
+            render_status[code] = render_status.get(code, 0) + n
     status = {}
     for s in stats:
         for code, n in s["status"].items():
@@ -121,6 +129,9 @@ def main():
         "p95_ms": percentile(every, 0.95),
         "render_median_ms": statistics.median(renders) if renders else float("nan"),
         "render_p95_ms": percentile(renders, 0.95),
+        "heads_median_ms": statistics.median(heads) if heads else float("nan"),
+        "heads_p95_ms": percentile(heads, 0.95),
+        "render_status": {str(k): v for k, v in sorted(render_status.items())},
         "renders_200_per_client": [s["renders_200"] for s in stats],
         "answers_per_client": [sum(s["status"].values()) for s in stats],
         "keep_alive_renders_200": sum(s["renders_200"] for s in stats if s["keep_alive"]),

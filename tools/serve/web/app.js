@@ -247,7 +247,9 @@ function drawFaps(doc) {
     "give it over t, t₂ from 0 to 2.";
   for (const f of list) {
     const [lo, hi] = f.range || [Math.min(0, f.value), Math.max(0, f.value)];
-    const span = hi - lo;
+    // Under half a unit over the whole range, the FAP does not move for these expressions (a
+    // .fap stream writes it as 0): no bar, rather than rounding noise blown up to full length.
+    const span = hi - lo >= 0.5 ? hi - lo : 0;
     const at = (v) => (span > 0 ? (100 * (v - lo)) / span : 50);
     const row = document.createElement("div");
     row.className = "bar-row";
