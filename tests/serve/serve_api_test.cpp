@@ -581,13 +581,15 @@ TEST(RenderQueue, AClientWithoutASessionWaitsForRoomInItsOwnLane) {
     limits.admit_wait = std::chrono::milliseconds(200);
     qs::RenderQueue queue(limits);
     queue.pause();
-    std::thread first([&] { EXPECT_EQ(queue.run("A", false, [] {}), qs::RenderQueue::Status::Done); });
+    std::thread first(
+        [&] { EXPECT_EQ(queue.run("A", false, [] {}), qs::RenderQueue::Status::Done); });
     for (int i = 0; i < 500 && queue.pending() == 0; ++i) {
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     // A's lane is full (1): A's second waits and is refused; B, with room, is queued.
     EXPECT_EQ(queue.run("A", false, [] {}), qs::RenderQueue::Status::Busy);
-    std::thread other([&] { EXPECT_EQ(queue.run("B", false, [] {}), qs::RenderQueue::Status::Done); });
+    std::thread other(
+        [&] { EXPECT_EQ(queue.run("B", false, [] {}), qs::RenderQueue::Status::Done); });
     for (int i = 0; i < 500 && queue.pending() < 2; ++i) {
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }

@@ -17,8 +17,8 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
-#include <iostream>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <thread>
 
@@ -109,8 +109,8 @@ struct Socket {
             if (head_end != std::string::npos && need == std::string::npos) {
                 const std::string head = lower_text(pending.substr(0, head_end));
                 const auto at = head.find("content-length: ");
-                need = head_end + 4 +
-                       (at == std::string::npos ? 0 : std::stoul(head.substr(at + 16)));
+                need =
+                    head_end + 4 + (at == std::string::npos ? 0 : std::stoul(head.substr(at + 16)));
             }
             if (need != std::string::npos && pending.size() >= need) {
                 const int status = status_of(pending);
@@ -341,9 +341,9 @@ TEST_F(Hardening, AClientSpammingRendersCannotStarveAnotherClientsRender) {
     std::vector<std::thread> spammers;
     for (int i = 0; i < 16; ++i) {
         spammers.emplace_back([&, i] {
-            const std::string target = "/api/render?expr=smile&size=64&t=" +
-                                       std::to_string(0.1 * (i % 10)) +
-                                       (i >= 12 ? "&session=spam" : "");
+            const std::string target =
+                "/api/render?expr=smile&size=64&t=" + std::to_string(0.1 * (i % 10)) +
+                (i >= 12 ? "&session=spam" : "");
             while (!stop.load()) {
                 Socket s(port);
                 int answered = 0;

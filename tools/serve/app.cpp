@@ -380,17 +380,16 @@ std::optional<std::string> ServeApp::render_png(const FrameParams& params, Frame
     // A session is one page (its frames supersede each other); without one, the client's
     // address is the lane, so every request it sends shares one turn of the round.
     const bool session = !params.session.empty();
-    const RenderQueue::Status s = queue_.run(session ? "session:" + params.session
-                                                     : "client:" + client,
-                                             session, [&] {
-        t.queue_ms = ms_since(start);
-        const auto render_start = Clock::now();
-        if (!state.renderer) {
-            state.renderer = std::make_unique<Renderer>(state.head->asset, options_.renderer);
-        }
-        image = state.renderer->render(std::span(&instance, 1), {params.size, params.size, 1});
-        t.render_ms = ms_since(render_start);
-    });
+    const RenderQueue::Status s =
+        queue_.run(session ? "session:" + params.session : "client:" + client, session, [&] {
+            t.queue_ms = ms_since(start);
+            const auto render_start = Clock::now();
+            if (!state.renderer) {
+                state.renderer = std::make_unique<Renderer>(state.head->asset, options_.renderer);
+            }
+            image = state.renderer->render(std::span(&instance, 1), {params.size, params.size, 1});
+            t.render_ms = ms_since(render_start);
+        });
     if (status != nullptr) {
         *status = s;
     }
@@ -410,8 +409,7 @@ std::optional<std::string> ServeApp::render_png(const FrameParams& params, Frame
     return png;
 }
 
-Response ServeApp::route(const std::string& path, const Query& query,
-                         const std::string& client) {
+Response ServeApp::route(const std::string& path, const Query& query, const std::string& client) {
     if (path == "/api/heads") {
         require_no_parameters(query, path);
         return json_response(heads_json());
@@ -430,8 +428,8 @@ Response ServeApp::route(const std::string& path, const Query& query,
                                           params.session + "'");
         }
         if (status == RenderQueue::Status::Busy || !png) {
-            Response busy = text_response(
-                503, "busy: too many render requests waiting; try again in a second");
+            Response busy =
+                text_response(503, "busy: too many render requests waiting; try again in a second");
             busy.headers.push_back({"Retry-After", "1"});
             return busy;
         }
@@ -492,8 +490,8 @@ Response ServeApp::route(const std::string& path, const Query& query,
     return text_response(404, "not found: " + path.substr(0, 128));
 }
 
-Response ServeApp::handle(const std::string& method, const std::string& path,
-                          const Query& query, const std::string& client) {
+Response ServeApp::handle(const std::string& method, const std::string& path, const Query& query,
+                          const std::string& client) {
     Response response;
     try {
         if (method != "GET" && method != "HEAD") {

@@ -81,8 +81,8 @@ RenderQueue::Status RenderQueue::run(const std::string& client, bool coalesce, W
                 return Status::Busy;
             }
             // A session's own newer request may have come in meanwhile: this one is older.
-            if (auto now = lanes_.find(client); coalesce && now != lanes_.end() &&
-                                                !now->second.jobs.empty()) {
+            if (auto now = lanes_.find(client);
+                coalesce && now != lanes_.end() && !now->second.jobs.empty()) {
                 return Status::Superseded;
             }
         }

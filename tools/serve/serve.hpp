@@ -65,8 +65,8 @@ FrameParams parse_frame_params(const Query& query);
 
 /// How many render requests may wait, and for how long a request waits for room.
 struct RenderLimits {
-    std::size_t max_pending = 32;  ///< jobs waiting for the worker, all clients together
-    std::size_t per_client = 4;    ///< jobs waiting of one client without a session
+    std::size_t max_pending = 32;   ///< jobs waiting for the worker, all clients together
+    std::size_t per_client = 4;     ///< jobs waiting of one client without a session
     std::size_t max_admitting = 16; ///< requests waiting for room (beyond: Busy at once)
     std::chrono::milliseconds admit_wait{1500}; ///< how long one waits for room, then Busy
 };
@@ -97,9 +97,7 @@ public:
     const RenderLimits& limits() const { return limits_; }
     /// The most request threads that can be inside run() at once (waiting, admitting, running):
     /// the HTTP server keeps that many workers besides its own, so renders never hold them all.
-    std::size_t max_blocked() const {
-        return limits_.max_pending + limits_.max_admitting + 1;
-    }
+    std::size_t max_blocked() const { return limits_.max_pending + limits_.max_admitting + 1; }
     /// Blocks the worker until resume() (tests: to fill the queue deterministically).
     void pause();
     void resume();
