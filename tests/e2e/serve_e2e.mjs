@@ -383,7 +383,7 @@ try {
     const n = await frameNumber();
     await page.locator("#yaw").fill("20");
     await waitFrameAfter(n, "yaw=20");
-    await page.locator("#t").blur();
+    await page.locator("#yaw").blur();
     for (const width of [1280, 800]) {
       await page.setViewportSize({ width, height: 900 });
       await page.waitForTimeout(300);

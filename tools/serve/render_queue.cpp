@@ -87,7 +87,6 @@ RenderQueue::Status RenderQueue::run(const std::string& client, bool coalesce, W
             }
         }
         lane = &lanes_[client];
-        lane->coalesce = coalesce;
         if (lane->jobs.empty()) {
             turns_.push_back(client); // a lane that comes back waits for a whole round
         }

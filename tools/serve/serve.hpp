@@ -94,7 +94,6 @@ public:
     std::size_t pending() const;
     /// Requests waiting for room.
     std::size_t admitting() const;
-    const RenderLimits& limits() const { return limits_; }
     /// The most request threads that can be inside run() at once (waiting, admitting, running):
     /// the HTTP server keeps that many workers besides its own, so renders never hold them all.
     std::size_t max_blocked() const { return limits_.max_pending + limits_.max_admitting + 1; }
@@ -106,7 +105,6 @@ private:
     struct Job;
     struct Lane {
         std::deque<std::shared_ptr<Job>> jobs;
-        bool coalesce = false;
     };
     void loop();
     bool has_room(const std::string& client) const;

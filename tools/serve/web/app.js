@@ -117,13 +117,21 @@ function label() {
   return s;
 }
 
-// What the frame shows, in words: "smile at t = 1.50 with surprise at t₂ = 1.00, turned 30° to
-// the face's left, FAP path".
+// A typed value as the status line shows it: a number with two digits, anything else quoted.
+function typed(text) {
+  const v = Number(text);
+  return text.trim() !== "" && Number.isFinite(v) ? num(v, 2) : `"${text}"`;
+}
+
+// What the frame shows, in words: "smile at t = 1.50 with surprise at t₂ = 1.00, seen from 30° to
+// the face's left, through the FAPs".
 function sentence(q) {
-  let s = `${q.get("expr")} at t = ${num(q.get("t"), 2)}`;
-  if (q.get("expr2")) s += ` with ${q.get("expr2")} at t₂ = ${num(q.get("t2"), 2)}`;
+  let s = `${q.get("expr")} at t = ${typed(q.get("t"))}`;
+  if (q.get("expr2")) s += ` with ${q.get("expr2")} at t₂ = ${typed(q.get("t2"))}`;
   const yaw = Number(q.get("yaw"));
-  if (yaw) s += `, turned ${num(Math.abs(yaw), 0)}° to the face's ${yaw > 0 ? "left" : "right"}`;
+  if (Number.isFinite(yaw) && Math.abs(yaw) >= 0.5) {
+    s += `, seen from ${num(Math.abs(yaw), 0)}° to the face's ${yaw > 0 ? "left" : "right"}`;
+  }
   if (q.get("path") === "fap") s += ", through the FAPs";
   return s;
 }
