@@ -3,6 +3,9 @@
 // stderr that names the problem, print nothing on stdout, and leave the directory it ran in
 // exactly as it was (no output file, no temporary sibling, no partial sequence).
 //
+// One file on purpose, past the ~600-line guideline: it is a table of ~150 rows checked against
+// `--help` (every command must have rows), and split files would each need that cross-check.
+//
 // To add a case: add a row to `catalogue()`. Files are written into a fresh scratch directory
 // (the current directory of the run); "{dir}" in args is that directory's path.
 #include <gtest/gtest.h>

@@ -2,6 +2,7 @@
 // arguments all come from keys the command knows, and locate() names the file for any message.
 #include "fuzz_support.hpp"
 
+#include "io/json_reader.hpp"
 #include "quadface/job_file.hpp"
 
 namespace {
@@ -40,9 +41,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::require(job.locate(job.inputs.empty() ? "x" : job.inputs.front()).find("x.json") !=
                       std::string::npos,
                   "locate() lost the file name");
-    const auto keys = top_level_key_lines(text);
-    for (const auto& [key, line] : keys) {
-        fuzz::require(line >= 1, "a key line is 0");
+    const JsonDocument doc = JsonDocument::parse(text, "x.json");
+    for (const auto& [key, value] : doc.root().json().items()) {
+        fuzz::require(doc.line_of(key) >= 1, "a top-level key has no line");
     }
     return 0;
 }

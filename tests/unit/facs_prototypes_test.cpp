@@ -64,23 +64,23 @@ TEST(FacsPrototypes, BadFilesNameTheFileAndTheField) {
                            scale +
                            R"(,"expressions":{"a":{"action_units":{"4":{"intensity":"F",)"
                            R"("source":"s"}}}}})")
-                  .find("expressions.a.action_units.4.intensity: 'F' is not a FACS intensity"),
+                  .find(":1: expressions.a.action_units.4.intensity 'F' is not a FACS intensity"),
               std::string::npos);
     // A number without its source is refused.
     EXPECT_NE(expect_error(std::string(R"({"schema":"quadface.facs-prototypes","version":1,)") +
                            scale +
                            R"(,"expressions":{"a":{"action_units":{"4":{"intensity":"C"}}}}})")
-                  .find("needs \"intensity\" (a letter A-E) and \"source\""),
+                  .find(":1: expressions.a.action_units.4.source is missing"),
               std::string::npos);
     EXPECT_NE(expect_error(std::string(R"({"schema":"quadface.facs-prototypes","version":1,)") +
                            scale +
                            R"(,"expressions":{"a":{"action_units":{"100":{"intensity":"C",)"
                            R"("source":"s"}}}}})")
-                  .find("'100' is not an AU number"),
+                  .find(":1: expressions.a.action_units.100 is not an AU number in [1, 99]"),
               std::string::npos);
     EXPECT_NE(expect_error(R"({"schema":"quadface.facs-prototypes","version":1,
         "intensity_scale":{"A":0.2,"B":0.4,"C":0.6,"D":0.8},"expressions":{}})")
-                  .find("intensity_scale.E must be a number in (0, 1]"),
+                  .find(":2: intensity_scale.E is missing"),
               std::string::npos);
 }
 

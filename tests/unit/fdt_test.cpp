@@ -160,7 +160,7 @@ TEST(FdtJson, ErrorsNameTheFileAndTheField) {
     };
     EXPECT_NE(error_of("{\n\"schema\": ").find("bad.json:2: malformed JSON"), std::string::npos);
     EXPECT_NE(with([](json& d) { d["regions"]["jaw"] = d["regions"]["chin"]; })
-                  .find("bad.json: regions.jaw: unknown region"),
+                  .find("bad.json:1: regions.jaw is an unknown region"),
               std::string::npos);
     EXPECT_NE(with([](json& d) { d["regions"].erase("chin"); }).find("regions.chin is missing"),
               std::string::npos);
@@ -173,13 +173,13 @@ TEST(FdtJson, ErrorsNameTheFileAndTheField) {
     EXPECT_NE(with([](json& d) { d["regions"]["nose"]["a1"] = nullptr; })
                   .find("regions.nose.a1 must be a number"),
               std::string::npos);
-    EXPECT_NE(with([](json& d) { d["regions"]["nose"]["b7"] = 0; }).find("b7: unknown coefficient"),
+    EXPECT_NE(with([](json& d) { d["regions"]["nose"]["b7"] = 0; }).find("regions.nose.b7 is an unknown coefficient"),
               std::string::npos);
     EXPECT_NE(with([](json& d) { d["version"] = 9; }).find("version 9 is not supported"),
               std::string::npos);
-    EXPECT_NE(with([](json& d) { d["expression"] = 3; }).find("expression is missing"),
+    EXPECT_NE(with([](json& d) { d["expression"] = 3; }).find("expression must be a non-empty string"),
               std::string::npos);
-    EXPECT_NE(with([](json& d) { d["colour"] = 3; }).find("colour: unknown key"),
+    EXPECT_NE(with([](json& d) { d["colour"] = 3; }).find("bad.json:1: colour is an unknown key"),
               std::string::npos);
     // 1e999 overflows to inf in the parser: rejected, not silently accepted.
     std::string huge = valid.dump();

@@ -61,7 +61,7 @@ TEST(Greta, UnknownExpressionAndBadFilesAreClearErrors) {
         load_greta_library(bad, data + "greta-facelibrary.json");
         FAIL() << "accepted FAP 99";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("au.json: action_units.12.faps.99"),
+        EXPECT_NE(std::string(e.what()).find("au.json:2: action_units.12.faps.99 is not a number in [1, 68]"),
                   std::string::npos)
             << e.what();
     }
@@ -84,7 +84,7 @@ TEST(Greta, AddedAu9WrinklesTheNoseAndNeverReplacesGretasOwnAus) {
         add_action_units(greta, data + "au-faps-added.json");
         FAIL() << "AU9 added twice";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("action_units.9: AU9 is already defined"),
+        EXPECT_NE(std::string(e.what()).find("au-faps-added.json:6: action_units.9 is already defined (AU9)"),
                   std::string::npos)
             << e.what();
     }

@@ -109,21 +109,9 @@ TEST(JobFile, ErrorsNameFileAndLine) {
               "jobs/x.json:2: \"inputs\" must be a file name or a list of file names");
 }
 
-TEST(JobFile, KeyLinesIgnoreNestedKeysAndStrings) {
-    const auto keys = quadface::top_level_key_lines(
-        "{\n\"a\": {\"b\": 1,\n \"c\": \"x:y\"},\n\"d\\\"q\": [\"e\", {\"f\": 2}],\n\"g\": 3}");
-    ASSERT_EQ(keys.size(), 3u);
-    EXPECT_EQ(keys[0], (std::pair<std::string, std::size_t>{"a", 2}));
-    EXPECT_EQ(keys[1], (std::pair<std::string, std::size_t>{"d\"q", 4}));
-    EXPECT_EQ(keys[2], (std::pair<std::string, std::size_t>{"g", 5}));
-}
-
 // Found by job_file_fuzz: the JSON parser stops at a NUL byte, so whatever follows it is not part
 // of the document and must not be scanned (it held a key with a raw control character).
 TEST(JobFile, TextAfterANulByteIsNotScannedForKeys) {
     const std::string text = std::string("{\"command\": \"sheet\"}") + '\0' + "{\"a\x0f\": 1}";
-    const auto keys = quadface::top_level_key_lines(text);
-    ASSERT_EQ(keys.size(), 1u);
-    EXPECT_EQ(keys[0].first, "command");
     EXPECT_EQ(parse(text).command, "sheet");
 }

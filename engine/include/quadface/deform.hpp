@@ -100,7 +100,8 @@ void pack_head_params(const DeformMesh& mesh, const Fdt& fdt, const FapFrame& fa
 
 /// Deforms `head_count` heads. Contract: params.size() == head_count × head_param_floats;
 /// out.size() == head_count × vertex_count × 4 (xyzw, head-major: out[(h·N + v)·4 + c]).
-/// threads = 0 uses the hardware concurrency.
+/// threads = 0 uses every core (the process's shared thread pool and the caller; no thread is
+/// started per call).
 void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span<float> out,
                 unsigned threads = 0);
 

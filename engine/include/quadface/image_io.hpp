@@ -3,14 +3,10 @@
 // more than rendering on lavapipe: reference/lavapipe.md §5) overlaps the rendering of the next
 // frame. Every file is written to a temporary name and renamed (atomic_file.hpp).
 #include <array>
-#include <condition_variable>
 #include <cstdint>
-#include <deque>
-#include <exception>
 #include <filesystem>
-#include <mutex>
+#include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace quadface {
@@ -58,9 +54,10 @@ std::string encode_png(const ImageRGBA8& image, const ImageWriteOptions& options
 /// Error(Input) naming the path.
 ImageRGBA8 read_image(const std::filesystem::path& path);
 
-/// A fixed set of encoder threads fed through a bounded queue. submit() blocks while the queue is
-/// full, so a fast renderer cannot run ahead without bound. The first failure is kept and
-/// rethrown by the next submit() or by finish(); later jobs are dropped.
+/// Image encoding beside the renderer, on the process's shared worker threads (the ones the CPU
+/// deformers use), at most `threads` images at once, fed through a bounded queue. submit()
+/// blocks while the queue is full, so a fast renderer cannot run ahead without bound. The first
+/// failure is kept and rethrown by the next submit() or by finish(); later jobs are dropped.
 class ImageWritePool {
 public:
     /// `threads` 0 picks max(1, hardware threads - 1); `queue_capacity` 0 picks 2 x threads.
@@ -78,28 +75,15 @@ public:
     void cancel() noexcept;
 
     std::size_t written() const;
-    unsigned thread_count() const { return static_cast<unsigned>(workers_.size()); }
+    /// The most images encoded at once.
+    unsigned thread_count() const { return threads_; }
 
 private:
-    struct Job {
-        std::filesystem::path path;
-        ImageRGBA8 image;
-    };
-    void work();
-    void rethrow_if_failed_locked();
-
-    ImageWriteOptions options_;
-    std::size_t capacity_;
-    mutable std::mutex mutex_;
-    std::condition_variable has_work_;
-    std::condition_variable has_room_;
-    std::condition_variable idle_;
-    std::deque<Job> queue_;
-    std::size_t running_ = 0;
-    std::size_t written_ = 0;
-    bool stopping_ = false;
-    std::exception_ptr failure_;
-    std::vector<std::thread> workers_;
+    /// Shared with the tasks posted to the thread pool, which may start after this object is
+    /// gone (they then find the queue empty and leave).
+    struct State;
+    unsigned threads_;
+    std::shared_ptr<State> state_;
 };
 
 } // namespace quadface

@@ -1,7 +1,7 @@
 // Whissell words and Plutchik dyads: loaders and lookups (data: scenes/affect/*.json).
 #include "quadface/affect.hpp"
 
-#include "io/json_file.hpp"
+#include "io/json_reader.hpp"
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
 
@@ -13,7 +13,6 @@
 #include <set>
 
 namespace quadface {
-using nlohmann::json;
 
 namespace {
 
@@ -43,98 +42,17 @@ std::string join(const std::vector<std::string>& names) {
     return out;
 }
 
-/// Field access with errors that name the file and the field.
-class Reader {
-public:
-    explicit Reader(std::string_view source) : source_(source) {}
-
-    [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-        throw_input(std::string(source_) + ": " + field + " " + what);
+std::vector<std::pair<std::string, std::string>> read_sources(const JsonField& doc) {
+    const auto members = doc.at("sources").members("a non-empty object of source descriptions");
+    if (members.empty()) {
+        doc.at("sources").fail("must be a non-empty object of source descriptions");
     }
-
-    void only_keys(const json& object, const std::string& prefix,
-                   std::initializer_list<std::string_view> keys) const {
-        for (const auto& [key, value] : object.items()) {
-            if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
-                fail(prefix + key, "is an unknown key");
-            }
-        }
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const auto& [key, value] : members) {
+        out.emplace_back(key, value.string());
     }
-
-    const json& require(const json& object, const std::string& prefix,
-                        const std::string& key) const {
-        if (!object.contains(key)) {
-            fail(prefix + key, "is missing");
-        }
-        return object[key];
-    }
-
-    std::string string(const json& object, const std::string& prefix, const std::string& key,
-                       bool allow_empty = false) const {
-        const json& v = require(object, prefix, key);
-        if (!v.is_string() || (!allow_empty && v.get<std::string>().empty())) {
-            fail(prefix + key, allow_empty ? "must be a string" : "must be a non-empty string");
-        }
-        return v.get<std::string>();
-    }
-
-    double number(const json& v, const std::string& field, double min, double max) const {
-        if (!v.is_number()) {
-            fail(field, "must be a number");
-        }
-        const double d = v.get<double>();
-        if (!std::isfinite(d) || d < min || d > max) {
-            fail(field, "must be a finite number in [" + format(min) + ", " + format(max) + "]");
-        }
-        return d;
-    }
-
-    bool boolean(const json& v, const std::string& field) const {
-        if (!v.is_boolean()) {
-            fail(field, "must be true or false");
-        }
-        return v.get<bool>();
-    }
-
-    void header(const json& doc, std::string_view schema) const {
-        if (!doc.is_object()) {
-            fail("document", "must be an object");
-        }
-        if (!doc.contains("schema") || doc["schema"] != schema) {
-            fail("schema", "must be \"" + std::string(schema) + "\"");
-        }
-        if (!doc.contains("version") || !doc["version"].is_number_integer() ||
-            doc["version"].get<long long>() != 1) {
-            fail("version", "must be 1");
-        }
-    }
-
-    std::vector<std::pair<std::string, std::string>> sources(const json& doc) const {
-        const json& s = require(doc, "", "sources");
-        if (!s.is_object() || s.empty()) {
-            fail("sources", "must be a non-empty object of source descriptions");
-        }
-        std::vector<std::pair<std::string, std::string>> out;
-        for (const auto& [key, value] : s.items()) {
-            if (!value.is_string() || value.get<std::string>().empty()) {
-                fail("sources." + key, "must be a non-empty string");
-            }
-            out.emplace_back(key, value.get<std::string>());
-        }
-        return out;
-    }
-
-private:
-    static std::string format(double v) {
-        std::string s = std::to_string(v);
-        s.erase(s.find_last_not_of('0') + 1);
-        if (!s.empty() && s.back() == '.') {
-            s.pop_back();
-        }
-        return s;
-    }
-    std::string_view source_;
-};
+    return out;
+}
 
 bool has_source(const std::vector<std::pair<std::string, std::string>>& sources,
                 const std::string& key) {
@@ -219,42 +137,32 @@ double WhissellTable::intensity(std::string_view word) const {
 }
 
 WhissellTable whissell_from_json(std::string_view text, std::string_view source) {
-    const Reader r(source);
-    const json doc = parse_json_text(text, source);
-    r.header(doc, "quadface.whissell");
-    r.only_keys(doc, "", {"schema", "version", "scale", "sources", "words"});
-    if (doc.contains("scale") && !doc["scale"].is_string()) {
-        r.fail("scale", "must be a string");
+    const JsonDocument json_doc = JsonDocument::parse(text, std::string(source));
+    const JsonField doc = json_doc.root();
+    expect_header(doc, "quadface.whissell", 1);
+    doc.only_keys({"schema", "version", "scale", "sources", "words"});
+    if (const auto scale = doc.find("scale")) {
+        scale->string(true);
     }
-    auto sources = r.sources(doc);
-    const json& list = r.require(doc, "", "words");
-    if (!list.is_array() || list.empty()) {
-        r.fail("words", "must be a non-empty array");
-    }
+    auto sources = read_sources(doc);
     std::vector<WhissellWord> words;
-    for (std::size_t i = 0; i < list.size(); ++i) {
-        const json& item = list[i];
-        const std::string prefix = "words[" + std::to_string(i) + "].";
-        if (!item.is_object()) {
-            r.fail("words[" + std::to_string(i) + "]", "must be an object");
-        }
-        r.only_keys(item, prefix,
-                    {"word", "expression", "activation", "evaluation", "archetype", "source",
-                     "confirmed", "note"});
+    for (const JsonField& item : doc.at("words").elements(1)) {
+        item.only_keys({"word", "expression", "activation", "evaluation", "archetype", "source",
+                        "confirmed", "note"});
         WhissellWord w;
-        w.word = r.string(item, prefix, "word");
-        w.expression = r.string(item, prefix, "expression");
-        w.activation = r.number(r.require(item, prefix, "activation"), prefix + "activation", 1, 7);
-        if (item.contains("evaluation")) {
-            w.evaluation = r.number(item["evaluation"], prefix + "evaluation", 1, 7);
+        w.word = item.at("word").string();
+        w.expression = item.at("expression").string();
+        w.activation = item.at("activation").number_in(1, 7);
+        if (const auto evaluation = item.find("evaluation")) {
+            w.evaluation = evaluation->number_in(1, 7);
         }
-        if (item.contains("archetype")) {
-            w.archetype = r.boolean(item["archetype"], prefix + "archetype");
+        if (const auto archetype = item.find("archetype")) {
+            w.archetype = archetype->boolean();
         }
-        w.source = r.string(item, prefix, "source");
-        w.confirmed = r.boolean(r.require(item, prefix, "confirmed"), prefix + "confirmed");
-        if (item.contains("note")) {
-            w.note = r.string(item, prefix, "note", true);
+        w.source = item.at("source").string();
+        w.confirmed = item.at("confirmed").boolean();
+        if (const auto note = item.find("note")) {
+            w.note = note->string(true);
         }
         words.push_back(std::move(w));
     }
@@ -378,59 +286,39 @@ std::vector<BlendPart> PlutchikTable::resolve(std::string_view name, double inte
 }
 
 PlutchikTable plutchik_from_json(std::string_view text, std::string_view source) {
-    const Reader r(source);
-    const json doc = parse_json_text(text, source);
-    r.header(doc, "quadface.plutchik");
-    r.only_keys(doc, "", {"schema", "version", "sources", "emotions", "dyads"});
-    const auto sources = r.sources(doc);
-    const json& emotions_json = r.require(doc, "", "emotions");
-    if (!emotions_json.is_object()) {
-        r.fail("emotions", "must be an object of emotion -> expression (or null)");
-    }
+    const JsonDocument json_doc = JsonDocument::parse(text, std::string(source));
+    const JsonField doc = json_doc.root();
+    expect_header(doc, "quadface.plutchik", 1);
+    doc.only_keys({"schema", "version", "sources", "emotions", "dyads"});
+    const auto sources = read_sources(doc);
     std::vector<std::pair<std::string, std::optional<std::string>>> emotions;
-    for (const auto& [key, value] : emotions_json.items()) {
-        if (value.is_null()) {
+    for (const auto& [key, value] :
+         doc.at("emotions").members("an object of emotion -> expression (or null)")) {
+        if (value.json().is_null()) {
             emotions.emplace_back(key, std::nullopt);
-        } else if (value.is_string()) {
-            emotions.emplace_back(key, value.get<std::string>());
+        } else if (value.json().is_string()) {
+            emotions.emplace_back(key, value.json().get<std::string>());
         } else {
-            r.fail("emotions." + key, "must be an expression name or null");
+            value.fail("must be an expression name or null");
         }
-    }
-    const json& list = r.require(doc, "", "dyads");
-    if (!list.is_array() || list.empty()) {
-        r.fail("dyads", "must be a non-empty array");
     }
     std::vector<PlutchikDyad> dyads;
-    for (std::size_t i = 0; i < list.size(); ++i) {
-        const json& item = list[i];
-        const std::string prefix = "dyads[" + std::to_string(i) + "].";
-        if (!item.is_object()) {
-            r.fail("dyads[" + std::to_string(i) + "]", "must be an object");
-        }
-        r.only_keys(item, prefix, {"name", "aliases", "kind", "emotions", "source"});
+    for (const JsonField& item : doc.at("dyads").elements(1)) {
+        item.only_keys({"name", "aliases", "kind", "emotions", "source"});
         PlutchikDyad d;
-        d.name = r.string(item, prefix, "name");
-        if (item.contains("aliases")) {
-            if (!item["aliases"].is_array()) {
-                r.fail(prefix + "aliases", "must be an array of names");
-            }
-            for (const auto& a : item["aliases"]) {
-                if (!a.is_string()) {
-                    r.fail(prefix + "aliases", "must be an array of names");
-                }
-                d.aliases.push_back(a.get<std::string>());
+        d.name = item.at("name").string();
+        if (const auto aliases = item.find("aliases")) {
+            for (const JsonField& alias : aliases->elements()) {
+                d.aliases.push_back(alias.string(true));
             }
         }
-        d.kind = r.string(item, prefix, "kind");
-        const json& pair = r.require(item, prefix, "emotions");
-        if (!pair.is_array() || pair.size() != 2 || !pair[0].is_string() || !pair[1].is_string()) {
-            r.fail(prefix + "emotions", "must be an array of two emotion names");
-        }
-        d.emotions = {pair[0].get<std::string>(), pair[1].get<std::string>()};
-        d.source = r.string(item, prefix, "source");
+        d.kind = item.at("kind").string();
+        const auto pair = item.at("emotions").elements(2, 2);
+        d.emotions = {pair[0].string(), pair[1].string()};
+        const JsonField source_field = item.at("source");
+        d.source = source_field.string();
         if (!has_source(sources, d.source)) {
-            r.fail(prefix + "source", "'" + d.source + "' is not a key of sources");
+            source_field.fail("'" + d.source + "' is not a key of sources");
         }
         dyads.push_back(std::move(d));
     }

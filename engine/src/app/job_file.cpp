@@ -1,10 +1,10 @@
 #include "quadface/job_file.hpp"
 
-#include "io/json_file.hpp"
+#include "io/json_reader.hpp"
 #include "quadface/error.hpp"
 
 #include <algorithm>
-#include <set>
+#include <map>
 
 namespace quadface {
 
@@ -28,52 +28,6 @@ std::string join(const std::vector<std::string>& items, std::string_view separat
 const char* type_name(const json& value) { return value.type_name(); }
 
 } // namespace
-
-std::vector<std::pair<std::string, std::size_t>> top_level_key_lines(std::string_view text) {
-    std::vector<std::pair<std::string, std::size_t>> keys;
-    std::size_t line = 1;
-    int depth = 0;
-    bool root_is_object = false;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-        const char c = text[i];
-        if (c == '\n') {
-            ++line;
-        } else if (c == '{' || c == '[') {
-            if (depth == 0) {
-                root_is_object = c == '{';
-            }
-            ++depth;
-        } else if (c == '}' || c == ']') {
-            if (--depth == 0) {
-                // The document ends here. nlohmann's parser stops at a NUL byte, so text after
-                // it (never parsed, maybe not JSON) must not be scanned for keys either.
-                break;
-            }
-        } else if (c == '"') {
-            const std::size_t start = i;
-            const std::size_t start_line = line;
-            for (++i; i < text.size() && text[i] != '"'; ++i) {
-                if (text[i] == '\\') {
-                    ++i;
-                }
-            }
-            if (depth != 1 || !root_is_object) {
-                continue;
-            }
-            std::size_t j = i + 1;
-            while (j < text.size() && (text[j] == ' ' || text[j] == '\t' || text[j] == '\r' ||
-                                       text[j] == '\n')) {
-                ++j;
-            }
-            if (j < text.size() && text[j] == ':') {
-                // Decode escapes with the real parser; the token is valid JSON.
-                const std::string raw(text.substr(start, i - start + 1));
-                keys.emplace_back(json::parse(raw).get<std::string>(), start_line);
-            }
-        }
-    }
-    return keys;
-}
 
 std::string JobFile::locate(const std::string& message) const {
     std::size_t best_len = 0;
@@ -124,27 +78,29 @@ JobFile parse_job_file(std::string_view text, std::string_view source, const Job
                        const std::vector<std::string>& job_types) {
     JobFile job;
     job.source = std::string(source);
-    const json root = parse_json_text(text, source);
+    const JsonDocument doc = JsonDocument::parse(text, job.source);
+    const json& root = doc.root().json();
     auto fail = [&](std::size_t line, const std::string& problem) -> void {
         throw_input(job.source + ":" + std::to_string(line) + ": " + problem);
     };
     if (!root.is_object()) {
         fail(1, "a job file is a JSON object, not " + std::string(type_name(root)));
     }
-    const auto key_lines = top_level_key_lines(text);
-    std::map<std::string, std::size_t, std::less<>> line_of;
-    std::set<std::string> seen;
-    for (const auto& [raw, line] : key_lines) {
-        const std::string key = normalise_key(raw);
-        if (!seen.insert(key).second) {
-            fail(line, "key '" + raw + "' appears more than once");
-        }
-        line_of[raw] = line;
-    }
     auto line_for = [&](const std::string& raw) {
-        auto it = line_of.find(raw);
-        return it == line_of.end() ? std::size_t{1} : it->second;
+        const std::size_t line = doc.line_of(raw);
+        return line == 0 ? std::size_t{1} : line;
     };
+    // Equal keys are refused by the reader; keys equal once '_' reads as '-' are refused here,
+    // at the later of the two.
+    std::map<std::string, std::pair<std::string, std::size_t>> seen;
+    for (const auto& [raw, value] : root.items()) {
+        const auto [it, fresh] = seen.emplace(normalise_key(raw), std::pair{raw, line_for(raw)});
+        if (!fresh) {
+            const bool later = line_for(raw) >= it->second.second;
+            fail(std::max(line_for(raw), it->second.second),
+                 "key '" + (later ? raw : it->second.first) + "' appears more than once");
+        }
+    }
 
     if (root.contains("version")) {
         const json& v = root["version"];

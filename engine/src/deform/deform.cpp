@@ -4,7 +4,7 @@
 
 #include "quadface/error.hpp"
 
-#include "deform/parallel.hpp"
+#include "concurrency/thread_pool.hpp"
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -327,7 +327,7 @@ void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span
     const float* fr = mesh.frame.data();
     const float inv_scale = 1.0f / fr[3];
 
-    detail::parallel_ranges(n, threads, 2048, [&](std::size_t begin, std::size_t end) {
+    ThreadPool::shared().parallel_for(n, threads, 2048, [&](std::size_t begin, std::size_t end) {
         for (std::size_t v = begin; v < end; ++v) {
             const float* p0 = &mesh.positions[v * 4];
             const float* w = &mesh.weights[v * 16];
@@ -419,7 +419,7 @@ void compute_normals_cpu(const VertexAdjacency& adjacency, std::size_t vertex_co
         throw_usage("compute_normals_cpu: positions and normals must hold heads × vertices × 4");
     if (adjacency.offsets.size() != vertex_count + 1)
         throw_usage("compute_normals_cpu: adjacency does not match the vertex count");
-    detail::parallel_ranges(total, threads, 2048, [&](std::size_t begin, std::size_t end) {
+    ThreadPool::shared().parallel_for(total, threads, 2048, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             const std::size_t h = i / vertex_count, v = i % vertex_count;
             const float* base = &positions[h * vertex_count * 4];

@@ -10,7 +10,7 @@
 
 #include "quadface/error.hpp"
 
-#include "deform/parallel.hpp"
+#include "concurrency/thread_pool.hpp"
 
 #include <cstring>
 #include <memory>
@@ -299,10 +299,11 @@ void deform_cpu_simd(const DeformMesh& mesh, std::span<const float> params, std:
     if (level == SimdLevel::Avx512) range = deform_range_avx512;
     if (level == SimdLevel::Avx2) range = deform_range_avx2;
 #endif
-    // A worker per ~16k vertex-heads at least: below that a thread start costs more than it saves.
+    // A range per ~16k vertex-heads at least: below that, waking a pool worker (5-10 µs) costs
+    // more than it saves.
     const std::size_t min_vertices = std::max<std::size_t>(1, 16384 / heads);
-    detail::parallel_ranges(n, threads, min_vertices,
-                            [&](std::size_t begin, std::size_t end) { range(job, begin, end); });
+    ThreadPool::shared().parallel_for(
+        n, threads, min_vertices, [&](std::size_t begin, std::size_t end) { range(job, begin, end); });
 }
 
 } // namespace quadface

@@ -1,6 +1,6 @@
 #include "quadface/fdt_recipes.hpp"
 
-#include "io/json_file.hpp"
+#include "mpeg4/number_key.hpp"
 #include "quadface/deform.hpp"
 #include "quadface/error.hpp"
 
@@ -59,42 +59,13 @@ std::vector<glm::vec3> deform_with_faps(const HeadAsset& head, const FapFrame& f
 }
 
 IctAuShapes load_ict_au_shapes(const std::string& path) {
-    const nlohmann::json doc = read_json_file(path);
-    if (!doc.is_object() || doc.value("schema", "") != "quadface.ict-au-shapes") {
-        throw_input(path + ": schema must be \"quadface.ict-au-shapes\"");
-    }
-    if (!doc.contains("version") || doc["version"] != 1) {
-        throw_input(path + ": version is missing or not supported (expected 1)");
-    }
-    if (!doc.contains("action_units") || !doc["action_units"].is_object()) {
-        throw_input(path + ": action_units is missing or not an object");
-    }
+    const JsonDocument doc = JsonDocument::read(path);
+    expect_header(doc.root(), "quadface.ict-au-shapes", 1);
     IctAuShapes table;
-    for (const auto& [key, au] : doc["action_units"].items()) {
-        const std::string where = path + ": action_units." + key;
-        int number = 0;
-        try {
-            std::size_t used = 0;
-            number = std::stoi(key, &used);
-            if (used != key.size()) {
-                number = 0;
-            }
-        } catch (const std::exception&) {
-            number = 0;
-        }
-        if (number < 1 || number > 99) {
-            throw_input(where + ": not an AU number in [1, 99]");
-        }
-        if (!au.is_object() || !au.contains("shapes") || !au["shapes"].is_object()) {
-            throw_input(where + ".shapes is missing or not an object");
-        }
-        for (const auto& [shape, weight] : au["shapes"].items()) {
-            if (!weight.is_number() || !std::isfinite(weight.get<double>()) ||
-                weight.get<double>() < 0.0 || weight.get<double>() > max_ict_shape_weight) {
-                throw_input(where + ".shapes." + shape + " must be a number in [0, " +
-                            std::to_string(static_cast<int>(max_ict_shape_weight)) + "]");
-            }
-            table.shapes_of_au[number][shape] = weight.get<double>();
+    for (const auto& [key, au] : doc.root().at("action_units").members()) {
+        const int number = mpeg4_detail::parse_number_key(key, au, 1, 99, "an AU number");
+        for (const auto& [shape, weight] : au.at("shapes").members()) {
+            table.shapes_of_au[number][shape] = weight.number_in(0.0, max_ict_shape_weight);
         }
     }
     return table;

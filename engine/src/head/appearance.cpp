@@ -166,30 +166,13 @@ glm::vec3 iris_preset(std::string_view name) {
     return find_preset(irises, name, "iris colour");
 }
 
-void paint_albedo(HeadAsset& head, const AppearanceOptions& options, std::string_view source) {
-    const glm::vec3 skin = skin_preset(options.skin);
-    const glm::vec3 iris = iris_preset(options.iris);
-    HeadMesh& mesh = head.mesh;
+namespace {
+
+/// Mean length of the edges at each vertex, in face units: on a coarse mesh a narrow band must
+/// still reach a row of vertices, or it breaks into dots, so its soft edge is widened to it.
+std::vector<float> mean_edge_length(const HeadAsset& head) {
+    const HeadMesh& mesh = head.mesh;
     const std::size_t n = mesh.vertex_count();
-    if (mesh.parts.size() != n)
-        throw_input(std::string(source) + ": the mesh has no part labels");
-
-    auto point = [&](const char* name) {
-        const FdpId id = *FdpId::parse(name);
-        const auto it = head.fdp_positions.find(id);
-        if (it == head.fdp_positions.end())
-            throw_input(std::string(source) + ": FDP " + name + " is needed to paint the face");
-        return glm::vec3(head.frame.to_face(it->second));
-    };
-    auto curve = [&](std::initializer_list<const char*> names, bool closed, glm::vec3 offset) {
-        std::vector<glm::vec3> ctrl;
-        for (const char* name : names)
-            ctrl.push_back(point(name) + offset);
-        return sample_curve(ctrl, closed);
-    };
-
-    // Local mesh spacing: on a coarse mesh a narrow band must still reach a row of vertices, or
-    // it breaks into dots, so its soft edge is widened to the spacing there.
     std::vector<float> edge_sum(n, 0.0f);
     std::vector<int> edge_count(n, 0);
     for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
@@ -203,26 +186,138 @@ void paint_albedo(HeadAsset& head, const AppearanceOptions& options, std::string
             ++edge_count[a];
             ++edge_count[b];
         }
+    std::vector<float> spacing(n, 0.0f);
+    for (std::size_t v = 0; v < n; ++v)
+        if (edge_count[v] > 0)
+            spacing[v] = edge_sum[v] / static_cast<float>(edge_count[v]);
+    return spacing;
+}
 
-    const BrowBand brow;
-    const glm::vec3 drop{0.0f, -brow.drop, 0.0f};
-    const std::array<Curve, 2> brows{curve({"4.1", "4.3", "4.5"}, false, drop),
-                                     curve({"4.2", "4.4", "4.6"}, false, drop)};
-    const bool has_lashes =
-        std::find(mesh.parts.begin(), mesh.parts.end(), Part::Eyelashes) != mesh.parts.end();
+/// The painted features of the skin, as curves through the FDPs in the face frame.
+struct FaceFeatures {
+    std::array<Curve, 2> brows;
+    std::array<Curve, 2> lids;
+    Curve lip_outer;
+    Curve lip_inner;
+    bool mouth_open = false;
+    float lip_back = 0.0f;
+    std::array<std::array<float, 2>, 2> corner_y{}; ///< eye corners' y, per eye
+};
+
+FaceFeatures face_features(const HeadAsset& head, std::string_view source) {
+    auto point = [&](const char* name) {
+        const FdpId id = *FdpId::parse(name);
+        const auto it = head.fdp_positions.find(id);
+        if (it == head.fdp_positions.end())
+            throw_input(std::string(source) + ": FDP " + name + " is needed to paint the face");
+        return glm::vec3(head.frame.to_face(it->second));
+    };
+    auto curve = [&](std::initializer_list<const char*> names, bool closed, glm::vec3 offset) {
+        std::vector<glm::vec3> ctrl;
+        for (const char* name : names)
+            ctrl.push_back(point(name) + offset);
+        return sample_curve(ctrl, closed);
+    };
+    FaceFeatures features;
+    const glm::vec3 drop{0.0f, -BrowBand{}.drop, 0.0f};
+    features.brows = {curve({"4.1", "4.3", "4.5"}, false, drop),
+                      curve({"4.2", "4.4", "4.6"}, false, drop)};
     // The lash line sits on the upper lid margin, a hair above it.
     const glm::vec3 lift{0.0f, 0.012f, 0.0f};
-    const std::array<Curve, 2> lids{curve({"3.11", "3.1", "3.7"}, false, lift),
-                                    curve({"3.8", "3.2", "3.12"}, false, lift)};
-    const Curve lip_outer =
+    features.lids = {curve({"3.11", "3.1", "3.7"}, false, lift),
+                     curve({"3.8", "3.2", "3.12"}, false, lift)};
+    features.lip_outer =
         curve({"8.3", "8.5", "8.10", "8.1", "8.9", "8.6", "8.4", "8.8", "8.2", "8.7"}, true, {});
-    const Curve lip_inner =
+    features.lip_inner =
         curve({"2.4", "2.6", "2.2", "2.7", "2.5", "2.9", "2.3", "2.8"}, true, {});
-    const bool mouth_open = polygon_area(lip_inner) > 1e-3f;
-    const float lip_back = std::min(point("8.3").z, point("8.4").z) - 0.12f;
-
-    const std::array<std::array<float, 2>, 2> corner_y{
+    features.mouth_open = polygon_area(features.lip_inner) > 1e-3f;
+    features.lip_back = std::min(point("8.3").z, point("8.4").z) - 0.12f;
+    features.corner_y = {
         {{point("3.7").y, point("3.11").y}, {point("3.8").y, point("3.12").y}}};
+    return features;
+}
+
+glm::vec3 eye_colour(glm::vec3 from_centre, glm::vec3 forward, glm::vec3 iris) {
+    const float len = glm::length(from_centre);
+    const float cosine = len > 0.0f ? glm::dot(from_centre / len, forward) : -1.0f;
+    // A darker limbal ring at the iris edge is much of what makes an iris read at a small size.
+    const float rim = smoothstep(iris_edge_cosine, iris_edge_cosine + 0.05f, cosine);
+    const glm::vec3 iris_here = iris * (0.45f + 0.55f * rim);
+    glm::vec3 out = sclera;
+    out = glm::mix(out, iris_here, smoothstep(iris_edge_cosine - 0.015f, iris_edge_cosine, cosine));
+    out = glm::mix(out, pupil, smoothstep(pupil_edge_cosine - 0.008f, pupil_edge_cosine, cosine));
+    return out;
+}
+
+/// Skin at face-frame point `f`: inner mouth, lips, brows and (where the mesh has no lash
+/// geometry) the lash line over `skin`; `spacing` is the mesh's edge length there.
+glm::vec3 skin_colour(const FaceFeatures& features, const AppearanceOptions& options,
+                      glm::vec3 skin, bool has_lashes, glm::vec3 f, float spacing) {
+    glm::vec3 out = skin;
+    const glm::vec2 q(f);
+    // Heads whose mouth cavity is skin (MakeHuman): behind the lips it is the inner mouth.
+    if (f.z <= features.lip_back && f.z > features.lip_back - 0.6f) {
+        const float cavity =
+            1.0f - smoothstep(0.0f, 0.03f, signed_distance(features.lip_outer, q));
+        if (cavity > 0.0f)
+            return glm::mix(out, mouth, cavity);
+    }
+    // Lips: inside the outer contour and outside the inner one, on the front of the mouth.
+    if (f.z > features.lip_back) {
+        float lip = 1.0f - smoothstep(-0.012f, 0.012f, signed_distance(features.lip_outer, q));
+        if (features.mouth_open)
+            lip *= smoothstep(-0.008f, 0.008f, signed_distance(features.lip_inner, q));
+        out = glm::mix(out, skin * lip_factor, options.lip_tint * lip);
+    }
+
+    // Brows: a band that thins towards the tail and fades in at the inner end.
+    const BrowBand brow;
+    float brow_amount = 0.0f;
+    for (const Curve& b : features.brows) {
+        const Nearest near = nearest_on(b, q);
+        if (std::abs(f.z - near.z) > 0.25f)
+            continue;
+        const float half = std::max(
+            brow.half_width_inner + (brow.half_width_outer - brow.half_width_inner) * near.s,
+            0.6f * spacing);
+        const float density = (0.75f + 0.25f * smoothstep(0.0f, 0.25f, near.s)) *
+                              (1.0f - 0.3f * smoothstep(0.6f, 1.0f, near.s));
+        const float inner_end = 1.0f - smoothstep(-0.01f, 0.03f, beyond_start(b, q));
+        brow_amount = std::max(brow_amount, density * inner_end *
+                                                (1.0f - smoothstep(0.5f * half, half,
+                                                                   near.distance)));
+    }
+    out = glm::mix(out, options.brow, options.brow_density * brow_amount);
+
+    if (!has_lashes) {
+        float lash = 0.0f;
+        for (const Curve& l : features.lids) {
+            const Nearest near = nearest_on(l, q);
+            if (std::abs(f.z - near.z) > 0.12f)
+                continue;
+            // It thickens towards the outer corner (s = 1), as real lashes do.
+            const float half = std::max(0.014f + 0.016f * near.s, 0.6f * spacing);
+            lash = std::max(lash, (0.5f + 0.5f * smoothstep(0.0f, 0.4f, near.s)) *
+                                      (1.0f - smoothstep(0.4f * half, half, near.distance)));
+        }
+        out = glm::mix(out, options.brow, options.lash_line * lash);
+    }
+    return out;
+}
+
+} // namespace
+
+void paint_albedo(HeadAsset& head, const AppearanceOptions& options, std::string_view source) {
+    const glm::vec3 skin = skin_preset(options.skin);
+    const glm::vec3 iris = iris_preset(options.iris);
+    HeadMesh& mesh = head.mesh;
+    const std::size_t n = mesh.vertex_count();
+    if (mesh.parts.size() != n)
+        throw_input(std::string(source) + ": the mesh has no part labels");
+    const FaceFeatures features = face_features(head, source);
+    const std::vector<float> spacing = mean_edge_length(head);
+    const bool has_lashes =
+        std::find(mesh.parts.begin(), mesh.parts.end(), Part::Eyelashes) != mesh.parts.end();
     const glm::vec3 forward = glm::normalize(glm::vec3(head.frame.z_axis));
     const std::array<glm::vec3, 2> eye_centre{head.rigid.eye_centre[0], head.rigid.eye_centre[1]};
 
@@ -230,101 +325,37 @@ void paint_albedo(HeadAsset& head, const AppearanceOptions& options, std::string
     for (std::size_t v = 0; v < n; ++v) {
         const Part part = mesh.parts[v];
         glm::vec3& out = mesh.albedo[v];
+        const glm::vec3 f(head.frame.to_face(glm::dvec3(mesh.positions[v])));
         switch (part) {
         case Part::EyeLeft:
-        case Part::EyeRight: {
-            const glm::vec3 c = eye_centre[part == Part::EyeLeft ? 0 : 1];
-            const glm::vec3 d = mesh.positions[v] - c;
-            const float len = glm::length(d);
-            const float cosine = len > 0.0f ? glm::dot(d / len, forward) : -1.0f;
-            // A darker limbal ring at the iris edge is much of what makes an iris read at a
-            // small size.
-            const float rim = smoothstep(iris_edge_cosine, iris_edge_cosine + 0.05f, cosine);
-            const glm::vec3 iris_here = iris * (0.45f + 0.55f * rim);
-            out = sclera;
-            out = glm::mix(out, iris_here,
-                           smoothstep(iris_edge_cosine - 0.015f, iris_edge_cosine, cosine));
-            out = glm::mix(out, pupil,
-                           smoothstep(pupil_edge_cosine - 0.008f, pupil_edge_cosine, cosine));
-            continue;
-        }
+        case Part::EyeRight:
+            out = eye_colour(mesh.positions[v] - eye_centre[part == Part::EyeLeft ? 0 : 1],
+                             forward, iris);
+            break;
         case Part::Teeth:
         case Part::TeethLower:
             out = teeth;
-            continue;
+            break;
         case Part::Tongue:
             out = tongue;
-            continue;
+            break;
         case Part::MouthSocket:
             out = mouth;
-            continue;
+            break;
         case Part::Eyelashes: {
             // Lash strips are hair cards drawn opaque: the upper ones read as a lash line, the
             // lower ones would be a heavy dark crescent under the eye, so they mostly take the
             // skin's colour.
-            const glm::vec3 f(head.frame.to_face(glm::dvec3(mesh.positions[v])));
             const std::size_t side = f.x > 0.0f ? 0 : 1;
-            const float lid_y = 0.5f * (corner_y[side][0] + corner_y[side][1]);
+            const float lid_y = 0.5f * (features.corner_y[side][0] + features.corner_y[side][1]);
             out = f.y >= lid_y ? lashes : glm::mix(skin, lashes, 0.35f);
-            continue;
-        }
-        case Part::Hidden:
-            continue;
-        case Part::Skin:
             break;
         }
-        const glm::vec3 f(head.frame.to_face(glm::dvec3(mesh.positions[v])));
-        const glm::vec2 q(f);
-        const float spacing =
-            edge_count[v] > 0 ? edge_sum[v] / static_cast<float>(edge_count[v]) : 0.0f;
-
-        // Heads whose mouth cavity is skin (MakeHuman): behind the lips it is the inner mouth.
-        if (f.z <= lip_back && f.z > lip_back - 0.6f) {
-            const float cavity = 1.0f - smoothstep(0.0f, 0.03f, signed_distance(lip_outer, q));
-            if (cavity > 0.0f) {
-                out = glm::mix(out, mouth, cavity);
-                continue;
-            }
-        }
-        // Lips: inside the outer contour and outside the inner one, on the front of the mouth.
-        if (f.z > lip_back) {
-            float lip = 1.0f - smoothstep(-0.012f, 0.012f, signed_distance(lip_outer, q));
-            if (mouth_open)
-                lip *= smoothstep(-0.008f, 0.008f, signed_distance(lip_inner, q));
-            out = glm::mix(out, skin * lip_factor, options.lip_tint * lip);
-        }
-
-        // Brows: a band that thins towards the tail and fades in at the inner end.
-        float brow_amount = 0.0f;
-        for (const Curve& b : brows) {
-            const Nearest near = nearest_on(b, q);
-            if (std::abs(f.z - near.z) > 0.25f)
-                continue;
-            const float half = std::max(
-                brow.half_width_inner + (brow.half_width_outer - brow.half_width_inner) * near.s,
-                0.6f * spacing);
-            const float density = (0.75f + 0.25f * smoothstep(0.0f, 0.25f, near.s)) *
-                                  (1.0f - 0.3f * smoothstep(0.6f, 1.0f, near.s));
-            const float inner_end = 1.0f - smoothstep(-0.01f, 0.03f, beyond_start(b, q));
-            brow_amount =
-                std::max(brow_amount, density * inner_end *
-                                          (1.0f - smoothstep(0.5f * half, half, near.distance)));
-        }
-        out = glm::mix(out, options.brow, options.brow_density * brow_amount);
-
-        // Lash line, only where the mesh has no lash geometry of its own.
-        if (!has_lashes) {
-            float lash = 0.0f;
-            for (const Curve& l : lids) {
-                const Nearest near = nearest_on(l, q);
-                if (std::abs(f.z - near.z) > 0.12f)
-                    continue;
-                // It thickens towards the outer corner (s = 1), as real lashes do.
-                const float half = std::max(0.014f + 0.016f * near.s, 0.6f * spacing);
-                lash = std::max(lash, (0.5f + 0.5f * smoothstep(0.0f, 0.4f, near.s)) *
-                                          (1.0f - smoothstep(0.4f * half, half, near.distance)));
-            }
-            out = glm::mix(out, options.brow, options.lash_line * lash);
+        case Part::Hidden:
+            break;
+        case Part::Skin:
+            out = skin_colour(features, options, skin, has_lashes, f, spacing[v]);
+            break;
         }
     }
 }

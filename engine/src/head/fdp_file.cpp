@@ -2,7 +2,8 @@
 #include "quadface/error.hpp"
 #include "quadface/head.hpp"
 
-#include "io/json_file.hpp"
+#include "head/fdp_vertices.hpp"
+#include "io/json_reader.hpp"
 
 #include <array>
 
@@ -90,47 +91,30 @@ void validate_fdps(const std::map<FdpId, std::uint32_t>& fdp_vertex, bool ears,
     }
 }
 
-FdpFile read_fdp_file(const std::string& path, std::size_t vertex_count) {
-    const nlohmann::json doc = read_json_file(path);
-    if (!doc.is_object()) {
-        throw_input(path + ": expected a JSON object");
-    }
-    // Not doc.value(): it throws nlohmann's type_error when "schema" is not a string.
-    if (!doc.contains("schema") || doc["schema"] != "quadface.fdp") {
-        throw_input(path + ": \"schema\" must be \"quadface.fdp\"");
-    }
-    if (!doc.contains("version") || !doc["version"].is_number_integer() ||
-        doc["version"].get<int>() != 1) {
-        throw_input(path + ": \"version\" must be 1");
-    }
-    FdpFile file;
-    if (doc.contains("head")) {
-        if (!doc["head"].is_string()) {
-            throw_input(path + ": \"head\" must be a string");
-        }
-        file.head = doc["head"].get<std::string>();
-    }
-    if (doc.contains("ears")) {
-        if (!doc["ears"].is_boolean()) {
-            throw_input(path + ": \"ears\" must be true or false");
-        }
-        file.ears = doc["ears"].get<bool>();
-    }
-    if (!doc.contains("fdp") || !doc["fdp"].is_object()) {
-        throw_input(path + ": \"fdp\" must be an object of \"group.index\": vertex");
-    }
-    for (const auto& [key, value] : doc["fdp"].items()) {
+std::map<FdpId, std::uint32_t> read_fdp_vertices(const JsonField& object) {
+    std::map<FdpId, std::uint32_t> out;
+    for (const auto& [key, value] : object.members("an object of \"group.index\": vertex")) {
         const auto id = FdpId::parse(key);
         if (!id) {
-            throw_input(path + ": \"" + key + "\" is not an MPEG-4 feature point");
+            value.fail("is not an MPEG-4 feature point");
         }
-        if (!value.is_number_integer() || value.get<long long>() < 0 ||
-            value.get<long long>() > 0xffffffffLL) {
-            throw_input(path + ": feature point " + key +
-                        " must be a non-negative integer vertex index");
-        }
-        file.fdp_vertex[*id] = static_cast<std::uint32_t>(value.get<long long>());
+        out[*id] = static_cast<std::uint32_t>(value.integer_in(0, 0xffffffffLL));
     }
+    return out;
+}
+
+FdpFile read_fdp_file(const std::string& path, std::size_t vertex_count) {
+    const JsonDocument doc = JsonDocument::read(path);
+    const JsonField root = doc.root();
+    expect_header(root, "quadface.fdp", 1);
+    FdpFile file;
+    if (const auto head = root.find("head")) {
+        file.head = head->string(true);
+    }
+    if (const auto ears = root.find("ears")) {
+        file.ears = ears->boolean();
+    }
+    file.fdp_vertex = read_fdp_vertices(root.at("fdp"));
     validate_fdps(file.fdp_vertex, file.ears, vertex_count, path);
     return file;
 }

@@ -6,7 +6,8 @@
 #include "quadface/head.hpp"
 
 #include "head/vertex_attributes.hpp"
-#include "io/json_file.hpp"
+#include "head/fdp_vertices.hpp"
+#include "io/json_reader.hpp"
 
 #include <tiny_gltf.h>
 
@@ -171,27 +172,13 @@ struct GlbReader {
     }
 };
 
-glm::dvec3 read_vec3(const nlohmann::json& j, const std::string& where) {
-    if (!j.is_array() || j.size() != 3) {
-        throw_input(where + " must be an array of 3 numbers");
+double read_positive(const JsonField& object, std::string_view key) {
+    const JsonField field = object.at(key);
+    const double value = field.number();
+    if (value <= 0.0) {
+        field.fail("must be a positive number");
     }
-    glm::dvec3 v;
-    for (int k = 0; k < 3; ++k) {
-        const auto& c = j[static_cast<std::size_t>(k)];
-        if (!c.is_number() || !std::isfinite(c.get<double>())) {
-            throw_input(where + " must be an array of 3 finite numbers");
-        }
-        v[k] = c.get<double>();
-    }
-    return v;
-}
-
-double read_positive(const nlohmann::json& obj, const char* key, const std::string& where) {
-    if (!obj.contains(key) || !obj[key].is_number() || !std::isfinite(obj[key].get<double>()) ||
-        obj[key].get<double>() <= 0.0) {
-        throw_input(where + "." + key + " must be a positive number");
-    }
-    return obj[key].get<double>();
+    return value;
 }
 
 } // namespace
@@ -323,24 +310,12 @@ HeadAsset load_head(const std::string& dir) {
         throw_input(json_file + ": head description not found (is " + dir +
                     " a head directory made by 'quadface import'?)");
     }
-    const nlohmann::json doc = read_json_file(json_file);
-    // Not doc.value(): it throws nlohmann's type_error when "schema" is not a string.
-    if (!doc.is_object() || !doc.contains("schema") || doc["schema"] != "quadface.head") {
-        throw_input(json_file + ": \"schema\" must be \"quadface.head\"");
-    }
-    if (!doc.contains("version") || !doc["version"].is_number_integer() ||
-        doc["version"].get<int>() != head_schema_version) {
-        throw_input(json_file + ": \"version\" must be " + std::to_string(head_schema_version));
-    }
+    const JsonDocument json_doc = JsonDocument::read(json_file);
+    const JsonField doc = json_doc.root();
+    expect_header(doc, "quadface.head", head_schema_version);
     HeadAsset head;
-    if (!doc.contains("name") || !doc["name"].is_string()) {
-        throw_input(json_file + ": \"name\" must be a string");
-    }
-    head.name = doc["name"].get<std::string>();
-    if (!doc.contains("vertex_count") || !doc["vertex_count"].is_number_unsigned()) {
-        throw_input(json_file + ": \"vertex_count\" must be a non-negative integer");
-    }
-    const auto n = doc["vertex_count"].get<std::size_t>();
+    head.name = doc.at("name").string(true);
+    const auto n = static_cast<std::size_t>(doc.at("vertex_count").integer_in(0, 0xffffffffLL));
 
     tinygltf::Model model;
     tinygltf::TinyGLTF gltf;
@@ -410,40 +385,20 @@ HeadAsset load_head(const std::string& dir) {
             }
         }
     }
-    if (doc.contains("triangle_count") &&
-        (!doc["triangle_count"].is_number_unsigned() ||
-         doc["triangle_count"].get<std::size_t>() != mesh.triangle_count())) {
-        throw_input(json_file + ": \"triangle_count\" does not match " + glb_file);
+    if (const auto triangles = doc.find("triangle_count");
+        triangles && triangles->integer_in(0, 0xffffffffLL) !=
+                         static_cast<long long>(mesh.triangle_count())) {
+        triangles->fail("does not match " + glb_file);
     }
-
-    if (doc.contains("ears") && !doc["ears"].is_boolean()) {
-        throw_input(json_file + ": \"ears\" must be true or false");
+    if (const auto ears = doc.find("ears")) {
+        head.has_ears = ears->boolean();
     }
-    head.has_ears = doc.contains("ears") && doc["ears"].get<bool>();
-    if (doc.contains("provenance")) {
-        if (!doc["provenance"].is_object()) {
-            throw_input(json_file + ": \"provenance\" must be an object of strings");
-        }
-        for (const auto& [k, v] : doc["provenance"].items()) {
-            if (!v.is_string()) {
-                throw_input(json_file + ": provenance." + k + " must be a string");
-            }
-            head.provenance[k] = v.get<std::string>();
+    if (const auto provenance = doc.find("provenance")) {
+        for (const auto& [k, v] : provenance->members("an object of strings")) {
+            head.provenance[k] = v.string(true);
         }
     }
-    if (!doc.contains("fdp") || !doc["fdp"].is_object()) {
-        throw_input(json_file + ": \"fdp\" must be an object");
-    }
-    for (const auto& [key, value] : doc["fdp"].items()) {
-        const auto id = FdpId::parse(key);
-        if (!id) {
-            throw_input(json_file + ": \"" + key + "\" is not an MPEG-4 feature point");
-        }
-        if (!value.is_number_unsigned() || value.get<std::uint64_t>() > 0xffffffffULL) {
-            throw_input(json_file + ": feature point " + key + " must be a vertex index");
-        }
-        head.fdp_vertex[*id] = value.get<std::uint32_t>();
-    }
+    head.fdp_vertex = read_fdp_vertices(doc.at("fdp"));
     if (head.fdp_vertex.empty()) {
         return head; // a bare mesh (imported without feature points)
     }
@@ -451,40 +406,27 @@ HeadAsset load_head(const std::string& dir) {
     for (const auto& [id, v] : head.fdp_vertex) {
         head.fdp_positions[id] = glm::dvec3(mesh.positions[v]);
     }
-    if (!doc.contains("derived") || !doc["derived"].is_object()) {
-        throw_input(json_file + ": \"derived\" is missing (re-run 'quadface import')");
+    if (!doc.has("derived")) {
+        doc.fail("has no \"derived\" block (re-run 'quadface import')");
     }
-    const auto& d = doc["derived"];
-    const std::string dw = json_file + ": derived";
-    if (!d.contains("fapu") || !d["fapu"].is_object()) {
-        throw_input(dw + ".fapu is missing");
-    }
-    head.fapu.irisd0 = read_positive(d["fapu"], "irisd0", dw + ".fapu");
-    head.fapu.es0 = read_positive(d["fapu"], "es0", dw + ".fapu");
-    head.fapu.ens0 = read_positive(d["fapu"], "ens0", dw + ".fapu");
-    head.fapu.mns0 = read_positive(d["fapu"], "mns0", dw + ".fapu");
-    head.fapu.mw0 = read_positive(d["fapu"], "mw0", dw + ".fapu");
-    if (!d.contains("frame") || !d["frame"].is_object() || !d.contains("rigid") ||
-        !d["rigid"].is_object()) {
-        throw_input(dw + ".frame or .rigid is missing");
-    }
-    const auto& f = d["frame"];
-    const auto at = [&](const nlohmann::json& o, const char* key, const std::string& where) {
-        if (!o.contains(key)) {
-            throw_input(where + "." + key + " is missing");
-        }
-        return read_vec3(o[key], where + "." + key);
-    };
-    head.frame.origin = at(f, "origin", dw + ".frame");
-    head.frame.x_axis = at(f, "x_axis", dw + ".frame");
-    head.frame.y_axis = at(f, "y_axis", dw + ".frame");
-    head.frame.z_axis = at(f, "z_axis", dw + ".frame");
-    head.frame.scale = read_positive(f, "scale", dw + ".frame");
-    const auto& rg = d["rigid"];
-    head.rigid.jaw_pivot = glm::vec3(at(rg, "jaw_pivot", dw + ".rigid"));
-    head.rigid.eye_centre[0] = glm::vec3(at(rg, "eye_centre_left", dw + ".rigid"));
-    head.rigid.eye_centre[1] = glm::vec3(at(rg, "eye_centre_right", dw + ".rigid"));
-    head.rigid.head_pivot = glm::vec3(at(rg, "head_pivot", dw + ".rigid"));
+    const JsonField derived = doc.at("derived");
+    const JsonField fapu = derived.at("fapu");
+    head.fapu.irisd0 = read_positive(fapu, "irisd0");
+    head.fapu.es0 = read_positive(fapu, "es0");
+    head.fapu.ens0 = read_positive(fapu, "ens0");
+    head.fapu.mns0 = read_positive(fapu, "mns0");
+    head.fapu.mw0 = read_positive(fapu, "mw0");
+    const JsonField frame = derived.at("frame");
+    head.frame.origin = frame.at("origin").vec3();
+    head.frame.x_axis = frame.at("x_axis").vec3();
+    head.frame.y_axis = frame.at("y_axis").vec3();
+    head.frame.z_axis = frame.at("z_axis").vec3();
+    head.frame.scale = read_positive(frame, "scale");
+    const JsonField rigid = derived.at("rigid");
+    head.rigid.jaw_pivot = glm::vec3(rigid.at("jaw_pivot").vec3());
+    head.rigid.eye_centre[0] = glm::vec3(rigid.at("eye_centre_left").vec3());
+    head.rigid.eye_centre[1] = glm::vec3(rigid.at("eye_centre_right").vec3());
+    head.rigid.head_pivot = glm::vec3(rigid.at("head_pivot").vec3());
 
     read_rows(true);
     for (std::size_t i = 0; i < n; ++i) {

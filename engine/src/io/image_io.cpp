@@ -1,5 +1,7 @@
 #include "quadface/image_io.hpp"
 
+#include "concurrency/thread_pool.hpp"
+
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
 #include "extension.hpp"
@@ -10,6 +12,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <thread>
 
 namespace quadface {
 namespace fs = std::filesystem;
@@ -188,100 +195,105 @@ ImageRGBA8 read_image(const fs::path& path) {
     return image;
 }
 
+struct ImageWritePool::State {
+    struct Job {
+        fs::path path;
+        ImageRGBA8 image;
+    };
+    ImageWriteOptions options;
+    std::size_t capacity = 0;
+    unsigned max_writers = 1;
+    mutable std::mutex mutex;
+    std::condition_variable has_room;
+    std::condition_variable idle;
+    std::deque<Job> queue;
+    unsigned writers = 0; ///< pool tasks posted and not yet finished
+    std::size_t running = 0;
+    std::size_t written = 0;
+    std::exception_ptr failure;
+
+    /// A pool task: writes queued images until the queue is empty.
+    static void drain(const std::shared_ptr<State>& state) {
+        std::unique_lock lock(state->mutex);
+        while (!state->queue.empty()) {
+            Job job = std::move(state->queue.front());
+            state->queue.pop_front();
+            ++state->running;
+            lock.unlock();
+            state->has_room.notify_one();
+            std::exception_ptr error;
+            try {
+                write_image(job.path, job.image, state->options);
+            } catch (...) {
+                error = std::current_exception();
+            }
+            lock.lock();
+            --state->running;
+            if (error) {
+                if (!state->failure) {
+                    state->failure = error;
+                }
+                state->queue.clear(); // a failed sequence is not worth finishing
+            } else {
+                ++state->written;
+            }
+            state->has_room.notify_all();
+        }
+        --state->writers;
+        state->idle.notify_all();
+    }
+};
+
 ImageWritePool::ImageWritePool(unsigned threads, std::size_t queue_capacity,
                                ImageWriteOptions options)
-    : options_(options) {
+    : state_(std::make_shared<State>()) {
     if (threads == 0) {
         const unsigned hw = std::thread::hardware_concurrency();
         threads = hw > 1 ? hw - 1 : 1;
     }
-    capacity_ = queue_capacity == 0 ? 2 * static_cast<std::size_t>(threads) : queue_capacity;
-    workers_.reserve(threads);
-    for (unsigned i = 0; i < threads; ++i) {
-        workers_.emplace_back([this] { work(); });
-    }
+    threads_ = threads;
+    state_->options = options;
+    state_->max_writers = threads;
+    state_->capacity = queue_capacity == 0 ? 2 * static_cast<std::size_t>(threads) : queue_capacity;
 }
 
-ImageWritePool::~ImageWritePool() {
-    cancel();
-    {
-        std::lock_guard lock(mutex_);
-        stopping_ = true;
-    }
-    has_work_.notify_all();
-    for (auto& worker : workers_) {
-        worker.join();
-    }
-}
-
-void ImageWritePool::rethrow_if_failed_locked() {
-    if (failure_) {
-        std::rethrow_exception(failure_);
-    }
-}
+ImageWritePool::~ImageWritePool() { cancel(); }
 
 void ImageWritePool::submit(fs::path path, ImageRGBA8 image) {
-    std::unique_lock lock(mutex_);
-    has_room_.wait(lock, [&] { return queue_.size() < capacity_ || failure_ != nullptr; });
-    rethrow_if_failed_locked();
-    queue_.push_back({std::move(path), std::move(image)});
-    lock.unlock();
-    has_work_.notify_one();
+    State& s = *state_;
+    std::unique_lock lock(s.mutex);
+    s.has_room.wait(lock, [&] { return s.queue.size() < s.capacity || s.failure != nullptr; });
+    if (s.failure) {
+        std::rethrow_exception(s.failure);
+    }
+    s.queue.push_back({std::move(path), std::move(image)});
+    if (s.writers < s.max_writers) {
+        ++s.writers;
+        lock.unlock();
+        ThreadPool::shared().post([state = state_] { State::drain(state); });
+    }
 }
 
 void ImageWritePool::finish() {
-    std::unique_lock lock(mutex_);
-    idle_.wait(lock, [&] { return queue_.empty() && running_ == 0; });
-    rethrow_if_failed_locked();
+    State& s = *state_;
+    std::unique_lock lock(s.mutex);
+    s.idle.wait(lock, [&] { return s.queue.empty() && s.writers == 0; });
+    if (s.failure) {
+        std::rethrow_exception(s.failure);
+    }
 }
 
 void ImageWritePool::cancel() noexcept {
-    std::unique_lock lock(mutex_);
-    queue_.clear();
-    has_room_.notify_all();
-    idle_.wait(lock, [&] { return running_ == 0; });
+    State& s = *state_;
+    std::unique_lock lock(s.mutex);
+    s.queue.clear();
+    s.has_room.notify_all();
+    s.idle.wait(lock, [&] { return s.running == 0; });
 }
 
 std::size_t ImageWritePool::written() const {
-    std::lock_guard lock(mutex_);
-    return written_;
-}
-
-void ImageWritePool::work() {
-    for (;;) {
-        Job job;
-        {
-            std::unique_lock lock(mutex_);
-            has_work_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
-            if (queue_.empty()) {
-                return;
-            }
-            job = std::move(queue_.front());
-            queue_.pop_front();
-            ++running_;
-        }
-        has_room_.notify_one();
-        std::exception_ptr error;
-        try {
-            write_image(job.path, job.image, options_);
-        } catch (...) {
-            error = std::current_exception();
-        }
-        {
-            std::lock_guard lock(mutex_);
-            --running_;
-            if (error) {
-                if (!failure_) {
-                    failure_ = error;
-                }
-                queue_.clear(); // a failed sequence is not worth finishing
-            } else {
-                ++written_;
-            }
-        }
-        has_room_.notify_all();
-        idle_.notify_all();
-    }
+    std::lock_guard lock(state_->mutex);
+    return state_->written;
 }
 
 } // namespace quadface

@@ -1,12 +1,11 @@
 // Correspondence files for fitting (schema "quadface.correspondences", version 1; documented in
 // docs/formats.md "Correspondence files").
-#include "io/json_file.hpp"
+#include "io/json_reader.hpp"
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
 #include "quadface/landmarks.hpp"
 
 #include <glm/geometric.hpp>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -15,48 +14,34 @@ namespace quadface {
 
 namespace {
 
-using nlohmann::json;
-
 constexpr int correspondence_schema_version = 1;
 // Coordinates beyond this are not positions on a face in any unit a head is modelled in.
 constexpr double max_coordinate = 1e7;
 
-struct Ctx {
-    std::string_view source;
-    [[noreturn]] void fail(const std::string& field, const std::string& problem) const {
-        throw_input(std::string(source) + ": " + field + ": " + problem);
-    }
-};
-
-void only_keys(const json& object, std::initializer_list<std::string_view> keys, const Ctx& ctx,
-               const std::string& field) {
-    for (const auto& [key, value] : object.items()) {
-        if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
-            ctx.fail(field.empty() ? key : field + "." + key, "unknown key");
-        }
-    }
-}
-
-double finite_number(const json& value, const Ctx& ctx, const std::string& field) {
-    if (!value.is_number()) {
-        ctx.fail(field, "must be a number");
-    }
-    const double v = value.get<double>();
-    if (!std::isfinite(v) || std::fabs(v) > max_coordinate) {
-        ctx.fail(field, "is not a finite number of at most 1e7");
+double coordinate(const JsonField& field) {
+    const double v = field.number();
+    if (std::fabs(v) > max_coordinate) {
+        field.fail("is not a finite number of at most 1e7");
     }
     return v;
 }
 
-glm::dvec3 vector_of(const json& value, std::size_t size, const Ctx& ctx,
-                     const std::string& field) {
-    if (!value.is_array() || value.size() != size) {
-        ctx.fail(field, "must be an array of " + std::to_string(size) + " numbers");
+glm::dvec3 vector_of(const JsonField& field, std::size_t size) {
+    if (!field.json().is_array() || field.json().size() != size) {
+        field.fail("must be an array of " + std::to_string(size) + " numbers");
     }
+    const auto components = field.elements(size, size);
     glm::dvec3 v{0.0};
     for (std::size_t i = 0; i < size; ++i) {
-        v[static_cast<glm::length_t>(i)] =
-            finite_number(value[i], ctx, field + "[" + std::to_string(i) + "]");
+        v[static_cast<glm::length_t>(i)] = coordinate(components[i]);
+    }
+    return v;
+}
+
+double non_negative(const JsonField& field) {
+    const double v = coordinate(field);
+    if (v < 0.0) {
+        field.fail("must be >= 0");
     }
     return v;
 }
@@ -71,173 +56,139 @@ struct ModelFrame {
     }
 };
 
-ModelFrame read_frame(const json& frame, const Ctx& ctx) {
-    if (!frame.is_object()) {
-        ctx.fail("frame", "must be an object");
-    }
+ModelFrame read_frame(const JsonField& frame) {
     ModelFrame f;
-    if (frame.contains("left_pupil") || frame.contains("right_pupil")) {
-        only_keys(frame, {"left_pupil", "right_pupil"}, ctx, "frame");
-        if (!frame.contains("left_pupil") || !frame.contains("right_pupil")) {
-            ctx.fail("frame", "needs both left_pupil and right_pupil (FDP 3.5 and 3.6)");
+    if (frame.has("left_pupil") || frame.has("right_pupil")) {
+        frame.only_keys({"left_pupil", "right_pupil"});
+        if (!frame.has("left_pupil") || !frame.has("right_pupil")) {
+            frame.fail("needs both left_pupil and right_pupil (FDP 3.5 and 3.6)");
         }
-        const glm::dvec3 left = vector_of(frame["left_pupil"], 3, ctx, "frame.left_pupil");
-        const glm::dvec3 right = vector_of(frame["right_pupil"], 3, ctx, "frame.right_pupil");
+        const glm::dvec3 left = vector_of(frame.at("left_pupil"), 3);
+        const glm::dvec3 right = vector_of(frame.at("right_pupil"), 3);
         // DESIGN.md face frame: origin between the pupils, x towards the face's left, y up
         // (the model's +y made orthogonal to x), unit = pupil distance.
         const glm::dvec3 d = left - right;
         f.scale = glm::length(d);
         if (!(f.scale > 0.0)) {
-            ctx.fail("frame", "left_pupil and right_pupil coincide");
+            frame.fail("has left_pupil and right_pupil at the same place");
         }
         f.x = d / f.scale;
         const glm::dvec3 up = glm::dvec3{0, 1, 0} - f.x.y * f.x;
         if (glm::length(up) < 1e-6) {
-            ctx.fail("frame", "the pupil line is vertical: no up direction");
+            frame.fail("has a vertical pupil line: no up direction");
         }
         f.y = glm::normalize(up);
         f.origin = 0.5 * (left + right);
         return f;
     }
-    only_keys(frame, {"origin", "x_axis", "y_axis", "scale"}, ctx, "frame");
+    frame.only_keys({"origin", "x_axis", "y_axis", "scale"});
     for (const char* key : {"origin", "x_axis", "y_axis", "scale"}) {
-        if (!frame.contains(key)) {
-            ctx.fail(std::string("frame.") + key,
-                     "is missing (give origin, x_axis, y_axis, scale, or left_pupil and "
-                     "right_pupil)");
+        if (!frame.has(key)) {
+            frame.fail(std::string("needs ") + key +
+                       " (give origin, x_axis, y_axis, scale, or left_pupil and right_pupil)");
         }
     }
-    f.origin = vector_of(frame["origin"], 3, ctx, "frame.origin");
-    f.x = vector_of(frame["x_axis"], 3, ctx, "frame.x_axis");
-    f.y = vector_of(frame["y_axis"], 3, ctx, "frame.y_axis");
-    f.scale = finite_number(frame["scale"], ctx, "frame.scale");
+    f.origin = vector_of(frame.at("origin"), 3);
+    f.x = vector_of(frame.at("x_axis"), 3);
+    f.y = vector_of(frame.at("y_axis"), 3);
+    f.scale = coordinate(frame.at("scale"));
     if (!(f.scale > 0.0)) {
-        ctx.fail("frame.scale", "must be > 0");
+        frame.at("scale").fail("must be > 0");
     }
     if (std::fabs(glm::length(f.x) - 1.0) > 1e-6 || std::fabs(glm::length(f.y) - 1.0) > 1e-6 ||
         std::fabs(glm::dot(f.x, f.y)) > 1e-6) {
-        ctx.fail("frame", "x_axis and y_axis must be orthogonal unit vectors");
+        frame.fail("needs x_axis and y_axis to be orthogonal unit vectors");
     }
     return f;
+}
+
+void read_membership(const JsonField& p, Correspondence& c, std::string& label) {
+    const int membership =
+        (p.has("fdp") ? 1 : 0) + (p.has("region") ? 1 : 0) + (p.has("regions") ? 1 : 0);
+    if (membership != 1) {
+        p.fail("needs exactly one of \"fdp\", \"region\" or \"regions\"");
+    }
+    if (const auto fdp = p.find("fdp")) {
+        if (!fdp->json().is_string()) {
+            fdp->fail("must be a string such as \"4.1\"");
+        }
+        const std::string text_id = fdp->string(true);
+        const auto id = FdpId::parse(text_id);
+        if (!id) {
+            fdp->fail("names an unknown FDP '" + text_id + "'");
+        }
+        const auto regions = regions_of_fdp(*id);
+        if (regions.empty()) {
+            fdp->fail("FDP " + text_id + " belongs to no region; give \"region\" instead");
+        }
+        for (const Region r : regions) {
+            c.region_weights[region_index(r)] = 1.0;
+        }
+        label += " (" + text_id + ")";
+    } else if (const auto region = p.find("region")) {
+        const std::string name = region->string(true);
+        const auto r = region_from_name(name);
+        if (!r) {
+            region->fail("names an unknown region '" + name + "'");
+        }
+        c.region_weights[region_index(*r)] = 1.0;
+    } else {
+        const JsonField regions = p.at("regions");
+        const auto members = regions.members("an object of region weights");
+        if (members.empty()) {
+            regions.fail("must be an object of region weights");
+        }
+        for (const auto& [name, weight] : members) {
+            const auto r = region_from_name(name);
+            if (!r) {
+                weight.fail("is an unknown region");
+            }
+            c.region_weights[region_index(*r)] = non_negative(weight);
+        }
+    }
 }
 
 } // namespace
 
 CorrespondenceSet parse_correspondences(std::string_view text, std::string_view source) {
-    const Ctx ctx{source};
-    const json doc = parse_json_text(text, source);
-    if (!doc.is_object()) {
-        ctx.fail("document", "must be an object");
-    }
-    only_keys(doc, {"schema", "version", "expression", "space", "frame", "points"}, ctx, "");
-    if (!doc.contains("schema") || doc["schema"] != "quadface.correspondences") {
-        ctx.fail("schema", "must be \"quadface.correspondences\"");
-    }
-    if (!doc.contains("version") || !doc["version"].is_number_integer() ||
-        doc["version"].get<long long>() != correspondence_schema_version) {
-        ctx.fail("version", "must be 1");
-    }
+    const JsonDocument json_doc = JsonDocument::parse(text, std::string(source));
+    const JsonField doc = json_doc.root();
+    doc.only_keys({"schema", "version", "expression", "space", "frame", "points"});
+    expect_header(doc, "quadface.correspondences", correspondence_schema_version);
     CorrespondenceSet set;
     set.source = std::string(source);
-    if (doc.contains("expression")) {
-        if (!doc["expression"].is_string() || doc["expression"].get<std::string>().empty()) {
-            ctx.fail("expression", "must be a non-empty string");
-        }
-        set.expression = doc["expression"].get<std::string>();
+    if (const auto expression = doc.find("expression")) {
+        set.expression = expression->string();
     }
     std::string space = "face";
-    if (doc.contains("space")) {
-        if (!doc["space"].is_string() || (doc["space"] != "face" && doc["space"] != "model")) {
-            ctx.fail("space", "must be \"face\" or \"model\"");
+    if (const auto space_field = doc.find("space")) {
+        space = space_field->string(true);
+        if (space != "face" && space != "model") {
+            space_field->fail("must be \"face\" or \"model\"");
         }
-        space = doc["space"].get<std::string>();
     }
     const bool model = space == "model";
     ModelFrame frame;
     if (model) {
-        if (!doc.contains("frame")) {
-            ctx.fail("frame", "is required when space is \"model\"");
+        if (!doc.has("frame")) {
+            doc.at("frame").fail("is required when space is \"model\"");
         }
-        frame = read_frame(doc["frame"], ctx);
-    } else if (doc.contains("frame")) {
-        ctx.fail("frame", "is only meaningful with \"space\": \"model\"");
+        frame = read_frame(doc.at("frame"));
+    } else if (doc.has("frame")) {
+        doc.at("frame").fail("is only meaningful with \"space\": \"model\"");
     }
-    if (!doc.contains("points") || !doc["points"].is_array() || doc["points"].empty()) {
-        ctx.fail("points", "is missing or not a non-empty array");
-    }
-    const json& points = doc["points"];
-    for (std::size_t i = 0; i < points.size(); ++i) {
-        const std::string field = "points[" + std::to_string(i) + "]";
-        const json& p = points[i];
-        if (!p.is_object()) {
-            ctx.fail(field, "must be an object");
-        }
-        only_keys(p, {"fdp", "region", "regions", "neutral", "expressive", "weight"}, ctx, field);
+    for (const JsonField& p : doc.at("points").elements(1)) {
+        p.only_keys({"fdp", "region", "regions", "neutral", "expressive", "weight"});
         Correspondence c;
-        std::string label = std::string(source) + ": " + field;
-        const int membership = (p.contains("fdp") ? 1 : 0) + (p.contains("region") ? 1 : 0) +
-                               (p.contains("regions") ? 1 : 0);
-        if (membership != 1) {
-            ctx.fail(field, "needs exactly one of \"fdp\", \"region\" or \"regions\"");
-        }
-        if (p.contains("fdp")) {
-            if (!p["fdp"].is_string()) {
-                ctx.fail(field + ".fdp", "must be a string such as \"4.1\"");
-            }
-            const std::string text_id = p["fdp"].get<std::string>();
-            const auto id = FdpId::parse(text_id);
-            if (!id) {
-                ctx.fail(field + ".fdp", "unknown FDP '" + text_id + "'");
-            }
-            const auto regions = regions_of_fdp(*id);
-            if (regions.empty()) {
-                ctx.fail(field + ".fdp",
-                         "FDP " + text_id + " belongs to no region; give \"region\" instead");
-            }
-            for (const Region r : regions) {
-                c.region_weights[region_index(r)] = 1.0;
-            }
-            label += " (" + text_id + ")";
-        } else if (p.contains("region")) {
-            if (!p["region"].is_string()) {
-                ctx.fail(field + ".region", "must be a region name");
-            }
-            const auto r = region_from_name(p["region"].get<std::string>());
-            if (!r) {
-                ctx.fail(field + ".region",
-                         "unknown region '" + p["region"].get<std::string>() + "'");
-            }
-            c.region_weights[region_index(*r)] = 1.0;
-        } else {
-            const json& regions = p["regions"];
-            if (!regions.is_object() || regions.empty()) {
-                ctx.fail(field + ".regions", "must be an object of region weights");
-            }
-            for (const auto& [name, weight] : regions.items()) {
-                const auto r = region_from_name(name);
-                if (!r) {
-                    ctx.fail(field + ".regions." + name, "unknown region");
-                }
-                const double w = finite_number(weight, ctx, field + ".regions." + name);
-                if (w < 0.0) {
-                    ctx.fail(field + ".regions." + name, "must be >= 0");
-                }
-                c.region_weights[region_index(*r)] = w;
-            }
-        }
+        std::string label = std::string(source) + ": " + p.path();
+        read_membership(p, c, label);
         for (const char* key : {"neutral", "expressive"}) {
-            if (!p.contains(key)) {
-                ctx.fail(field + "." + key, "is missing");
-            }
-            const glm::dvec3 v = vector_of(p[key], model ? 3 : 2, ctx, field + "." + key);
+            const glm::dvec3 v = vector_of(p.at(key), model ? 3 : 2);
             const glm::dvec2 face = model ? frame.to_face(v) : glm::dvec2{v.x, v.y};
             (std::string_view(key) == "neutral" ? c.neutral : c.expressive) = face;
         }
-        if (p.contains("weight")) {
-            c.weight = finite_number(p["weight"], ctx, field + ".weight");
-            if (c.weight < 0.0) {
-                ctx.fail(field + ".weight", "must be >= 0");
-            }
+        if (const auto weight = p.find("weight")) {
+            c.weight = non_negative(*weight);
         }
         c.label = std::move(label);
         set.points.push_back(std::move(c));

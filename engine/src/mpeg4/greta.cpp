@@ -2,57 +2,27 @@
 
 #include "mpeg4/number_key.hpp"
 
-#include "io/json_file.hpp"
 #include "quadface/error.hpp"
 
-#include <cmath>
 #include <vector>
 
 namespace quadface {
-using nlohmann::json;
-
 namespace {
 
 using mpeg4_detail::parse_number_key;
 
-double finite_number(const json& value, const std::string& where) {
-    if (!value.is_number() || !std::isfinite(value.get<double>())) {
-        throw_input(where + " must be a finite number");
-    }
-    return value.get<double>();
-}
-
-const json& object_field(const json& doc, const char* key, const std::string& where) {
-    if (!doc.is_object() || !doc.contains(key) || !doc[key].is_object()) {
-        throw_input(where + ": " + key + " is missing or not an object");
-    }
-    return doc[key];
-}
-
-void check_schema(const json& doc, const char* schema, const std::string& path) {
-    // Not doc.value(): it throws nlohmann's type_error when "schema" is not a string.
-    if (!doc.is_object() || !doc.contains("schema") || doc["schema"] != schema) {
-        throw_input(path + ": schema must be \"" + schema + "\"");
-    }
-    if (!doc.contains("version") || doc["version"] != 1) {
-        throw_input(path + ": version is missing or not supported (expected 1)");
-    }
-}
-
 // AU -> FAP values of an "action_units" object into `library`; an AU already there is an error,
 // so an addition can never silently replace Greta's own value.
-void read_action_units(const json& doc, const std::string& path, GretaLibrary& library) {
-    for (const auto& [au_key, au] : object_field(doc, "action_units", path).items()) {
-        const std::string where = path + ": action_units." + au_key;
-        const int au_number = parse_number_key(au_key, where, 1, 99);
+void read_action_units(const JsonField& doc, GretaLibrary& library) {
+    for (const auto& [au_key, au] : doc.at("action_units").members()) {
+        const int au_number = parse_number_key(au_key, au, 1, 99);
         if (library.action_units.count(au_number) != 0) {
-            throw_input(where + ": AU" + au_key + " is already defined");
+            au.fail("is already defined (AU" + au_key + ")");
         }
         auto& faps = library.action_units[au_number];
-        for (const auto& [fap_key, value] : object_field(au, "faps", where).items()) {
-            const std::string fap_where = where + ".faps." + fap_key;
-            const int fap = parse_number_key(fap_key, fap_where, 1, static_cast<int>(fap_count));
-            faps[fap] = finite_number(value, fap_where);
+        for (const auto& [fap_key, value] : au.at("faps").members()) {
+            const int fap = parse_number_key(fap_key, value, 1, static_cast<int>(fap_count));
+            faps[fap] = value.number();
         }
     }
 }
@@ -62,32 +32,25 @@ void read_action_units(const json& doc, const std::string& path, GretaLibrary& l
 GretaLibrary load_greta_library(const std::string& aulibrary_path,
                                 const std::string& facelibrary_path) {
     GretaLibrary library;
-    const json aus = read_json_file(aulibrary_path);
-    check_schema(aus, "quadface.greta-aulibrary", aulibrary_path);
-    read_action_units(aus, aulibrary_path, library);
-    const json faces = read_json_file(facelibrary_path);
-    check_schema(faces, "quadface.greta-facelibrary", facelibrary_path);
-    for (const auto& [name, expression] :
-         object_field(faces, "expressions", facelibrary_path).items()) {
-        const std::string where = facelibrary_path + ": expressions." + name;
+    const JsonDocument aus = JsonDocument::read(aulibrary_path);
+    expect_header(aus.root(), "quadface.greta-aulibrary", 1);
+    read_action_units(aus.root(), library);
+    const JsonDocument faces = JsonDocument::read(facelibrary_path);
+    expect_header(faces.root(), "quadface.greta-facelibrary", 1);
+    for (const auto& [name, expression] : faces.root().at("expressions").members()) {
         auto& intensities = library.expressions[name];
-        for (const auto& [au_key, value] : object_field(expression, "action_units", where).items()) {
-            const std::string au_where = where + ".action_units." + au_key;
-            const int au = parse_number_key(au_key, au_where, 1, 99);
-            const double intensity = finite_number(value, au_where);
-            if (intensity < 0.0 || intensity > 1.0) {
-                throw_input(au_where + ": intensity must be in [0, 1]");
-            }
-            intensities[au] = intensity;
+        for (const auto& [au_key, value] : expression.at("action_units").members()) {
+            const int au = parse_number_key(au_key, value, 1, 99);
+            intensities[au] = value.number_in(0.0, 1.0);
         }
     }
     return library;
 }
 
 void add_action_units(GretaLibrary& library, const std::string& path) {
-    const json doc = read_json_file(path);
-    check_schema(doc, "quadface.au-faps", path);
-    read_action_units(doc, path, library);
+    const JsonDocument doc = JsonDocument::read(path);
+    expect_header(doc.root(), "quadface.au-faps", 1);
+    read_action_units(doc.root(), library);
 }
 
 FapFrame combine_action_units(const GretaLibrary& library, const std::map<int, double>& intensities,

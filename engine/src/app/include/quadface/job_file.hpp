@@ -59,8 +59,4 @@ using JobSpecLookup =
 JobFile parse_job_file(std::string_view text, std::string_view source, const JobSpecLookup& specs,
                        const std::vector<std::string>& job_types);
 
-/// The 1-based line of each top-level key of a JSON object text, in order of appearance.
-/// `text` must be valid JSON (parse it first).
-std::vector<std::pair<std::string, std::size_t>> top_level_key_lines(std::string_view text);
-
 } // namespace quadface
