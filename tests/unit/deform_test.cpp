@@ -147,6 +147,44 @@ TEST(Deform, JawOpensDownAboutItsPivot) {
     EXPECT_GT(full, 5);
 }
 
+// Issue 14: thrust_jaw slides the mandible forward by value × MNS; shift_jaw swings it about the
+// vertical axis through the joint so the chin (2.1) moves value × MW to the face's right; skin
+// with jaw weight 0 stays put. Before, both FAPs moved nothing.
+TEST(Deform, JawThrustsForwardAndShiftsSidewaysAboutItsPivot) {
+    const auto head = make_synthetic_head();
+    const auto mesh = qf::make_deform_mesh(head);
+    ASSERT_GT(mesh.jaw_reach, 0.0);
+    const auto& f = head.frame;
+    const glm::dvec3 pivot = head.rigid.jaw_pivot;
+    qf::FapFrame thrust, shift;
+    set_fap(thrust, 14, 300.0);
+    set_fap(shift, 15, 200.0);
+    const auto pushed = run(mesh, qf::Fdt::neutral(), thrust);
+    const auto swung = run(mesh, qf::Fdt::neutral(), shift);
+    const double forward = 300.0 * head.fapu.mns0 / 1024;
+    const double turn = -200.0 * head.fapu.mw0 / 1024 / mesh.jaw_reach;
+    int full = 0;
+    for (std::size_t v = 0; v < mesh.vertex_count; ++v) {
+        const glm::dvec3 p(head.mesh.positions[v]);
+        const double w = head.rigid.jaw_weight[v];
+        if (w == 0.0) {
+            ASSERT_EQ(at(pushed, v), p) << v;
+            ASSERT_EQ(at(swung, v), p) << v;
+        } else if (w == 1.0) {
+            ++full;
+            const glm::dvec3 moved = at(pushed, v) - p;
+            EXPECT_NEAR(glm::dot(moved, f.z_axis), forward, 1e-5);
+            EXPECT_NEAR(glm::length(moved), forward, 1e-5);
+            const glm::dvec3 a = p - pivot, b = at(swung, v) - pivot;
+            EXPECT_NEAR(glm::dot(b, f.y_axis), glm::dot(a, f.y_axis), 1e-5); // height kept
+            const double ax = glm::dot(a, f.x_axis), az = glm::dot(a, f.z_axis);
+            const double bx = glm::dot(b, f.x_axis), bz = glm::dot(b, f.z_axis);
+            EXPECT_NEAR(std::atan2(az * bx - ax * bz, ax * bx + az * bz), turn, 1e-5);
+        }
+    }
+    EXPECT_GT(full, 5);
+}
+
 TEST(Deform, EyesTurnAboutTheirCentres) {
     const auto head = make_synthetic_head();
     const auto mesh = qf::make_deform_mesh(head);

@@ -95,9 +95,10 @@ TEST(FapGates, LidsMeetAtTheClosingValue) {
             frame.set(21, bottom);
             frame.set(22, bottom);
             const FapFrameQuality q = p.measure(frame);
-            // ICT's upper margin turns on a wider circle than its lower one, which leaves up to
-            // a quarter IRISD0 at the closing value (the issue asks 0.05: not met on ICT yet).
-            const double limit = h->name == "ict" ? 0.3 : 0.05;
+            // 0.05 IRISD0 on both heads (issue 14): ICT's upper margin turns on a wider circle
+            // than its lower one, which left 0.25 open when lids turned to the other margin's
+            // angle instead of its height.
+            const double limit = 0.05;
             for (int eye = 0; eye < 2; ++eye) {
                 EXPECT_TRUE(q.lid_closing[static_cast<std::size_t>(eye)]);
                 EXPECT_LE(std::abs(q.lid_gap[static_cast<std::size_t>(eye)]), limit)

@@ -76,6 +76,31 @@ TEST(ApplyFdt, NeutralIsIdentityAndEachPointFollowsItsOwnersMap) {
     }
 }
 
+// Issue 14: a player moves the lower lip with the jaw (FAP 3) and adds the lip FAPs on top, so
+// an FDT that drops chin and lower lip together by the same amount is open_jaw alone; before,
+// the lower lip FAPs repeated the drop and the FAP path's lower lip fell twice as far.
+TEST(FdtToFap, LowerLipFapsAreMeasuredAgainstTheJaw) {
+    const NeutralFace face = fixture_face();
+    const double drop = 0.04;
+    const Fdt together = fdt_with("t", {{Region::Chin, translate(0.0, -drop)},
+                                        {Region::LowerLip, translate(0.0, -drop)}});
+    const FapFrame faps = fdt_to_fap(together, face);
+    const double jaw = drop * test::fixture_es0 * 1024.0 / test::fixture_mns0;
+    EXPECT_NEAR(faps.get(3), jaw, 1e-9);
+    for (int fap : {5, 10, 11, 18, 52, 57, 58}) {
+        EXPECT_TRUE(faps.has(fap)) << fap;
+        EXPECT_NEAR(faps.get(fap), 0.0, 1e-9) << fap;
+    }
+    // The jaw alone: the lower lip stays, so against the jaw it rises by the drop.
+    const FapFrame chin_only = fdt_to_fap(fdt_with("t", {{Region::Chin, translate(0.0, -drop)}}), face);
+    EXPECT_NEAR(chin_only.get(5), jaw, 1e-9);
+    // A chin that rises is no jaw motion (open_jaw is unidirectional): nothing is taken out.
+    const FapFrame up = fdt_to_fap(fdt_with("t", {{Region::Chin, translate(0.0, drop)},
+                                                  {Region::LowerLip, translate(0.0, drop)}}), face);
+    EXPECT_EQ(up.get(3), 0.0);
+    EXPECT_NEAR(up.get(5), jaw, 1e-9);
+}
+
 TEST(FdtToFap, StandardMappingIsDisplacementOverFapuAlongTheDirection) {
     const NeutralFace face = fixture_face();
     // The upper lip moves down by 0.05 ES0; the left mouth corner region stretches by 10 %.

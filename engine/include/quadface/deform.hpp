@@ -14,7 +14,8 @@
 //          lid's eyeball centre c around the face frame's x axis by w_7 · a_h (lid_turn)
 //   lid_turn: q = p − c; (qy, qz) = q in the face frame's y, z; p += Δy·y_axis + Δz·z_axis with
 //          Δy = qy (cos α − 1) − qz sin α, Δz = qy sin α + qz (cos α − 1): exactly p at α = 0
-//   p2   = p1 + jaw_w · (J_h p1 − p1)          jaw: rotation about the jaw pivot (FAP 3)
+//   p2   = p1 + jaw_w · (J_h p1 − p1)          jaw: turn about the jaw pivot (FAPs 3, 15) and
+//                                               forward slide (FAP 14)
 //   p3   = E_h p2 for eyeball vertices         eyes: yaw/pitch about the eye centre (FAPs 23-26)
 //   p4   = p3 + head_w · (H_h p3 − p3)         head: pitch/yaw/roll about 7.1 (FAPs 48-50)
 // The rotations are 3×4 affine matrices built on the host (pack_head_params).
@@ -56,8 +57,8 @@ struct FapAxis {
 /// The standard table: fap_table()'s directions with the head's FAPU (mpeg4.hpp); 68 entries.
 std::vector<FapAxis> standard_fap_axes(const Fapu& fapu);
 
-/// The FAPs moved as rotations rather than displacements: FAP 3 (jaw), 23-26 (eyeballs),
-/// 48-50 (head). Their entries of the displacement table are always zero.
+/// The FAPs moved as rigid motions rather than displacements: FAPs 3, 14, 15 (jaw: open, thrust,
+/// shift), 23-26 (eyeballs), 48-50 (head). Their entries of the displacement table are always zero.
 bool is_rigid_fap(int fap_number);
 
 /// Static per-vertex inputs of one mesh, packed as the GPU reads them (one vec4 per texel).
@@ -75,6 +76,8 @@ struct DeformMesh {
     std::array<glm::dvec3, 2> eye_centre{};
     double jaw_radius = 0.0; ///< |2.1 − jaw pivot| (model units); 0 when the head has no jaw
     double mns_unit = 0.0;   ///< model units per MNS (MNS0 / 1024)
+    double mw_unit = 0.0;    ///< model units per MW (MW0 / 1024)
+    double jaw_reach = 0.0;  ///< 2.1's distance from the vertical axis through the jaw pivot
 };
 
 /// Packs a head's annotations. Throws Error(Input) naming the head when per-vertex arrays have the

@@ -65,6 +65,9 @@ enum class FapMapping {
 /// x and y only, so 14, 16, 17, 27, 28, 45 are never set), whose feature point is in `neutral` and
 /// has an owner region. Unidirectional FAPs (3, 41, 42) are clamped at 0.
 /// Standard: value = (P' - P) . direction / FAPU(unit) (mpeg4.md §3, inverted).
+/// The lower lip's vertical FAPs (5, 10, 11, 52, 57, 58) and depress_chin (18) are measured
+/// against the jaw: the chin's drop that FAP 3 carries is added back (players move the lower lip
+/// with the jaw and add these FAPs on top; issue 14).
 /// LinearRange: get_fap_value_y() of the same displacement with neutral.linear_ranges, which must
 /// be set (Error(Usage) otherwise).
 FapFrame fdt_to_fap(const Fdt& fdt, const NeutralFace& neutral,

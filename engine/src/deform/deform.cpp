@@ -90,7 +90,8 @@ int lip_twin_fap(int fap_number) {
 }
 
 bool is_rigid_fap(int fap_number) {
-    return fap_number == 3 || (fap_number >= 23 && fap_number <= 26) ||
+    return fap_number == 3 || fap_number == 14 || fap_number == 15 ||
+           (fap_number >= 23 && fap_number <= 26) ||
            (fap_number >= 48 && fap_number <= 50);
 }
 
@@ -188,8 +189,15 @@ DeformMesh make_deform_mesh(const HeadAsset& head) {
     out.head_pivot = head.rigid.head_pivot;
     out.eye_centre = {head.rigid.eye_centre[0], head.rigid.eye_centre[1]};
     out.mns_unit = head.fapu.mns0 / 1024.0;
-    if (auto chin = head.fdp_positions.find(FdpId{2, 1}); chin != head.fdp_positions.end())
-        out.jaw_radius = glm::length(chin->second - glm::dvec3(head.rigid.jaw_pivot));
+    out.mw_unit = head.fapu.mw0 / 1024.0;
+    if (auto chin = head.fdp_positions.find(FdpId{2, 1}); chin != head.fdp_positions.end()) {
+        const glm::dvec3 arm = chin->second - glm::dvec3(head.rigid.jaw_pivot);
+        out.jaw_radius = glm::length(arm);
+        // The chin's distance from the vertical axis through the joints, in the face frame.
+        const double ahead = glm::dot(arm, f.z_axis), across = glm::dot(arm, f.x_axis);
+        out.jaw_reach = std::sqrt(ahead * ahead + across * across);
+        if (!(out.jaw_reach > 0.0)) out.jaw_radius = 0.0;
+    }
     return out;
 }
 
@@ -262,12 +270,27 @@ void pack_head_params(const DeformMesh& mesh, const Fdt& fdt, const FapFrame& fa
 
     float* rigid = &out[param_rigid_texel * 4];
     const FaceFrame& frame = mesh.face_frame;
-    // Jaw: the chin (2.1) moves by open_jaw × MNS along an arc about the pivot's x axis.
-    if (const double jaw = value(3); jaw != 0.0) {
-        if (!(mesh.jaw_radius > 0.0) || !(mesh.mns_unit > 0.0))
-            throw_input("FAP 3 (open_jaw) is set but the head has no jaw pivot-to-chin (2.1) "
-                        "distance or MNS unit");
-        write_rigid(frame, rot_x(jaw * mesh.mns_unit / mesh.jaw_radius), mesh.jaw_pivot, rigid);
+    // Jaw (FAPs 3, 14, 15): one rigid motion of the mandible about the temporomandibular joint
+    // (jaw_pivot, in front of the ears), faded by the vertex's jaw weight. open_jaw turns it
+    // about the joints' x axis so the chin (2.1) travels value × MNS along its arc; shift_jaw
+    // swings it about the vertical axis through the joints so the chin moves value × MW
+    // sideways while the joints stay (a lateral excursion pivots on the far condyle, which the
+    // midline pivot approximates); thrust_jaw slides it forward by value × MNS (protrusion glides
+    // the condyles down the eminence: a translation, not a turn).
+    const double jaw = value(3), thrust = value(14), shift = value(15);
+    if (jaw != 0.0 || thrust != 0.0 || shift != 0.0) {
+        if (!(mesh.jaw_radius > 0.0) || !(mesh.mns_unit > 0.0) || !(mesh.mw_unit > 0.0))
+            throw_input("FAP " + std::string(jaw != 0.0 ? "3 (open_jaw)"
+                                             : thrust != 0.0 ? "14 (thrust_jaw)"
+                                                             : "15 (shift_jaw)") +
+                        " is set but the head has no jaw pivot-to-chin (2.1) distance or MNS/MW "
+                        "unit");
+        const double open = jaw * mesh.mns_unit / mesh.jaw_radius;
+        // + shift_jaw moves the chin to the face's right (−x): a turn about +y by −angle.
+        const double swing = -shift * mesh.mw_unit / mesh.jaw_reach;
+        write_rigid(frame, rot_y(swing) * rot_x(open), mesh.jaw_pivot, rigid);
+        const glm::dvec3 forward = frame.z_axis * (thrust * mesh.mns_unit);
+        for (int row = 0; row < 3; ++row) rigid[row * 4 + 3] += static_cast<float>(forward[row]);
     } else {
         write_identity_rows(rigid);
     }

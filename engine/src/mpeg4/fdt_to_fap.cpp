@@ -117,6 +117,12 @@ std::optional<double> fap_displacement(const FapInfo& fap, const FdpPositions& b
     return glm::dot(a->second - b->second, fap.direction);
 }
 
+// The vertical FAPs of the lower lip (inner 5, 10, 11; outer 52, 57, 58) and the chin boss (18),
+// all "up" in MNS.
+bool rides_on_jaw(int fap) {
+    return fap == 5 || fap == 10 || fap == 11 || fap == 18 || fap == 52 || fap == 57 || fap == 58;
+}
+
 } // namespace
 
 std::optional<Region> find_owner_region(FdpId fdp) {
@@ -235,11 +241,22 @@ FapFrame fdt_to_fap(const Fdt& fdt, const NeutralFace& neutral, FapMapping mappi
                     "(calibrate_linear_ranges over the expression library)");
     }
     const FdpPositions moved = apply_fdt(fdt, neutral);
+    // The lower lip and the chin boss ride on the jaw: a FAP player moves them by open_jaw and
+    // adds their own FAPs on top (reference/mpeg4.md §5: Greta's jaw bone carries the lower lip
+    // bones; Xface's jaw area covers the lower lip). Their values are therefore measured against
+    // the jaw, not the neutral face: the chin's drop (FAP 3's displacement) is taken out, or the
+    // lower lip of an open mouth moved twice as far as the FDT moved it and dropped below the
+    // chin into a V (issue 14).
+    const auto jaw_drop = fap_displacement(fap_info(3), neutral.face_points, moved);
+    const double drop = jaw_drop ? std::max(*jaw_drop, 0.0) : 0.0;
     FapFrame frame;
     for (const FapInfo& fap : fap_table()) {
-        const auto d = fap_displacement(fap, neutral.face_points, moved);
+        auto d = fap_displacement(fap, neutral.face_points, moved);
         if (!d) {
             continue;
+        }
+        if (rides_on_jaw(fap.number)) {
+            *d += drop; // "up" FAPs: the jaw's drop is a negative displacement along them
         }
         double value = 0.0;
         if (mapping == FapMapping::Standard) {
