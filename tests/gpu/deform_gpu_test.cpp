@@ -167,6 +167,8 @@ std::vector<qf::HeadInstance> heads_with_stages(unsigned stages, std::size_t cou
         }
         if (stages & 4u) {
             set_fap(h.faps, 3, 500.0 + 400.0 * u(rng));
+            set_fap(h.faps, 14, 300.0 + 200.0 * u(rng)); // jaw thrust and shift (issue 14)
+            set_fap(h.faps, 15, 400.0 * u(rng));
             set_fap(h.faps, 24, 20000.0 * u(rng));
             set_fap(h.faps, 25, 15000.0 * u(rng));
             set_fap(h.faps, 49, 1500.0 * u(rng));
