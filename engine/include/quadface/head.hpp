@@ -62,6 +62,18 @@ struct FapInfluences {
     std::array<float, max_faps_per_vertex> weight{};
 };
 
+/// Which side of the mouth and eye openings a skin vertex lies on, found at import from geodesic
+/// distances over the skin to the upper and lower lip's and lid's FDPs (the openings separate
+/// the sides; they meet only at the corners). A vertex has at most one lip and one lid bit;
+/// skin too far from the mouth (1.5 ES0) or from both eyes (0.8 ES0) has none, and nor has
+/// anything but skin. The FAP fields keep each lip's and lid's FAPs on its own side.
+enum FeatureSide : std::uint8_t {
+    upper_lip_side = 1,
+    lower_lip_side = 2,
+    upper_lid_side = 4,
+    lower_lid_side = 8,
+};
+
 /// Rigid parts moved by rotations (jaw, eyeballs, whole head) and their per-vertex weights.
 struct RigidParts {
     glm::vec3 jaw_pivot{0.0f};     ///< jaw rotation centre (near the ear / condyle)
@@ -92,6 +104,9 @@ struct HeadAsset {
     Fapu fapu;                   ///< derived from the FDPs
     std::vector<RegionWeights> regions;     ///< per vertex
     std::vector<FapInfluences> influences;  ///< per vertex
+    /// Per vertex: the lip and lid splits (FeatureSide bits), empty for heads without FDPs and
+    /// for assets written before the splits were stored.
+    std::vector<std::uint8_t> feature_side;
     RigidParts rigid;
     Provenance provenance;       ///< source files, licence, importer version
 };

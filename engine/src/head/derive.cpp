@@ -365,6 +365,7 @@ void derive_head_data(HeadAsset& head, std::string_view source) {
     const head_detail::FeatureSides sides = head_detail::feature_sides(fields);
     rigid_parts(c, sides, head.rigid);
     head.influences = head_detail::fap_field_influences(fields, sides, f.mask);
+    head.feature_side = head_detail::side_bits(sides, c.skin);
 }
 
 } // namespace quadface

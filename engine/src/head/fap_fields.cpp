@@ -332,9 +332,10 @@ double turn_to_height(glm::dvec3 q, double target, bool upper, double overlap) {
 constexpr double lid_overlap = 0.02;
 
 // Lids: the margins 3.7-3.1-3.11 / 3.7-3.3-3.11 (left) and 3.12-3.2-3.8 / 3.12-3.4-3.8 (right).
-// Each margin vertex's weight is its share of the angle that separates it from the other margin
-// (seen from the eyeball centre), so a closing value turns every column of the lid exactly onto
-// the other lid; the tarsal skin behind the margin turns with it, then the weight fades.
+// Each margin vertex's weight is the turn about the eyeball centre that brings it to the other
+// margin's height at its x (turn_to_height), over lid_turn_unit, so a closing value turns every
+// column of the lid onto the other lid; the tarsal skin behind the margin turns with it, then
+// the weight fades.
 void lids(const Helper& h, const FeatureSides& sides, Accumulator& acc,
           std::array<std::vector<double>, 2>& lower_lid_field) {
     const auto& c = h.c;
@@ -543,6 +544,32 @@ FeatureSides feature_sides(const FieldContext& c) {
     s.upper_lid[1] = distances({id(3, 2), id(3, 14)}, lid_reach);
     s.lower_lid[1] = distances({id(3, 4), id(3, 10)}, lid_reach);
     return s;
+}
+
+std::vector<std::uint8_t> side_bits(const FeatureSides& sides, std::span<const std::uint8_t> skin) {
+    std::vector<std::uint8_t> bits(skin.size(), 0);
+    // One side when it is strictly nearer (unreached counts as far; equal is neither).
+    auto side = [](double a, double b, std::uint8_t first, std::uint8_t second) -> std::uint8_t {
+        if (a == unreachable && b == unreachable) {
+            return 0;
+        }
+        return a < b ? first : b < a ? second : std::uint8_t{0};
+    };
+    for (std::size_t v = 0; v < skin.size(); ++v) {
+        if (skin[v] == 0) {
+            continue;
+        }
+        std::uint8_t b = side(sides.upper_lip[v], sides.lower_lip[v], upper_lip_side,
+                              lower_lip_side);
+        // The nearer eye decides the lid side.
+        const double near0 = std::min(sides.upper_lid[0][v], sides.lower_lid[0][v]);
+        const double near1 = std::min(sides.upper_lid[1][v], sides.lower_lid[1][v]);
+        const int eye = near0 <= near1 ? 0 : 1;
+        b = static_cast<std::uint8_t>(b | side(sides.upper_lid[eye][v], sides.lower_lid[eye][v],
+                                               upper_lid_side, lower_lid_side));
+        bits[v] = b;
+    }
+    return bits;
 }
 
 std::vector<std::uint32_t> feature_line(const FieldContext& c, std::span<const FdpId> knots,

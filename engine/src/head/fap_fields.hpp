@@ -42,6 +42,9 @@ struct FieldContext {
 
 FeatureSides feature_sides(const FieldContext& c);
 
+/// The splits as HeadAsset::feature_side bits (FeatureSide), for skin vertices.
+std::vector<std::uint8_t> side_bits(const FeatureSides& sides, std::span<const std::uint8_t> skin);
+
 /// The skin path through `knots` (shortest paths between consecutive knots over `allowed`).
 std::vector<std::uint32_t> feature_line(const FieldContext& c, std::span<const FdpId> knots,
                                         std::vector<std::uint8_t> allowed);

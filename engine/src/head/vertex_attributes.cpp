@@ -28,6 +28,12 @@ const char* known_region(float id) {
 const char* known_fap(float id) {
     return id == no_fap || id < static_cast<float>(fap_count) ? nullptr : "holds an unknown FAP";
 }
+// FeatureSide bits: one lip side and one lid side at most.
+const char* known_side(float bits) {
+    const auto b = static_cast<unsigned>(bits);
+    const bool ok = bits < 16.0f && (b & 3u) != 3u && (b & 12u) != 12u;
+    return ok ? nullptr : "holds an impossible lip/lid side";
+}
 
 // One element of a per-vertex vector as glTF components: a float, a glm vector of floats, a byte
 // or a byte-sized enum (Part).
@@ -156,6 +162,9 @@ std::span<const VertexAttribute> vertex_attributes() {
         per_vertex(
             "_HEAD_WEIGHT", derived, unit_weight,
             [](auto& h) -> auto& { return h.rigid.head_weight; }),
+        // Issue 14: the lip and lid splits found at import (optional: older assets lack them).
+        per_vertex(
+            "_FEATURE_SIDE", optional, known_side, [](auto& h) -> auto& { return h.feature_side; }),
     };
     return table;
 }

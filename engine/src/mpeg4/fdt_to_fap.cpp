@@ -255,8 +255,10 @@ FapFrame fdt_to_fap(const Fdt& fdt, const NeutralFace& neutral, FapMapping mappi
         if (!d) {
             continue;
         }
-        if (rides_on_jaw(fap.number)) {
-            *d += drop; // "up" FAPs: the jaw's drop is a negative displacement along them
+        if (mapping == FapMapping::Standard && rides_on_jaw(fap.number)) {
+            // "Up" FAPs: the jaw's drop is a negative displacement along them. (The paper's
+            // linear ranges are calibrated on the points' own displacements, so they keep them.)
+            *d += drop;
         }
         double value = 0.0;
         if (mapping == FapMapping::Standard) {
