@@ -11,6 +11,7 @@ layout(location = 2) in vec3 v_albedo;
 layout(location = 3) flat in uint v_part;
 layout(location = 4) in vec2 v_eye;
 layout(location = 0) out vec4 o_color;
+#include "wrinkle_fragment.glsl" // issue 15: locations 5-8
 
 // Lights with a colour, which the renderer puts first: a loop over unlit slots costs a third of
 // the shading on lavapipe for the default two-light rig (docs/performance.md).
@@ -63,6 +64,7 @@ void main() {
         albedo = mix(albedo, pupil_colour, v_eye.y);
     }
     vec3 n = normalize(v_normal);
+    if (v_part == QF_PART_SKIN) n = wrinkle_shade(n, albedo); // issue 15: both looks
     vec3 view_dir = normalize(-v_pos);
     if (dot(n, view_dir) < 0.0) n = normalize(n - 1.01 * dot(n, view_dir) * view_dir);
     vec3 colour = asset.ambient.rgb * albedo;

@@ -29,6 +29,7 @@ layout(location = 1) out vec3 v_normal;  // view space
 layout(location = 2) out vec3 v_albedo;
 layout(location = 3) flat out uint v_part;
 layout(location = 4) out vec2 v_eye;     // x: iris amount, y: pupil amount
+#include "wrinkle_vertex.glsl" // issue 15: bindings 6-7, locations 5-8
 
 void main() {
     int i = int(pc.info.x) + gl_VertexIndex;
@@ -41,6 +42,7 @@ void main() {
     v_albedo = pc.info.y != 0u ? texelFetch(u_albedo, gl_VertexIndex).rgb : vec3(-1.0);
     v_part = part;
     v_eye = vec2(0.0);
+    wrinkle_vertex(i, gl_VertexIndex, mat3(pc.view)); // issue 15
     if (part == QF_PART_EYE_LEFT || part == QF_PART_EYE_RIGHT) {
         // The iris is the front cap of the eyeball in the rest pose; it then turns with the eye.
         vec3 rest = texelFetch(u_rest, gl_VertexIndex).xyz;

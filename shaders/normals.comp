@@ -1,4 +1,5 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require // issue 15: compression.glsl
 // Vertex normals of the deformed heads, by gathering each vertex's incident triangles as fans of
 // neighbours built at load (render/fan_adjacency.hpp; no float atomics; deterministic). CPU twin:
 // compute_normals_cpu (the same area-weighted sum over the same triangles, in another order).
@@ -19,6 +20,7 @@ layout(set = 0, binding = 0) uniform usamplerBuffer u_offsets;
 layout(set = 0, binding = 1) uniform usamplerBuffer u_fans;
 layout(set = 0, binding = 2) uniform samplerBuffer u_deformed;
 layout(set = 0, binding = 3) writeonly buffer Normals { vec4 out_normal[]; };
+#include "compression.glsl" // issue 15 (wrinkles): bindings 4-6, the compression beside the normal
 
 layout(push_constant) uniform Push {
     uint vertex_count;
@@ -35,16 +37,19 @@ void main() {
     vec3 pv[HEADS_PER_INVOCATION];
     vec3 prev[HEADS_PER_INVOCATION];
     vec3 sum[HEADS_PER_INVOCATION];
+    vec3 strain[HEADS_PER_INVOCATION]; // wrinkles (compression.glsl)
     for (uint i = 0u; i < HEADS_PER_INVOCATION; ++i) {
         pv[i] = i < heads ? texelFetch(u_deformed, int((first + i) * pc.vertex_count + v)).xyz
                           : vec3(0.0);
         prev[i] = vec3(0.0);
         sum[i] = vec3(0.0);
+        strain[i] = vec3(0.0); // wrinkles
     }
     for (uint e = begin; e < end; ++e) {
         uint word = texelFetch(u_fans, int(e)).x;
         bool starts = (word & FAN_START) != 0u;
         int u = int(word & ~FAN_START);
+        vec4 comp_entry = texelFetch(u_comp_entry, int(e)); // wrinkles
         for (uint i = 0u; i < HEADS_PER_INVOCATION; ++i) {
             if (i >= heads) break;
             vec3 q = texelFetch(u_deformed, int((first + i) * pc.vertex_count) + u).xyz - pv[i];
@@ -52,6 +57,7 @@ void main() {
             if (!starts)
                 sum[i] += vec3(a.y * q.z - a.z * q.y, a.z * q.x - a.x * q.z, a.x * q.y - a.y * q.x);
             prev[i] = q;
+            strain[i] += compression_term(comp_entry, q); // wrinkles
         }
     }
     for (uint i = 0u; i < HEADS_PER_INVOCATION; ++i) {
@@ -59,5 +65,6 @@ void main() {
         float len2 = dot(sum[i], sum[i]);
         vec3 n = len2 > 1e-30 ? sum[i] * (1.0 / sqrt(len2)) : vec3(0.0, 0.0, 1.0);
         out_normal[(first + i) * pc.vertex_count + v] = vec4(n, 0.0);
+        out_compression[(first + i) * pc.vertex_count + v] = compression_from_strain(strain[i], v);
     }
 }

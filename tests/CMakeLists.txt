@@ -39,7 +39,9 @@ file(GLOB QUADFACE_GPU_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*
 if(QUADFACE_GPU_TESTS)
     add_executable(quadface_gpu_tests ${QUADFACE_GPU_TESTS})
     target_link_libraries(quadface_gpu_tests PRIVATE quadface_app GTest::gtest GTest::gtest_main)
-    target_include_directories(quadface_gpu_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    # engine/src: the wrinkle test reads the sites and fans the renderer builds (issue 15).
+    target_include_directories(quadface_gpu_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests
+        ${PROJECT_SOURCE_DIR}/engine/src)
     target_compile_definitions(quadface_gpu_tests PRIVATE
         QUADFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         QUADFACE_MAKEHUMAN_HEAD="${PROJECT_BINARY_DIR}/heads/makehuman")

@@ -132,6 +132,9 @@ struct FrameStats {
 struct DeformedHeads {
     std::vector<float> positions; ///< heads × vertices × 4 (xyz1), head-major
     std::vector<float> normals;   ///< heads × vertices × 4 (xyz0)
+    /// heads × vertices × 4: (d, c), the compression the wrinkles are shaded from
+    /// (quadface/compression.hpp; issue 15)
+    std::vector<float> compression;
 };
 
 class Renderer {

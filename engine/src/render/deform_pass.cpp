@@ -62,8 +62,11 @@ public:
         const std::array deform_b{vk::binding(0, texel, cs), vk::binding(1, texel, cs),
                                   vk::binding(2, texel, cs), vk::binding(3, storage_texel, cs),
                                   vk::binding(4, storage, cs)};
+        // 4-6: the compression beside the normals (issue 15, wrinkles; compression.glsl).
         const std::array normals_b{vk::binding(0, texel, cs), vk::binding(1, texel, cs),
-                                   vk::binding(2, texel, cs), vk::binding(3, storage, cs)};
+                                   vk::binding(2, texel, cs), vk::binding(3, storage, cs),
+                                   vk::binding(4, texel, cs), vk::binding(5, texel, cs),
+                                   vk::binding(6, storage, cs)};
         deform_layout_ = ctx.set_layout(deform_b);
         normals_layout_ = ctx.set_layout(normals_b);
         const VkDescriptorSetLayout dl = deform_layout_.get(), nl = normals_layout_.get();
@@ -77,7 +80,7 @@ public:
             normals_pipe_ = ctx.compute_pipeline(normals_pl_.get(), module, spec);
         }
         const std::array<VkDescriptorPoolSize, 3> sizes{
-            VkDescriptorPoolSize{texel, 3 * slots + 3}, VkDescriptorPoolSize{storage, slots + 1},
+            VkDescriptorPoolSize{texel, 3 * slots + 5}, VkDescriptorPoolSize{storage, slots + 2},
             VkDescriptorPoolSize{storage_texel, slots}};
         descriptors_ = vk::DescriptorAllocator(ctx, sizes, slots + 1);
         const VkDevice dev = ctx.device();
@@ -91,6 +94,8 @@ public:
         normals_set_ = descriptors_.allocate(normals_layout_.get());
         vk::write_texel(dev, normals_set_, 0, mesh.offsets_view.get());
         vk::write_texel(dev, normals_set_, 1, mesh.others_view.get());
+        vk::write_texel(dev, normals_set_, 4, mesh.comp_entry_view.get());   // wrinkles
+        vk::write_texel(dev, normals_set_, 5, mesh.comp_tangent_view.get()); // wrinkles
     }
 
     DeformBackend backend() const override { return DeformBackend::Gpu; }
@@ -122,6 +127,8 @@ public:
             vk::write_buffer(dev, s.set, 4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, t.positions.get());
         vk::write_texel(dev, normals_set_, 2, t.positions_view.get());
         vk::write_buffer(dev, normals_set_, 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, t.normals.get());
+        vk::write_buffer(dev, normals_set_, 6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                         t.compression.get()); // wrinkles
     }
 
     void record_deform(VkCommandBuffer cmd, std::uint32_t slot, std::uint32_t first,
@@ -234,19 +241,23 @@ public:
         Slot& s = slots_[slot];
         const std::size_t h = params.size() / head_param_floats;
         const std::size_t floats = h * mesh_.vertex_count * 4;
-        const VkDeviceSize bytes = floats * 4 * 2;
+        const VkDeviceSize bytes = floats * 4 * 3; // positions, normals, compression
         if (!s.staging.get() || s.staging.size() < bytes)
             s.staging =
                 vk::Buffer(ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryIntent::Upload);
         s.normals_offset = VkDeviceSize{floats} * 4;
         auto* base = static_cast<float*>(s.staging.mapped());
-        std::span<float> pos(base, floats), nrm(base + floats, floats);
+        std::span<float> pos(base, floats), nrm(base + floats, floats),
+            comp(base + 2 * floats, floats);
         const auto t0 = std::chrono::steady_clock::now();
         // The head-vectorised kernel (deform_cpu's twin within 1e-5, ~10x faster).
         deform_cpu_simd(mesh_.mesh, params, pos, threads_);
         const double deform_ms = ms_since(t0);
         const auto t1 = std::chrono::steady_clock::now();
         compute_normals_cpu(mesh_.adjacency, mesh_.vertex_count, h, pos, nrm, threads_);
+        // Wrinkles (issue 15): the compression, timed with the normals as on the GPU.
+        compute_compression_cpu(mesh_.fan_offsets, mesh_.fan_entries, mesh_.compression_rest, h,
+                                pos, comp, threads_);
         const double normals_ms = ms_since(t1);
         s.staging.flush();
         return {deform_ms, normals_ms};
@@ -262,6 +273,8 @@ public:
     void record_normals(VkCommandBuffer cmd, std::uint32_t slot, std::uint32_t first,
                         std::uint32_t count) override {
         copy(cmd, slots_[slot], slots_[slot].normals_offset, targets_->normals.get(), first, count);
+        copy(cmd, slots_[slot], 2 * slots_[slot].normals_offset, targets_->compression.get(), first,
+             count); // wrinkles
         barrier_targets_to_vertex(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT,
                                   VK_ACCESS_TRANSFER_WRITE_BIT);
     }

@@ -1,6 +1,7 @@
 #include "render/gpu_mesh.hpp"
 
 #include "quadface/error.hpp"
+#include "head/wrinkle_sites.hpp"
 #include "render/fan_adjacency.hpp"
 
 #include <algorithm>
@@ -92,6 +93,22 @@ GpuMesh upload_mesh(const vk::Context& ctx, const HeadAsset& head) {
     const FanAdjacency fans = build_fans(g.adjacency, g.vertex_count);
     g.offsets = make_static(ctx, std::span<const std::uint32_t>(fans.offsets), texel);
     g.others = make_static(ctx, std::span<const std::uint32_t>(fans.entries), texel);
+    // Issue 15, wrinkles: the compression measure's neutral data and the sites, in device order.
+    g.compression_rest = build_compression_rest(fans.offsets, fans.entries, g.mesh.positions);
+    g.comp_entry = make_static(ctx, std::span<const float>(g.compression_rest.entries), texel);
+    g.comp_tangent = make_static(ctx, std::span<const float>(g.compression_rest.tangents), texel);
+    {
+        const std::vector<float> sites = wrinkle_sites(head);
+        std::vector<float> device(sites.size());
+        for (std::size_t i = 0; i < g.vertex_count; ++i)
+            std::copy_n(sites.begin() +
+                            static_cast<std::ptrdiff_t>(g.slots.order[i] * wrinkle_site_floats),
+                        wrinkle_site_floats,
+                        device.begin() + static_cast<std::ptrdiff_t>(i * wrinkle_site_floats));
+        g.wrinkle_sites = make_static(ctx, std::span<const float>(device), texel);
+    }
+    g.fan_offsets = fans.offsets;
+    g.fan_entries = fans.entries;
     std::vector<float> albedo(4, 0.0f);
     if (g.has_albedo) {
         albedo.assign(std::size_t{g.vertex_count} * 4, 1.0f);
@@ -131,6 +148,9 @@ GpuMesh upload_mesh(const vk::Context& ctx, const HeadAsset& head) {
     g.offsets_view = ctx.texel_view(g.offsets, VK_FORMAT_R32_UINT);
     g.others_view = ctx.texel_view(g.others, VK_FORMAT_R32_UINT);
     g.albedo_view = ctx.texel_view(g.albedo, VK_FORMAT_R32G32B32A32_SFLOAT);
+    g.comp_entry_view = ctx.texel_view(g.comp_entry, VK_FORMAT_R32G32B32A32_SFLOAT);
+    g.comp_tangent_view = ctx.texel_view(g.comp_tangent, VK_FORMAT_R32G32B32A32_SFLOAT);
+    g.wrinkle_sites_view = ctx.texel_view(g.wrinkle_sites, VK_FORMAT_R32G32B32A32_SFLOAT);
     return g;
 }
 
@@ -145,10 +165,13 @@ bool grow_targets(const vk::Context& ctx, DeformTargets& t, std::uint32_t heads,
                        VK_BUFFER_USAGE_TRANSFER_DST_BIT;
     t.positions_view.reset();
     t.normals_view.reset();
+    t.compression_view.reset();
     t.positions = vk::Buffer(ctx, bytes, usage, vk::MemoryIntent::Device);
     t.normals = vk::Buffer(ctx, bytes, usage, vk::MemoryIntent::Device);
     t.positions_view = ctx.texel_view(t.positions, VK_FORMAT_R32G32B32A32_SFLOAT);
     t.normals_view = ctx.texel_view(t.normals, VK_FORMAT_R32G32B32A32_SFLOAT);
+    t.compression = vk::Buffer(ctx, bytes, usage, vk::MemoryIntent::Device); // wrinkles
+    t.compression_view = ctx.texel_view(t.compression, VK_FORMAT_R32G32B32A32_SFLOAT);
     t.heads = heads;
     return true;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // The static, per-asset data on the device, uploaded once: the deformer's per-vertex inputs, the
 // normals adjacency, albedo, the index buffer of the drawn triangles, and the camera framing.
+#include "quadface/compression.hpp"
 #include "quadface/deform.hpp"
 #include "quadface/head.hpp"
 #include "render/camera.hpp"
@@ -34,6 +35,14 @@ struct GpuMesh {
     vk::Buffer pos, weights, ids, albedo, indices;
     vk::Buffer offsets, others; ///< the normals fans (fan_adjacency.hpp): offsets, entries
     vk::BufferViewHandle pos_view, weights_view, ids_view, offsets_view, others_view, albedo_view;
+
+    // Issue 15, wrinkles: the fans' neighbour list (the CPU backend's compression runs over it),
+    // the compression measure's neutral data for the normals pass, and the wrinkle sites
+    // (head/wrinkle_sites.hpp) for the mesh pass, all in device order.
+    std::vector<std::uint32_t> fan_offsets, fan_entries;
+    CompressionRest compression_rest;
+    vk::Buffer comp_entry, comp_tangent, wrinkle_sites;
+    vk::BufferViewHandle comp_entry_view, comp_tangent_view, wrinkle_sites_view;
 };
 
 /// Throws Error(Input) when the head has no visible triangle.
@@ -44,6 +53,8 @@ GpuMesh upload_mesh(const vk::Context& ctx, const HeadAsset& head);
 struct DeformTargets {
     vk::Buffer positions, normals;
     vk::BufferViewHandle positions_view, normals_view;
+    vk::Buffer compression; ///< issue 15, wrinkles: (d, c) per vertex (quadface/compression.hpp)
+    vk::BufferViewHandle compression_view;
     std::uint32_t heads = 0; ///< capacity
 };
 

@@ -95,7 +95,9 @@ MeshPass::MeshPass(const vk::Context& ctx, const GpuMesh& mesh, const RendererOp
         vk::binding(2, texel, vs),
         vk::binding(3, texel, vs),
         vk::binding(4, texel, vs),
-        vk::binding(5, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, vs | VK_SHADER_STAGE_FRAGMENT_BIT)};
+        vk::binding(5, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, vs | VK_SHADER_STAGE_FRAGMENT_BIT),
+        vk::binding(6, texel, vs), // wrinkles (issue 15): the sites
+        vk::binding(7, texel, vs)}; // wrinkles: the compression of each head
     layout_ = ctx.set_layout(b);
     const VkDescriptorSetLayout l = layout_.get();
     pipeline_layout_ = ctx.pipeline_layout({&l, 1}, sizeof(MeshPush), vs);
@@ -105,7 +107,7 @@ MeshPass::MeshPass(const vk::Context& ctx, const GpuMesh& mesh, const RendererOp
     create_pipeline();
 
     const std::array<VkDescriptorPoolSize, 2> sizes{
-        VkDescriptorPoolSize{texel, 5}, VkDescriptorPoolSize{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}};
+        VkDescriptorPoolSize{texel, 7}, VkDescriptorPoolSize{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}};
     descriptors_ = vk::DescriptorAllocator(ctx, sizes, 1);
     set_ = descriptors_.allocate(layout_.get());
     const VkDevice dev = ctx.device();
@@ -113,11 +115,13 @@ MeshPass::MeshPass(const vk::Context& ctx, const GpuMesh& mesh, const RendererOp
     vk::write_texel(dev, set_, 3, mesh.ids_view.get());
     vk::write_texel(dev, set_, 4, mesh.albedo_view.get());
     vk::write_buffer(dev, set_, 5, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, asset_ubo_.get());
+    vk::write_texel(dev, set_, 6, mesh.wrinkle_sites_view.get()); // wrinkles
 }
 
 void MeshPass::bind(const DeformTargets& t) {
     vk::write_texel(ctx_.device(), set_, 0, t.positions_view.get());
     vk::write_texel(ctx_.device(), set_, 1, t.normals_view.get());
+    vk::write_texel(ctx_.device(), set_, 7, t.compression_view.get()); // wrinkles
 }
 
 void MeshPass::record(VkCommandBuffer cmd, bool first_batch, std::uint32_t first,

@@ -99,7 +99,8 @@ struct Renderer::Impl {
         const auto& lim = ctx.limits();
         std::uint64_t bytes = lim.maxStorageBufferRange;
         bytes = std::min<std::uint64_t>(bytes, std::uint64_t{lim.maxTexelBufferElements} * 16);
-        // Two such buffers (positions, normals) per batch; leave most memory to everything else.
+        // Three such buffers (positions, normals, compression) per batch; leave most memory to
+        // everything else.
         if (ctx.device_local_bytes() > 0)
             bytes = std::min(bytes, ctx.device_local_bytes() / 8);
         if (options.max_batch_bytes > 0)
@@ -257,8 +258,9 @@ struct Renderer::Impl {
         DeformedHeads out;
         out.positions.resize(std::size_t{total} * n * 4);
         out.normals.resize(out.positions.size());
+        out.compression.resize(out.positions.size()); // wrinkles
         const VkDeviceSize batch_bytes = VkDeviceSize{std::min(total, batch_limit)} * n * 16;
-        vk::Buffer rb(ctx, batch_bytes * 2, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+        vk::Buffer rb(ctx, batch_bytes * 3, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                       vk::MemoryIntent::Readback);
         std::uint32_t batches = 0;
         for (std::uint32_t first = 0; first < total; first += batch_limit, ++batches) {
@@ -270,6 +272,8 @@ struct Renderer::Impl {
                 VkBufferCopy a{0, 0, bytes}, b{0, batch_bytes, bytes};
                 vkCmdCopyBuffer(cmd, targets.positions.get(), rb.get(), 1, &a);
                 vkCmdCopyBuffer(cmd, targets.normals.get(), rb.get(), 1, &b);
+                VkBufferCopy c{0, 2 * batch_bytes, bytes}; // wrinkles
+                vkCmdCopyBuffer(cmd, targets.compression.get(), rb.get(), 1, &c);
                 vk::buffer_barrier(cmd, rb.get(), VK_PIPELINE_STAGE_TRANSFER_BIT,
                                    VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
                                    VK_ACCESS_HOST_READ_BIT);
@@ -278,14 +282,17 @@ struct Renderer::Impl {
             // Back from the device's vertex order (SlotOrder) to the head's.
             const auto* src = static_cast<const float*>(rb.mapped());
             const float* src_normals = src + batch_bytes / sizeof(float);
+            const float* src_comp = src + 2 * batch_bytes / sizeof(float);
             const auto& order = mesh.slots.order;
             for (std::uint32_t h = 0; h < count; ++h) {
                 float* pos = out.positions.data() + (std::size_t{first} + h) * n * 4;
                 float* nrm = out.normals.data() + (std::size_t{first} + h) * n * 4;
+                float* comp = out.compression.data() + (std::size_t{first} + h) * n * 4;
                 const std::size_t base = std::size_t{h} * n * 4;
                 for (std::uint32_t i = 0; i < n; ++i) {
                     std::memcpy(pos + std::size_t{order[i]} * 4, src + base + i * 4, 16);
                     std::memcpy(nrm + std::size_t{order[i]} * 4, src_normals + base + i * 4, 16);
+                    std::memcpy(comp + std::size_t{order[i]} * 4, src_comp + base + i * 4, 16);
                 }
             }
         }
