@@ -8,6 +8,7 @@
 #include "quadface/deform.hpp"
 #include "render/fan_adjacency.hpp"
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -137,5 +138,32 @@ TEST(CompressionGpu, ZeroIntensityRendersExactlyTheNeutral) {
             EXPECT_FALSE(r->render(heads, {256, 256, 1}).pixels == reference.pixels) << e;
         }
         EXPECT_EQ(r->validation_messages(), 0u);
+    }
+}
+
+// The sites the wrinkles may form on: all five exist on the default head, only on skin, and
+// mirror-symmetric in count (the masks are built from left and right FDPs alike).
+TEST(CompressionGpu, WrinkleSitesCoverTheFiveSitesOnSkinOnly) {
+    const qf::HeadAsset head = qf::load_head(QUADFACE_MAKEHUMAN_HEAD);
+    const auto site = qf::wrinkle_site_of(head);
+    const auto data = qf::wrinkle_sites(head);
+    ASSERT_EQ(data.size(), head.mesh.vertex_count() * qf::wrinkle_site_floats);
+    std::array<std::size_t, qf::wrinkle_site_count> left{}, right{};
+    for (std::size_t v = 0; v < site.size(); ++v) {
+        const float mask = data[v * qf::wrinkle_site_floats + 8];
+        if (site[v] < 0) {
+            EXPECT_EQ(mask, 0.0f);
+            continue;
+        }
+        EXPECT_EQ(head.mesh.parts[v], qf::Part::Skin);
+        EXPECT_GT(mask, 0.0f);
+        EXPECT_LE(mask, 1.0f);
+        const double x = head.frame.to_face(glm::dvec3(head.mesh.positions[v])).x;
+        (x >= 0.0 ? left : right)[static_cast<std::size_t>(site[v])]++;
+    }
+    for (std::size_t s = 0; s < qf::wrinkle_site_count; ++s) {
+        EXPECT_GT(left[s] + right[s], 4u) << "site " << s;
+        const double total = double(left[s] + right[s]);
+        EXPECT_LT(std::abs(double(left[s]) - double(right[s])), 0.3 * total + 2.0) << "site " << s;
     }
 }
