@@ -9,7 +9,9 @@
 #include "quadface/image_io.hpp"
 #include "quadface/mpeg4.hpp"
 
+#include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include <array>
 #include <cstdint>
@@ -105,6 +107,14 @@ struct HeadInstance {
     double pitch_deg = 0.0;
 };
 
+/// The camera of one head's tile, for labels (issue 19): `view` takes model space to view space
+/// (column-major, the camera looks along -z); a view-space point v lands at pixel
+/// x = (fx · v.x / -v.z · 0.5 + 0.5) · width, y = (fy · v.y / -v.z · 0.5 + 0.5) · height.
+struct TileCamera {
+    glm::mat4 view{1.0f};
+    float fx = 1.0f, fy = 1.0f; ///< fy is negative: the image's y runs down
+};
+
 /// Heads are laid out row by row in tiles of tile_width × tile_height, `columns` per row.
 struct FrameLayout {
     std::uint32_t tile_width = 512;
@@ -164,6 +174,8 @@ public:
     /// Where a model-space point (e.g. a deformed FDP) lands in a head's tile under that head's
     /// camera: pixel coordinates within the tile (x right, y down) and the view depth in z.
     glm::vec3 project(const HeadInstance& head, const FrameLayout& layout, glm::vec3 point) const;
+    /// The camera project() uses for `head` in a tile of `layout`.
+    TileCamera tile_camera(const HeadInstance& head, const FrameLayout& layout) const;
 
     /// Only the deformation and normals of `heads` with the selected backend, read back (tests,
     /// benchmarks). Batches split exactly as in submit().

@@ -337,6 +337,11 @@ glm::vec3 Renderer::project(const HeadInstance& head, const FrameLayout& layout,
     const float h = static_cast<float>(layout.tile_height);
     return render::project_to_tile(impl_->camera(head, w / h), w, h, point);
 }
+TileCamera Renderer::tile_camera(const HeadInstance& head, const FrameLayout& layout) const {
+    const render::CameraMatrices camera = impl_->camera(
+        head, static_cast<float>(layout.tile_width) / static_cast<float>(layout.tile_height));
+    return {camera.view, camera.proj.x, camera.proj.y};
+}
 DeformedHeads Renderer::deform(std::span<const HeadInstance> heads, FrameStats* stats) {
     return impl_->deform(heads, stats);
 }
