@@ -589,6 +589,23 @@ std::vector<Case> catalogue() {
          {"glee"}},
         {"CrowdHeadMissingAnFdp", {}, "crowd --head head -o c.png --count 4", 2,
          {"head/head.json", "3.6", "missing"}, "", false, "3.6"},
+
+        // -- dataset: labelled samples from a spec (issue 19) --
+        {"DatasetUnknownExpression", {{"d.json", "{\n  \"count\": 4,\n  \"expression\": \"glee\"\n}\n"}},
+         "dataset d.json -o ds", 2, {"d.json:3", "glee"}},
+        {"DatasetNegativeCount", {{"d.json", "{\n  \"count\": -3\n}\n"}}, "dataset d.json -o ds",
+         2, {"d.json:2", "-3 is negative"}},
+        {"DatasetUnknownIdentity", {{"d.json", "{\"count\": 4, \"identity\": 7}"}},
+         "dataset d.json -o ds", 2, {"d.json:1", "no identity 7"}},
+        {"DatasetShardOutOfRange", {{"d.json", "{\"count\": 4}"}},
+         "dataset d.json -o ds --shard 4/4", 2, {"--shard 4/4", "0 .. N-1"}},
+        {"DatasetTooManyFiles", {{"d.json", "{\"count\": 9000000}"}}, "dataset d.json -o ds", 2,
+         {"d.json:1", "over 10^7", "--force"}},
+        {"DatasetMalformedSpec", {{"d.json", "{\n  \"count\": 4,\n"}}, "dataset d.json -o ds", 2,
+         {"d.json"}},
+        {"DatasetMergeIncomplete", {{"ds/dataset.json", "{\"schema\": \"quadface.dataset.folder\", "
+                                                        "\"count\": 2, \"digits\": 6}"}},
+         "dataset --merge ds", 2, {"2 of 2 samples are missing"}},
     };
 }
 
