@@ -1,6 +1,7 @@
 // quadface bench: deformation throughput (vertex-heads per second) of the Vulkan path and the
 // CPU reference, raster and encode cost, each beside the floors of this machine measured in the
 // same run (these machines are shared and noisy: compare ratios measured together).
+#include "bench_dataset.hpp"
 #include "bench_deform.hpp"
 #include "cli.hpp"
 #include "scene.hpp"
@@ -400,6 +401,9 @@ int run_bench(const Args& args) {
     // Frame cost (issue 6): raster, the sheet end to end, encoders and the turntable pipeline.
     if (!args.has("deform-only"))
         run_frame_benchmarks(args, head, library, neutral, quick, repeats, human, report);
+    // Issue 19: samples per second of `quadface dataset` at 256², labels included.
+    if (!args.has("deform-only"))
+        dataset_bench(args, head, quick ? 16 : 128, human, report);
     if (args.has("json")) {
         std::cout << report.dump(2) << "\n";
     }

@@ -9,7 +9,10 @@
 #include "quadface/interrupt.hpp"
 #include "quadface/landmarks.hpp"
 
+#include <algorithm>
 #include <cerrno>
+#include <map>
+#include <tuple>
 #include <cstring>
 #include <fcntl.h>
 #include <unistd.h>
@@ -135,21 +138,40 @@ DatasetResult run_dataset(const DatasetSpec& spec, const DatasetRun& run,
         }
     }
     const std::size_t n = context.head->asset.mesh.vertex_count();
+    // Frames of up to run.batch samples that share size, look and light, gathered from a window
+    // of the pending samples: a sample's files do not depend on which others share its frame
+    // (each head has its own tile and viewport), so only the speed depends on the grouping.
+    std::vector<std::vector<DatasetSample>> frames;
     std::size_t next = 0;
-    while (next < pending.size()) {
-        throw_if_interrupted();
-        // One frame: consecutive pending samples that share size, look and light.
-        std::vector<DatasetSample> batch{draw_sample(spec, pending[next++])};
-        while (next < pending.size() && batch.size() < run.batch) {
-            DatasetSample s = draw_sample(spec, pending[next]);
-            const DatasetSample& first = batch.front();
-            if (s.width != first.width || s.height != first.height || s.look != first.look ||
-                s.light != first.light) {
-                break;
+    auto next_frame = [&]() -> std::vector<DatasetSample> {
+        if (frames.empty()) {
+            const std::size_t end = std::min(pending.size(), next + 4 * std::size_t{run.batch});
+            std::map<std::tuple<std::uint32_t, std::uint32_t, std::string, std::string>,
+                     std::vector<DatasetSample>>
+                groups;
+            std::vector<std::vector<DatasetSample>*> order;
+            for (; next < end; ++next) {
+                DatasetSample s = draw_sample(spec, pending[next]);
+                auto& group = groups[{s.width, s.height, s.look, s.light}];
+                if (group.empty()) order.push_back(&group);
+                group.push_back(std::move(s));
             }
-            batch.push_back(std::move(s));
-            ++next;
+            for (auto* group : order) {
+                for (std::size_t i = 0; i < group->size(); i += run.batch) {
+                    const auto last = std::min(group->size(), i + run.batch);
+                    frames.emplace_back(group->begin() + static_cast<std::ptrdiff_t>(i),
+                                        group->begin() + static_cast<std::ptrdiff_t>(last));
+                }
+            }
+            std::reverse(frames.begin(), frames.end());
         }
+        std::vector<DatasetSample> frame = std::move(frames.back());
+        frames.pop_back();
+        return frame;
+    };
+    while (next < pending.size() || !frames.empty()) {
+        throw_if_interrupted();
+        const std::vector<DatasetSample> batch = next_frame();
         Renderer& renderer = renderer_for(batch.front().look, batch.front().light);
         std::vector<HeadInstance> heads;
         heads.reserve(batch.size());
@@ -157,12 +179,15 @@ DatasetResult run_dataset(const DatasetSpec& spec, const DatasetRun& run,
             heads.push_back(sample_instance(s, *context.expressions));
         }
         const std::uint32_t w = batch.front().width, h = batch.front().height;
-        const auto columns = static_cast<std::uint32_t>(batch.size());
+        // Tiles in rows of at most 4096 pixels, so large sizes stay within the device's limits.
+        const auto columns = static_cast<std::uint32_t>(
+            std::clamp<std::size_t>(4096 / w, 1, batch.size()));
         const ImageRGBA8 frame = renderer.render(heads, {w, h, columns});
         const DeformedHeads deformed = renderer.deform(heads);
         for (std::size_t i = 0; i < batch.size(); ++i) {
             const auto& s = batch[i];
-            const ImageRGBA8 tile = crop(frame, static_cast<int>(i * w), 0, static_cast<int>(w),
+            const ImageRGBA8 tile = crop(frame, static_cast<int>(i % columns * w),
+                                         static_cast<int>(i / columns * h), static_cast<int>(w),
                                          static_cast<int>(h));
             ImageWriteOptions png;
             png.png_compression = 6;
