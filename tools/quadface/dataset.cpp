@@ -67,7 +67,6 @@ int run_dataset_command(const Args& args) {
         std::tie(run.shard_index, run.shard_count) = parse_shard(*shard);
     }
     run.force = args.has("force");
-    run.batch = static_cast<std::uint32_t>(args.get_int("batch", 16, 1, 256));
     check_dataset_run(spec, run);
 
     // The spec's head and FDT library unless the flags name others.
@@ -155,7 +154,6 @@ const Registrar dataset_command{Command{
         {"shard", true, "I/N: render only the samples k = I (mod N)"},
         {"merge", true, "DIR: write the manifest and landmark CSV of a complete sharded dataset"},
         {"force", false, "allow a dataset of more than 10^7 files"},
-        {"batch", true, "samples rendered per frame (default 16)"},
     }),
     run_dataset_command,
 }};

@@ -139,8 +139,10 @@ DatasetResult run_dataset(const DatasetSpec& spec, const DatasetRun& run,
     }
     const std::size_t n = context.head->asset.mesh.vertex_count();
     // Frames of up to run.batch samples that share size, look and light, gathered from a window
-    // of the pending samples: a sample's files do not depend on which others share its frame
-    // (each head has its own tile and viewport), so only the speed depends on the grouping.
+    // of the pending samples. In plain k order the example spec's frames changed size (two
+    // lights, batches of 1-4) and ran at about 1 sample/s under load, grouped at 6.9; one sample
+    // per frame of a fixed size runs at 7.4, so the cost was likely the frame images the
+    // renderer remakes for each new frame size.
     std::vector<std::vector<DatasetSample>> frames;
     std::size_t next = 0;
     auto next_frame = [&]() -> std::vector<DatasetSample> {

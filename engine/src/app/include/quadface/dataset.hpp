@@ -127,7 +127,11 @@ struct DatasetRun {
     std::filesystem::path dir;
     std::uint64_t shard_index = 0, shard_count = 1;
     bool force = false; ///< allow more than max_dataset_files files
-    std::uint32_t batch = 16; ///< samples of one size rendered per frame
+    /// Samples per frame. 1 keeps the bytes independent of the sharding: lavapipe's raster of a
+    /// tile differs in a few edge pixels by 1/255 with the tile's offset in the frame, so a
+    /// sample must always sit at the frame's origin. (One sample per frame costs no more on
+    /// lavapipe when the frame size stays the same: 7.4 vs 6.9 samples/s, docs/performance.md.)
+    std::uint32_t batch = 1;
     /// Called after each batch with (samples done in this shard, samples in this shard).
     std::function<void(std::uint64_t, std::uint64_t)> progress;
 };
