@@ -147,7 +147,8 @@ DatasetResult run_dataset(const DatasetSpec& spec, const DatasetRun& run,
     std::size_t next = 0;
     auto next_frame = [&]() -> std::vector<DatasetSample> {
         if (frames.empty()) {
-            const std::size_t end = std::min(pending.size(), next + 4 * std::size_t{run.batch});
+            const std::size_t end =
+                std::min(pending.size(), next + std::max<std::size_t>(64, 4 * run.batch));
             std::map<std::tuple<std::uint32_t, std::uint32_t, std::string, std::string>,
                      std::vector<DatasetSample>>
                 groups;
