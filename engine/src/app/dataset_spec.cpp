@@ -1,7 +1,7 @@
 // Dataset specs (docs/formats.md "Dataset specs") and the per-sample draw.
 #include "quadface/dataset.hpp"
 
-#include "io/json_file.hpp"
+#include "io/json_reader.hpp"
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
 #include "quadface/job_file.hpp"
@@ -253,12 +253,14 @@ std::string DatasetSpec::at(std::string_view key, const std::string& message) co
 DatasetSpec parse_dataset_spec(std::string_view text, std::string_view source) {
     DatasetSpec spec;
     spec.source = std::string(source);
-    const json doc = parse_json_text(text, source);
+    // The shared reader: malformed JSON and keys given twice are refused with their line.
+    const JsonDocument document = JsonDocument::parse(text, spec.source);
+    const json& doc = document.root().json();
     if (!doc.is_object()) {
         throw_input(spec.source + ":1: a dataset spec is a JSON object");
     }
-    for (const auto& [key, line] : top_level_key_lines(text)) {
-        spec.key_lines.emplace(key, line);
+    for (const auto& [key, value] : doc.items()) {
+        spec.key_lines.emplace(key, std::max<std::size_t>(1, document.line_of(key)));
     }
     const Reader r{spec};
     for (const auto& [key, _] : doc.items()) {

@@ -1,6 +1,6 @@
 #include "quadface/compression.hpp"
 
-#include "deform/parallel.hpp"
+#include "concurrency/thread_pool.hpp"
 #include "quadface/error.hpp"
 
 #include <glm/geometric.hpp>
@@ -158,7 +158,7 @@ void compute_compression_cpu(std::span<const std::uint32_t> offsets,
         throw_usage("compute_compression_cpu: the rest data does not match the neighbour list");
     if (positions.size() != head_count * n * 4 || out.size() != positions.size())
         throw_usage("compute_compression_cpu: positions and out must hold heads × vertices × 4");
-    detail::parallel_ranges(head_count * n, threads, 2048, [&](std::size_t begin, std::size_t end) {
+    ThreadPool::shared().parallel_for(head_count * n, threads, 2048, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             const std::size_t h = i / n, v = i % n;
             const float* base = &positions[h * n * 4];
