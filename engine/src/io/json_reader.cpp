@@ -5,6 +5,7 @@
 #include "quadface/error.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <iterator>
 #include <limits>
