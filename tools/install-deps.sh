@@ -27,6 +27,9 @@ packages=(
   # quadface serve: the HTTP library, and the browser of its end-to-end test (driven by
   # playwright-core from npm with the machine's Node.js; tests/e2e/run.sh installs it)
   libcpp-httplib-dev chromium
+  # clusters (issue 20): Slurm's controller, node daemon and client commands, and munge for its
+  # authentication; tools/slurm-local.sh starts them as a one-node cluster for the slurm tests
+  slurm-wlm munge
 )
 # Node.js and npm: the browser test and the glTF Validator test (tests/gltf) install their npm
 # packages at test time from committed lock files. Debian's nodejs 18 + npm 9 do; a machine that
