@@ -211,7 +211,7 @@ DatasetResult run_dataset(const DatasetSpec& spec, const DatasetRun& run,
     return result;
 }
 
-void merge_dataset(const fs::path& dir) {
+DatasetFolder inspect_dataset(const fs::path& dir) {
     const fs::path folder = dir / folder_file;
     std::error_code ec;
     if (!fs::is_regular_file(folder, ec)) {
@@ -223,18 +223,23 @@ void merge_dataset(const fs::path& dir) {
         !doc.contains("digits") || !doc.at("digits").is_number_unsigned()) {
         throw_input(folder.string() + ": not a quadface dataset folder file");
     }
-    const auto count = doc.at("count").get<std::uint64_t>();
-    const auto digits = doc.at("digits").get<std::size_t>();
-    std::uint64_t missing = 0, first_missing = 0;
-    for (std::uint64_t k = 0; k < count; ++k) {
-        if (!complete(dir, k, digits)) {
-            if (missing++ == 0) first_missing = k;
-        }
+    DatasetFolder out;
+    out.count = doc.at("count").get<std::uint64_t>();
+    out.digits = doc.at("digits").get<std::size_t>();
+    for (std::uint64_t k = 0; k < out.count; ++k) {
+        if (!complete(dir, k, out.digits)) out.missing.push_back(k);
     }
-    if (missing > 0) {
-        throw_input(dir.string() + ": " + std::to_string(missing) + " of " +
+    return out;
+}
+
+void merge_dataset(const fs::path& dir) {
+    const DatasetFolder folder = inspect_dataset(dir);
+    const std::uint64_t count = folder.count;
+    const std::size_t digits = folder.digits;
+    if (!folder.missing.empty()) {
+        throw_input(dir.string() + ": " + std::to_string(folder.missing.size()) + " of " +
                     std::to_string(count) + " samples are missing (first: " +
-                    sample_name(first_missing, digits) +
+                    sample_name(folder.missing.front(), digits) +
                     "); run the shards that hold them, then merge");
     }
     std::string manifest, csv = "k,image";

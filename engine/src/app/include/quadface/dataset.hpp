@@ -152,6 +152,15 @@ void check_dataset_run(const DatasetSpec& spec, const DatasetRun& run);
 DatasetResult run_dataset(const DatasetSpec& spec, const DatasetRun& run,
                           const LabelContext& context, const RendererFor& renderer_for);
 
+/// A dataset folder as its dataset.json describes it, and the samples not complete yet.
+struct DatasetFolder {
+    std::uint64_t count = 0;
+    std::size_t digits = 6;
+    std::vector<std::uint64_t> missing; ///< ascending
+};
+/// Error(Input) when DIR holds no dataset.json of a dataset.
+DatasetFolder inspect_dataset(const std::filesystem::path& dir);
+
 /// Writes DIR/manifest.jsonl and DIR/landmarks.csv from the labels of a complete dataset.
 /// Error(Input) naming how many samples are missing (and the first) when it is not complete.
 void merge_dataset(const std::filesystem::path& dir);
