@@ -91,3 +91,11 @@ add_test(NAME legibility_smoke
     COMMAND bash ${PROJECT_SOURCE_DIR}/tools/legibility/smoke.sh $<TARGET_FILE:quadface>
         ${PROJECT_BINARY_DIR}/heads/makehuman ${PROJECT_BINARY_DIR}/legibility)
 set_tests_properties(legibility_smoke PROPERTIES LABELS "e2e;vulkan" TIMEOUT 300)
+
+# quadface slurm on a real one-node Slurm cluster (issue 20): tools/slurm-local.sh starts munged,
+# slurmctld and slurmd with their state in this build tree (ports and node name from its path, so
+# two builds' runs never meet); the script stops them however it ends. Missing Slurm fails it.
+add_test(NAME slurm_local_cluster
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/run.sh $<TARGET_FILE:quadface>
+        ${PROJECT_BINARY_DIR}/slurm-test ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_local_cluster PROPERTIES LABELS "slurm;vulkan" TIMEOUT 600)

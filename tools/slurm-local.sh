@@ -55,12 +55,52 @@ stop_daemon() { # pid-file name
   kill -KILL "$pid" 2> /dev/null || true
 }
 
+# Job steps (slurmstepd) and job processes of this cluster: the processes whose environment
+# names its slurm.conf and that are a step or run inside a job. The caller of this script has
+# SLURM_CONF too, but no SLURM_JOB_ID.
+leftovers() {
+  local p env
+  for p in /proc/[0-9]*; do
+    env=$({ tr '\0' '\n' < "$p/environ"; } 2> /dev/null) || continue
+    grep -qxF "SLURM_CONF=$state/slurm.conf" <<< "$env" || continue
+    if [[ $(cat "$p/comm" 2> /dev/null) == slurmstepd ]] || grep -q '^SLURM_JOB_ID=' <<< "$env"; then
+      echo "${p#/proc/}"
+    fi
+  done
+}
+
 stop() {
   [[ -d $state ]] || return 0
-  # The node first (it would keep asking for its controller), then the controller, then munge.
+  export SLURM_CONF=$state/slurm.conf
+  if live_pid "$state/slurmctld.pid" > /dev/null && live_pid "$state/slurmd.pid" > /dev/null; then
+    # The jobs first, while slurmd still hears that their steps ended: a step whose slurmd is
+    # gone keeps running, and its processes with it.
+    scancel --user="$(id -un)" 2> /dev/null || true
+    for _ in $(seq 150); do
+      [[ -z $(squeue -h 2> /dev/null) && -z $(leftovers) ]] && break
+      sleep 0.1
+    done
+  fi
+  # The node (it would keep asking for its controller), then the controller, then munge.
   stop_daemon "$state/slurmd.pid" slurmd
   stop_daemon "$state/slurmctld.pid" slurmctld
-  stop_daemon "$state/munge/munged.pid" munged
+  local pid
+  for pid in $(leftovers); do
+    echo "slurm-local.sh: killing pid $pid, left over from a job" >&2
+    kill -KILL "$pid" 2> /dev/null || true
+  done
+  stop_daemon "$(munge_dir)/munged.pid" munged
+  [[ $(munge_dir) == "$state/munge" ]] || rm -rf "$(munge_dir)"
+}
+
+# munged's socket must fit in sun_path (108 bytes): a deep state folder puts it in the temp
+# folder instead, named after the state folder.
+munge_dir() {
+  local dir=$state/munge
+  if ((${#dir} > 90)); then
+    dir=${TMPDIR:-/tmp}/quadface-munge-$(printf '%s' "$state" | cksum | cut -d' ' -f1)
+  fi
+  echo "$dir"
 }
 
 print_env() { echo "export SLURM_CONF=$state/slurm.conf"; }
@@ -90,7 +130,7 @@ SlurmdUser=$(id -un)
 AuthType=auth/munge
 CredType=cred/munge
 # cred_expire: a requeued task waits this long before it runs again (the default is 120 s)
-AuthInfo=socket=$state/munge/munge.socket,cred_expire=10
+AuthInfo=socket=$munge/munge.socket,cred_expire=5
 # No systemd, no cgroups: processes are tracked through /proc, tasks are not bound
 ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
@@ -144,16 +184,17 @@ start() {
     die "a cluster already runs in $state (stop it first)"
   fi
   stop # leftovers of a killed run
-  rm -rf "$state"
+  rm -rf "$state" "$(munge_dir)"
+  munge=$(munge_dir)
   # munged refuses key and socket folders that others can write to
-  mkdir -p "$state/munge" "$state/ctld" "$state/spool"
-  chmod 700 "$state/munge"
-  dd if=/dev/urandom of="$state/munge/munge.key" bs=1024 count=1 status=none
-  chmod 400 "$state/munge/munge.key"
-  munged --socket="$state/munge/munge.socket" --key-file="$state/munge/munge.key" \
-    --pid-file="$state/munge/munged.pid" --log-file="$state/munge/munged.log" \
-    --seed-file="$state/munge/munged.seed" --force ||
-    die "munged did not start: see $state/munge/munged.log"
+  mkdir -p "$munge" "$state/ctld" "$state/spool"
+  chmod 700 "$munge"
+  dd if=/dev/urandom of="$munge/munge.key" bs=1024 count=1 status=none
+  chmod 400 "$munge/munge.key"
+  munged --socket="$munge/munge.socket" --key-file="$munge/munge.key" \
+    --pid-file="$munge/munged.pid" --log-file="$munge/munged.log" \
+    --seed-file="$munge/munged.seed" --force ||
+    die "munged did not start: see $munge/munged.log"
   write_config
   export SLURM_CONF=$state/slurm.conf
   # -i: ignore any old state; both daemons fork and write their pid files
@@ -162,6 +203,9 @@ start() {
   wait_ready
   print_env
 }
+
+[[ $state != *[[:space:]]* ]] || die "the state folder '$state' holds white space, which slurm.conf cannot"
+[[ $state == /* ]] || state=$PWD/$state
 
 case $command_name in
   start)
