@@ -191,15 +191,18 @@ start() {
   chmod 700 "$munge"
   dd if=/dev/urandom of="$munge/munge.key" bs=1024 count=1 status=none
   chmod 400 "$munge/munge.key"
-  munged --socket="$munge/munge.socket" --key-file="$munge/munge.key" \
+  # The daemons get no LD_PRELOAD: the sanitizer stage of tools/run-tests.sh preloads the Vulkan
+  # driver for its own binaries (the jobs get it back from sbatch, which passes the submitter's
+  # environment on).
+  env -u LD_PRELOAD munged --socket="$munge/munge.socket" --key-file="$munge/munge.key" \
     --pid-file="$munge/munged.pid" --log-file="$munge/munged.log" \
     --seed-file="$munge/munged.seed" --force ||
     die "munged did not start: see $munge/munged.log"
   write_config
   export SLURM_CONF=$state/slurm.conf
   # -i: ignore any old state; both daemons fork and write their pid files
-  slurmctld -i || die "slurmctld did not start: see $state/slurmctld.log"
-  slurmd -N "$node" || die "slurmd did not start: see $state/slurmd.log"
+  env -u LD_PRELOAD slurmctld -i || die "slurmctld did not start: see $state/slurmctld.log"
+  env -u LD_PRELOAD slurmd -N "$node" || die "slurmd did not start: see $state/slurmd.log"
   wait_ready
   print_env
 }

@@ -73,8 +73,8 @@ TEST(SlurmCli, WritesTheArrayMergeAndSubmitScripts) {
               std::string::npos)
         << r.out;
     const std::string shards = bytes(out / "slurm" / "shards.sbatch");
-    for (const std::string line :
-         {"#SBATCH --array=0-1\n", "#SBATCH --requeue\n", "#SBATCH --partition=gpu\n",
+    for (const std::string& line : std::vector<std::string>{
+             "#SBATCH --array=0-1\n", "#SBATCH --requeue\n", "#SBATCH --partition=gpu\n",
           "#SBATCH --time=01:00:00\n", "#SBATCH --gpus-per-task=1\n",
           "#SBATCH --chdir=" + fs::current_path().string() + "\n"}) {
         EXPECT_NE(shards.find(line), std::string::npos) << line << " not in\n" << shards;
@@ -198,7 +198,7 @@ TEST(SlurmCli, BadInputIsOneLineAndWritesNothing) {
                        " --shards 2",
                    2, (dir / "none.fap").string(), dir / "slurm");
     expect_refused("turntable -o " + (dir / "t.png").string() + " --shards 2", 2,
-                   "-o: '" + (dir / "t.png").string() + "'", dir / "slurm");
+                   "-o '" + (dir / "t.png").string() + "' names one file", dir / "slurm");
     expect_refused("turntable -o " + (dir / "t_##.png").string() + " --shards 9 -- --frame-count 8",
                    2, "--shards: 9 shards for 8 frames", dir / "slurm");
     expect_refused("turntable -o " + (dir / "t_##.png").string() + " --shards 2 -- --video v.mp4",

@@ -191,13 +191,13 @@ SlurmJob make_job(const Args& args) {
     const std::vector<std::string> rest(positional.begin() + (needs_input ? 1 : 0),
                                         positional.end());
     if (kind == "dataset") {
+        if (args.has("frames")) throw_usage("--frames is for play and turntable jobs");
         const Args options = forwarded_args("dataset", rest, {"output", "shard", "merge", "help"});
         check_dataset(input, job.output, job.shards, options);
         job.task_arguments = {"dataset", input, "-o", job.output.string()};
-        if (args.has("frames")) throw_usage("--frames is for play and turntable jobs");
     } else {
-        const Args options =
-            forwarded_args(kind, rest, {"output", "frames", "help"});
+        job.kind = SlurmJob::Kind::Frames;
+        const Args options = forwarded_args(kind, rest, {"output", "frames", "help"});
         long long total = 0;
         if (kind == "play") {
             total = static_cast<long long>(read_fap_stream(input).frames.size());
