@@ -32,6 +32,10 @@ done
 rm -rf "$work"
 mkdir -p "$work"
 trap '"$local_sh" stop "$cluster"' EXIT
+trap 'exit 1' INT TERM HUP # through the EXIT trap
+# The whole test ends well before ctest's timeout (600 s), so that it is this script that stops
+# the cluster and not a kill that leaves the daemons running.
+deadline=$((SECONDS + 420))
 eval "$("$local_sh" start "$cluster")"
 echo "slurm test: cluster up ($SLURM_CONF, $(sinfo -h -o '%c') CPUs)"
 
@@ -60,6 +64,7 @@ state_of() { # job id -> the states of all its tasks, one per line
 wait_ended() {
   local states
   for _ in $(seq 1800); do
+    ((SECONDS < deadline)) || break
     states=$(state_of "$1")
     if [[ -n $states ]] && ! grep -qvE '^(COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY|BOOT_FAIL|DEADLINE|PREEMPTED)$' <<< "$states"; then
       echo "$states"
@@ -68,7 +73,7 @@ wait_ended() {
     sleep 0.1
   done
   squeue >&2
-  fail "job $1 has not ended after 180 s (states: $(echo $states))"
+  fail "job $1 has not ended after 180 s, or the test's 420 s are up (states: $(echo $states))"
 }
 
 # quadface slurm --submit prints "array job A (tasks 0-3), merge job M (...)".
