@@ -93,7 +93,8 @@ written() {
   local n=0 f k
   for f in "$1"/labels/*.json; do
     [[ -e $f ]] || continue
-    k=$(basename "$f" .json)
+    k=${f##*/}
+    k=${k%.json}
     (((10#$k) % 4 == $2)) && n=$((n + 1))
   done
   echo $n
@@ -126,26 +127,54 @@ expect_identical "$sharded"
 [[ $(ls "$sharded"/slurm/logs/*.out | wc -l) == 5 ]] || fail "not five logs in $sharded/slurm/logs"
 
 # 2. Cancel a running task after it wrote a sample, requeue it: it finishes the rest.
-requeued="$data/requeued"
-submit "$requeued"
-victim=
-for _ in $(seq 1200); do
-  for task in 0 1 2 3; do
-    # Cancelled with some of its 8 samples written and some not.
-    if [[ $(state_of "${array}_$task") == RUNNING && $(written "$requeued" $task) -ge 1 ]]; then
-      victim=$task
-      break 2
+# A task renders its 8 samples in well under a second, faster than a cancel travels through the
+# controller; so the test holds the task's process (SIGSTOP) once it has written a sample, then
+# cancels it. Slurm still sees it running; the cancel's SIGKILL ends it stopped or not. Should
+# the task still finish first, the attempt ends and another is made in a fresh folder.
+running_task() { # -> "TASK PID" of a quadface process of array job $array, if one runs
+  local p comm env
+  for p in /proc/[0-9]*; do
+    { read -r comm < "$p/comm"; } 2> /dev/null || continue
+    [[ $comm == quadface ]] || continue
+    env=$({ tr '\0' '\n' < "$p/environ"; } 2> /dev/null) || continue
+    [[ $'\n'$env$'\n' == *$'\n'"SLURM_ARRAY_JOB_ID=$array"$'\n'* ]] || continue
+    if [[ $env =~ (^|$'\n')SLURM_ARRAY_TASK_ID=([0-9]+) ]]; then
+      echo "${BASH_REMATCH[2]} ${p#/proc/}"
+      return
     fi
   done
-  sleep 0.05
+}
+cancel_mid_way() { # folder -> sets $victim; fails (1) when the task finished first
+  local found= pid
+  submit "$1"
+  for _ in $(seq 600); do
+    found=$(running_task)
+    [[ -n $found ]] && break
+    sleep 0.05
+  done
+  [[ -n $found ]] || fail "no task of job $array was seen running in 30 s"
+  read -r victim pid <<< "$found"
+  # Its first sample, then hold it there (while the process lives).
+  while kill -0 "$pid" 2> /dev/null && (($(written "$1" "$victim") < 1)); do
+    sleep 0.01
+  done
+  kill -STOP "$pid" 2> /dev/null || true
+  scancel "${array}_$victim"
+  for _ in $(seq 300); do
+    [[ $(state_of "${array}_$victim") =~ ^(CANCELLED|COMPLETED|FAILED)$ ]] && break
+    sleep 0.1
+  done
+  [[ $(state_of "${array}_$victim") == CANCELLED && $(written "$1" "$victim") -lt 8 ]] && return 0
+  echo "slurm test: task $victim ended $(state_of "${array}_$victim") with $(written "$1" "$victim") of 8 samples before its cancel arrived; once more"
+  wait_ended "$array" > /dev/null
+  wait_ended "$merge" > /dev/null
+  return 1
+}
+for attempt in 1 2 3; do
+  requeued="$data/requeued-$attempt"
+  cancel_mid_way "$requeued" && break
+  ((attempt < 3)) || fail "three times a task finished before its cancel arrived"
 done
-[[ -n $victim ]] || fail "no task was seen running with a sample written"
-scancel "${array}_$victim"
-for _ in $(seq 300); do
-  [[ $(state_of "${array}_$victim") == CANCELLED ]] && break
-  sleep 0.1
-done
-[[ $(state_of "${array}_$victim") == CANCELLED ]] || fail "task $victim was not cancelled"
 scontrol requeue "${array}_$victim"
 states=$(wait_ended "$array")
 [[ $(grep -c COMPLETED <<< "$states") == 4 ]] || fail "after the requeue, tasks ended as: $(echo $states)"
