@@ -67,7 +67,8 @@ TEST(SlurmCli, WritesTheArrayMergeAndSubmitScripts) {
     const fs::path out = dir / "set";
     const CliResult r = run_quadface("slurm " + spec.string() + " -o " + out.string() +
                                      " --shards 2 --partition gpu --time 01:00:00 "
-                                     "--gpus-per-task 1 -- --head " + head);
+                                     "--gpus-per-task 1 -- --head " +
+                                     head);
     ASSERT_EQ(r.code, 0) << r.out;
     EXPECT_NE(r.out.find("submit both with " + (out / "slurm" / "submit.sh").string()),
               std::string::npos)
@@ -75,12 +76,12 @@ TEST(SlurmCli, WritesTheArrayMergeAndSubmitScripts) {
     const std::string shards = bytes(out / "slurm" / "shards.sbatch");
     for (const std::string& line : std::vector<std::string>{
              "#SBATCH --array=0-1\n", "#SBATCH --requeue\n", "#SBATCH --partition=gpu\n",
-          "#SBATCH --time=01:00:00\n", "#SBATCH --gpus-per-task=1\n",
-          "#SBATCH --chdir=" + fs::current_path().string() + "\n"}) {
+             "#SBATCH --time=01:00:00\n", "#SBATCH --gpus-per-task=1\n",
+             "#SBATCH --chdir=" + fs::current_path().string() + "\n"}) {
         EXPECT_NE(shards.find(line), std::string::npos) << line << " not in\n" << shards;
     }
-    EXPECT_NE(shards.find(" dataset " + spec.string() + " -o " + out.string() + " --head " +
-                          head + " --shard \"$task/$shards\""),
+    EXPECT_NE(shards.find(" dataset " + spec.string() + " -o " + out.string() + " --head " + head +
+                          " --shard \"$task/$shards\""),
               std::string::npos)
         << shards;
     EXPECT_NE(bytes(out / "slurm" / "merge.sbatch")
@@ -95,8 +96,8 @@ TEST(SlurmCli, MergeJobNamesTheMissingSamplesAndMergesOnlyAWholeDataset) {
     const fs::path dir = fresh_dir("slurm_merge");
     const fs::path spec = write_file(dir / "spec.json", spec_text);
     const fs::path out = dir / "set";
-    const std::string dataset = "dataset " + spec.string() + " -o " + out.string() +
-                                " --head " + head + " --quiet --shard ";
+    const std::string dataset = "dataset " + spec.string() + " -o " + out.string() + " --head " +
+                                head + " --quiet --shard ";
     ASSERT_EQ(run_quadface(dataset + "0/2").code, 0);
     CliResult r = run_quadface("slurm --merge " + out.string() + " --shards 2");
     // A failed shard is a runtime failure of the run (exit 1), in one line, and nothing merged.
@@ -118,12 +119,11 @@ TEST(SlurmCli, MergeJobNamesTheMissingSamplesAndMergesOnlyAWholeDataset) {
 TEST(SlurmCli, TurntableShardsRunAsSlurmRunsThemEqualTheWholeSequence) {
     const fs::path dir = fresh_dir("slurm_turntable");
     const std::string options = " --head " + head + " --frame-count 7 --width 32 --quiet";
-    ASSERT_EQ(run_quadface("turntable -o " + (dir / "whole" / "t_####.png").string() + options)
-                  .code,
-              0);
+    ASSERT_EQ(
+        run_quadface("turntable -o " + (dir / "whole" / "t_####.png").string() + options).code, 0);
     const fs::path pattern = dir / "split" / "t_####.png";
-    CliResult r = run_quadface("slurm turntable -o " + pattern.string() + " --shards 3 --" +
-                               options);
+    CliResult r =
+        run_quadface("slurm turntable -o " + pattern.string() + " --shards 3 --" + options);
     ASSERT_EQ(r.code, 0) << r.out;
     const fs::path scripts = dir / "split" / "slurm";
     // Slurm runs the script with the task's id in the environment; so does this test.
@@ -140,10 +140,10 @@ TEST(SlurmCli, TurntableShardsRunAsSlurmRunsThemEqualTheWholeSequence) {
                          "; rerun array task 1: sbatch --array=1 shards.sbatch"),
               std::string::npos)
         << r.out;
-    ASSERT_EQ(run_shell("SLURM_ARRAY_TASK_ID=1 bash " + (scripts / "shards.sbatch").string() +
-                        " 2>&1")
-                  .code,
-              0);
+    ASSERT_EQ(
+        run_shell("SLURM_ARRAY_TASK_ID=1 bash " + (scripts / "shards.sbatch").string() + " 2>&1")
+            .code,
+        0);
     r = run_shell("bash " + (scripts / "merge.sbatch").string() + " 2>&1");
     EXPECT_EQ(r.code, 0) << r.out;
     for (int f = 1; f <= 7; ++f) {
@@ -155,10 +155,11 @@ TEST(SlurmCli, TurntableShardsRunAsSlurmRunsThemEqualTheWholeSequence) {
 
 TEST(SlurmCli, PlayShardsSplitTheStreamsFrames) {
     const fs::path dir = fresh_dir("slurm_play");
-    const std::string stream = std::string(QUADFACE_SOURCE_DIR) + "/tests/data/fap/expression_10fps.fap";
-    const CliResult r = run_quadface("slurm play " + stream + " -o " +
-                                     (dir / "p_%04d.png").string() +
-                                     " --shards 4 --frames 3-12 -- --width 64");
+    const std::string stream =
+        std::string(QUADFACE_SOURCE_DIR) + "/tests/data/fap/expression_10fps.fap";
+    const CliResult r =
+        run_quadface("slurm play " + stream + " -o " + (dir / "p_%04d.png").string() +
+                     " --shards 4 --frames 3-12 -- --width 64");
     ASSERT_EQ(r.code, 0) << r.out;
     const std::string shards = bytes(dir / "slurm" / "shards.sbatch");
     EXPECT_NE(shards.find("first=3\ncount=10\n"), std::string::npos) << shards;
@@ -181,17 +182,17 @@ TEST(SlurmCli, BadInputIsOneLineAndWritesNothing) {
     expect_refused(base + " --shards 0", 2, "--shards 0: N must be at least 1", out);
     expect_refused(base + " --shards -3", 2, "--shards -3: N must be at least 1", out);
     expect_refused(base, 2, "--shards N is required", out);
-    expect_refused(base + " --shards 5", 2, "--shards 5: more shards than the 4 samples of " +
-                                                spec.string(), out);
+    expect_refused(base + " --shards 5", 2,
+                   "--shards 5: more shards than the 4 samples of " + spec.string(), out);
     expect_refused(base + " --shards 2 --time 90", 2, "--time: '90' is not HH:MM:SS", out);
     expect_refused(base + " --shards 2 --partition 'a b'", 2, "--partition: 'a b' is not", out);
     expect_refused(base + " --shards 2 -- --hed x", 2,
                    "after --, for dataset: unknown option '--hed'", out);
     expect_refused(base + " --shards 2 -- --shard 0/2", 2,
                    "after --: --shard is set by quadface slurm", out);
-    const fs::path bad = write_file(dir / "bad.json", std::string(spec_text).replace(
-                                                          std::string(spec_text).find("smile"),
-                                                          5, "smirkle"));
+    const fs::path bad = write_file(
+        dir / "bad.json",
+        std::string(spec_text).replace(std::string(spec_text).find("smile"), 5, "smirkle"));
     expect_refused(bad.string() + " -o " + out.string() + " --shards 2", 2, bad.string() + ":",
                    out);
     expect_refused("play " + (dir / "none.fap").string() + " -o " + (dir / "p_####.png").string() +

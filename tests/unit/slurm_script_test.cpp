@@ -22,8 +22,8 @@ namespace {
 
 /// A fresh folder whose name holds a space and a quote, as a user's might.
 fs::path fresh(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() /
-                         ("quadface slurm's " + name + "_" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("quadface slurm's " + name + "_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir;
@@ -44,14 +44,14 @@ std::string read(const fs::path& path) {
 std::vector<std::string> lines(const std::string& text) {
     std::vector<std::string> out;
     std::istringstream in(text);
-    for (std::string line; std::getline(in, line);) out.push_back(line);
+    for (std::string line; std::getline(in, line);)
+        out.push_back(line);
     return out;
 }
 
 /// Runs `bash SCRIPT` with `env` before it (VAR=value ...); returns the exit status.
 int run_bash(const std::string& env, const fs::path& script) {
-    const std::string command =
-        env + " bash " + shell_quote(script.string()) + " > /dev/null 2>&1";
+    const std::string command = env + " bash " + shell_quote(script.string()) + " > /dev/null 2>&1";
     const int status = std::system(command.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -71,8 +71,9 @@ SlurmJob dataset_job(const fs::path& dir) {
     job.workdir = dir;
     job.output = dir / "out set";
     job.jobs_dir = job.output / "slurm";
-    job.task_arguments = {"dataset", (dir / "my spec.json").string(), "-o", job.output.string(),
-                          "--head", "it's a head"};
+    job.task_arguments = {"dataset", (dir / "my spec.json").string(),
+                          "-o",      job.output.string(),
+                          "--head",  "it's a head"};
     job.name = "quadface-dataset";
     job.shards = 4;
     return job;
@@ -92,7 +93,8 @@ SlurmJob frames_job(const fs::path& dir, long long first, long long count, std::
 
 bool has_line(const std::string& script, const std::string& line) {
     for (const auto& l : lines(script)) {
-        if (l == line) return true;
+        if (l == line)
+            return true;
     }
     return false;
 }
@@ -100,12 +102,12 @@ bool has_line(const std::string& script, const std::string& line) {
 } // namespace
 
 TEST(SlurmScript, ShellQuoteRoundTripsThroughBash) {
-    for (const std::string text : {"plain/path-1.json", "with space", "it's", "a'b'c", "$HOME",
-                                   "back\\slash", "*", ""}) {
+    for (const std::string text :
+         {"plain/path-1.json", "with space", "it's", "a'b'c", "$HOME", "back\\slash", "*", ""}) {
         const fs::path dir = fresh("quote");
         const fs::path out = dir / "out";
-        const std::string command = "printf '%s' " + shell_quote(text) + " > " +
-                                    shell_quote(out.string());
+        const std::string command =
+            "printf '%s' " + shell_quote(text) + " > " + shell_quote(out.string());
         ASSERT_EQ(std::system(command.c_str()), 0) << text;
         EXPECT_EQ(read(out), text);
         fs::remove_all(dir);
@@ -129,8 +131,8 @@ TEST(SlurmScript, ArrayJobAsksForTheArrayRequeueAndTheOptionsGiven) {
     EXPECT_TRUE(has_line(s, "#SBATCH --requeue"));
     EXPECT_TRUE(has_line(s, "#SBATCH --job-name=quadface-dataset"));
     EXPECT_TRUE(has_line(s, "#SBATCH --chdir=\"" + dir.string() + "\""));
-    EXPECT_TRUE(has_line(s, "#SBATCH --output=\"" + (job.jobs_dir / "logs").string() +
-                                "/%x-%A_%a.out\""));
+    EXPECT_TRUE(
+        has_line(s, "#SBATCH --output=\"" + (job.jobs_dir / "logs").string() + "/%x-%A_%a.out\""));
     EXPECT_EQ(s.find("--partition"), std::string::npos);
     EXPECT_EQ(s.find("--time"), std::string::npos);
     EXPECT_EQ(s.find("--gpus-per-task"), std::string::npos);
@@ -214,15 +216,14 @@ TEST(SlurmScript, MergeJobRunsTheMergeOrCheckOfTheSameShards) {
     SlurmFiles files = write_slurm_scripts(job);
     const fs::path out = dir / "args";
     ASSERT_EQ(run_bash("ARGS_OUT=" + shell_quote(out.string()), files.merge), 0);
-    EXPECT_EQ(lines(read(out)), (std::vector<std::string>{"slurm", "--merge", job.output.string(),
-                                                          "--shards", "4"}));
+    EXPECT_EQ(lines(read(out)),
+              (std::vector<std::string>{"slurm", "--merge", job.output.string(), "--shards", "4"}));
     EXPECT_TRUE(has_line(read(files.merge), "#SBATCH --job-name=quadface-dataset-merge"));
     job = frames_job(dir, 1, 500, 8);
     files = write_slurm_scripts(job);
     ASSERT_EQ(run_bash("ARGS_OUT=" + shell_quote(out.string()), files.merge), 0);
-    EXPECT_EQ(lines(read(out)),
-              (std::vector<std::string>{"slurm", "--check", job.output.string(), "--frames",
-                                        "1-500", "--shards", "8"}));
+    EXPECT_EQ(lines(read(out)), (std::vector<std::string>{"slurm", "--check", job.output.string(),
+                                                          "--frames", "1-500", "--shards", "8"}));
     fs::remove_all(dir);
 }
 
@@ -249,7 +250,8 @@ if [ "${FAIL_ON:-0}" = "$n" ]; then
 fi
 echo "$((99 + n));cluster"
 )");
-    write_executable(bin / "scancel", "#!/bin/bash\nprintf '%s\\n' \"$@\" > \"$LOG_DIR/scancel\"\n");
+    write_executable(bin / "scancel",
+                     "#!/bin/bash\nprintf '%s\\n' \"$@\" > \"$LOG_DIR/scancel\"\n");
 }
 
 struct PathGuard {
@@ -314,8 +316,7 @@ TEST(SlurmSubmit, SubmitsBothAndCancelsTheArrayWhenTheMergeIsRefused) {
         submit_slurm_job(job, files);
         ADD_FAILURE() << "a refused merge job was taken as submitted";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("array job 100 is cancelled again"),
-                  std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("array job 100 is cancelled again"), std::string::npos)
             << e.what();
     }
     EXPECT_EQ(read(dir / "scancel"), "100\n");
@@ -352,11 +353,7 @@ TEST(SlurmScript, RefusesWhatSlurmWouldTakeWrongly) {
     refused([](SlurmJob& j) { j.partition = "gpu long"; }, "partition: 'gpu long'");
     refused([](SlurmJob& j) { j.output = "relative/dir"; }, "the output 'relative/dir' is not");
     refused([](SlurmJob& j) { j.workdir = "/tmp/a\"b"; }, "the working folder '/tmp/a\"b' holds");
-    refused(
-        [&](SlurmJob& j) {
-            j = frames_job(dir, 1, 3, 4);
-        },
-        "shards: 4 shards for 3 frames");
+    refused([&](SlurmJob& j) { j = frames_job(dir, 1, 3, 4); }, "shards: 4 shards for 3 frames");
     SlurmJob ok = dataset_job(dir);
     ok.time = "2-01:00:00";
     ok.partition = "gpu,long";
@@ -400,10 +397,9 @@ TEST(SlurmCheck, NamesTheMissingFramesAndTheirTasks) {
     }
     const ShardCheck check = check_frame_shards(job);
     EXPECT_EQ(check.total, 12u);
-    EXPECT_EQ(check.missing,
-              (std::vector<std::string>{(dir / "frames/f_0005.png").string(),
-                                        (dir / "frames/f_0006.png").string(),
-                                        (dir / "frames/f_0011.png").string()}));
+    EXPECT_EQ(check.missing, (std::vector<std::string>{(dir / "frames/f_0005.png").string(),
+                                                       (dir / "frames/f_0006.png").string(),
+                                                       (dir / "frames/f_0011.png").string()}));
     EXPECT_EQ(check.tasks, (std::vector<std::uint64_t>{2, 5}));
     const std::string line = describe_missing(check);
     EXPECT_NE(line.find("sbatch --array=2,5 shards.sbatch"), std::string::npos) << line;

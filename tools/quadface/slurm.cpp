@@ -25,9 +25,11 @@ namespace {
 namespace fs = std::filesystem;
 
 std::uint64_t shard_count(const Args& args) {
-    if (!args.has("shards")) throw_usage("--shards N is required (the number of array tasks)");
+    if (!args.has("shards"))
+        throw_usage("--shards N is required (the number of array tasks)");
     const long long n = parse_int(*args.get("shards"), "--shards");
-    if (n < 1) throw_usage("--shards " + std::to_string(n) + ": N must be at least 1");
+    if (n < 1)
+        throw_usage("--shards " + std::to_string(n) + ": N must be at least 1");
     return static_cast<std::uint64_t>(n);
 }
 
@@ -63,8 +65,8 @@ int run_merge(const Args& args) {
     const ShardCheck check = check_dataset_shards(dir, shards);
     if (!check.missing.empty()) {
         // A shard that failed is a failure of the run, not of the input: exit 1.
-        throw Error(ErrorKind::Runtime, dir + ": " + describe_missing(check) +
-                                            "; nothing was merged");
+        throw Error(ErrorKind::Runtime,
+                    dir + ": " + describe_missing(check) + "; nothing was merged");
     }
     merge_dataset(dir);
     print_report(args, {{"command", "slurm"}, {"merged", dir}, {"samples", check.total}},
@@ -78,7 +80,8 @@ int run_check(const Args& args) {
     job.kind = SlurmJob::Kind::Frames;
     job.output = *args.get("check");
     job.shards = shard_count(args);
-    if (!args.has("frames")) throw_usage("--check PATTERN needs --frames A-B");
+    if (!args.has("frames"))
+        throw_usage("--check PATTERN needs --frames A-B");
     const auto [first, last] = frame_span(*args.get("frames"));
     job.first_frame = first;
     job.frame_count = last - first + 1;
@@ -94,8 +97,8 @@ int run_check(const Args& args) {
         throw Error(ErrorKind::Runtime, job.output.string() + ": " + describe_missing(check));
     }
     print_report(args, {{"command", "slurm"}, {"checked", job.output}, {"frames", check.total}},
-                 "slurm: all " + std::to_string(check.total) + " frames of " +
-                     job.output.string() + " are there");
+                 "slurm: all " + std::to_string(check.total) + " frames of " + job.output.string() +
+                     " are there");
     return 0;
 }
 
@@ -112,8 +115,8 @@ Args forwarded_args(const std::string& command, const std::vector<std::string>& 
         }
     }();
     if (!parsed.positional().empty()) {
-        throw_usage("unexpected argument '" + parsed.positional().front() +
-                    "' (options for " + command + " go after --)");
+        throw_usage("unexpected argument '" + parsed.positional().front() + "' (options for " +
+                    command + " go after --)");
     }
     if (parsed.has("video")) {
         throw_usage("after --: --video: the shards write image sequences; join the frames "
@@ -191,7 +194,8 @@ SlurmJob make_job(const Args& args) {
     const std::vector<std::string> rest(positional.begin() + (needs_input ? 1 : 0),
                                         positional.end());
     if (kind == "dataset") {
-        if (args.has("frames")) throw_usage("--frames is for play and turntable jobs");
+        if (args.has("frames"))
+            throw_usage("--frames is for play and turntable jobs");
         const Args options = forwarded_args("dataset", rest, {"output", "shard", "merge", "help"});
         check_dataset(input, job.output, job.shards, options);
         job.task_arguments = {"dataset", input, "-o", job.output.string()};
@@ -201,7 +205,8 @@ SlurmJob make_job(const Args& args) {
         long long total = 0;
         if (kind == "play") {
             total = static_cast<long long>(read_fap_stream(input).frames.size());
-            if (total == 0) throw_input(input + ": the stream has no frames");
+            if (total == 0)
+                throw_input(input + ": the stream has no frames");
             job.task_arguments = {"play", input, "-o", job.output.string()};
         } else {
             total = options.get_int("frame-count", 120, 1, 1'000'000);
@@ -222,8 +227,8 @@ SlurmJob make_job(const Args& args) {
     }
     job.task_arguments.insert(job.task_arguments.end(), rest.begin(), rest.end());
     job.jobs_dir = fs::absolute(args.get_or(
-        "scripts", ((kind == "dataset" ? job.output : job.output.parent_path()) / "slurm")
-                       .string()));
+        "scripts",
+        ((kind == "dataset" ? job.output : job.output.parent_path()) / "slurm").string()));
     job.partition = args.get_or("partition", "");
     job.time = args.get_or("time", "");
     job.gpus_per_task = static_cast<unsigned>(args.get_int("gpus-per-task", 0, 0, 64));
@@ -238,7 +243,8 @@ SlurmJob make_job(const Args& args) {
 
 int run_slurm(const Args& args) {
     if (args.has("merge") || args.has("check")) {
-        if (args.has("merge") && args.has("check")) throw_usage("--merge or --check, not both");
+        if (args.has("merge") && args.has("check"))
+            throw_usage("--merge or --check, not both");
         if (!args.positional().empty() || args.has("output") || args.has("submit")) {
             throw_usage("--merge/--check take no spec, -o or --submit");
         }
@@ -246,19 +252,19 @@ int run_slurm(const Args& args) {
     }
     const SlurmJob job = make_job(args);
     const bool submit = args.has("submit");
-    if (submit) find_sbatch(); // before anything is written
+    if (submit)
+        find_sbatch(); // before anything is written
     // What did not exist before: a refused submission takes it away again.
     std::vector<fs::path> made;
     for (fs::path p = job.jobs_dir; !p.empty() && !fs::exists(p); p = p.parent_path()) {
         made.push_back(p);
     }
     const SlurmFiles files = write_slurm_scripts(job);
-    nlohmann::json report{{"command", "slurm"},
-                          {"shards", job.shards},
-                          {"scripts",
-                           {{"shards", files.shards}, {"merge", files.merge},
-                            {"submit", files.submit}}},
-                          {"logs", files.logs}};
+    nlohmann::json report{
+        {"command", "slurm"},
+        {"shards", job.shards},
+        {"scripts", {{"shards", files.shards}, {"merge", files.merge}, {"submit", files.submit}}},
+        {"logs", files.logs}};
     if (!submit) {
         print_report(args, report,
                      "slurm: wrote " + files.shards.string() + " (" + std::to_string(job.shards) +
@@ -274,7 +280,8 @@ int run_slurm(const Args& args) {
         for (const fs::path& p : {files.shards, files.merge, files.submit, files.logs}) {
             fs::remove(p, ec);
         }
-        for (const fs::path& p : made) fs::remove(p, ec); // innermost first; only if empty
+        for (const fs::path& p : made)
+            fs::remove(p, ec); // innermost first; only if empty
         throw;
     }
     report["array_job"] = ids.array_id;
@@ -299,16 +306,19 @@ const Registrar slurm_command{Command{
     "--shards N",
     {
         {"output", true, "the dataset folder, or the frame pattern of play/turntable"},
-        {"shards", true, "N: the array tasks (dataset: task I renders k = I mod N; frames: "
-                         "contiguous ranges)"},
+        {"shards", true,
+         "N: the array tasks (dataset: task I renders k = I mod N; frames: "
+         "contiguous ranges)"},
         {"partition", true, "the Slurm partition (default: the cluster's)"},
         {"time", true, "time limit of each task, HH:MM:SS or D-HH:MM:SS"},
         {"gpus-per-task", true, "G GPUs for each task (--gpus-per-task; the cluster's GRES)"},
         {"submit", false, "submit both jobs with sbatch and print their ids"},
-        {"scripts", true, "where the scripts and logs/ go (default DIR/slurm, or the frames' "
-                          "folder/slurm)"},
-        {"merge-after", true, "any (default): the merge job starts when every task has ended "
-                              "and fails naming what is missing; ok: only when all succeeded"},
+        {"scripts", true,
+         "where the scripts and logs/ go (default DIR/slurm, or the frames' "
+         "folder/slurm)"},
+        {"merge-after", true,
+         "any (default): the merge job starts when every task has ended "
+         "and fails naming what is missing; ok: only when all succeeded"},
         {"frames", true, "A-B: the frames to split (play, turntable) or to check (--check)"},
         {"merge", true, "DIR: the merge job: check every sample, then write the manifest"},
         {"check", true, "PATTERN: the check job of a frame job: every frame there"},

@@ -15,9 +15,11 @@ std::string array_ranges(const std::vector<std::uint64_t>& tasks) {
     std::string out;
     for (std::size_t i = 0; i < tasks.size();) {
         std::size_t j = i;
-        while (j + 1 < tasks.size() && tasks[j + 1] == tasks[j] + 1) ++j;
+        while (j + 1 < tasks.size() && tasks[j + 1] == tasks[j] + 1)
+            ++j;
         out += (out.empty() ? "" : ",") + std::to_string(tasks[i]);
-        if (j > i) out += "-" + std::to_string(tasks[j]);
+        if (j > i)
+            out += "-" + std::to_string(tasks[j]);
         i = j + 1;
     }
     return out;
@@ -56,7 +58,8 @@ ShardCheck check_frame_shards(const SlurmJob& job) {
                 any = true;
             }
         }
-        if (any) check.tasks.push_back(task);
+        if (any)
+            check.tasks.push_back(task);
     }
     return check;
 }

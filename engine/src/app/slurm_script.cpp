@@ -23,10 +23,12 @@ bool all_digits(std::string_view s) {
 /// Slurm's "[D-]HH:MM:SS" with minutes and seconds below 60.
 bool time_limit_ok(std::string_view t) {
     if (const auto dash = t.find('-'); dash != std::string_view::npos) {
-        if (!all_digits(t.substr(0, dash))) return false;
+        if (!all_digits(t.substr(0, dash)))
+            return false;
         t = t.substr(dash + 1);
     }
-    if (t.size() < 8 || t[t.size() - 3] != ':' || t[t.size() - 6] != ':') return false;
+    if (t.size() < 8 || t[t.size() - 3] != ':' || t[t.size() - 6] != ':')
+        return false;
     const auto h = t.substr(0, t.size() - 6), m = t.substr(t.size() - 5, 2),
                s = t.substr(t.size() - 2);
     return all_digits(h) && all_digits(m) && all_digits(s) && m[0] < '6' && s[0] < '6';
@@ -54,8 +56,10 @@ std::string command_line(const SlurmJob& job, const std::vector<std::string>& ar
 /// The #SBATCH lines both jobs share.
 std::string common_options(const SlurmJob& job) {
     std::string s = "#SBATCH --ntasks=1\n#SBATCH --chdir=" + sbatch_path(job.workdir) + "\n";
-    if (!job.partition.empty()) s += "#SBATCH --partition=" + job.partition + "\n";
-    if (!job.time.empty()) s += "#SBATCH --time=" + job.time + "\n";
+    if (!job.partition.empty())
+        s += "#SBATCH --partition=" + job.partition + "\n";
+    if (!job.time.empty())
+        s += "#SBATCH --time=" + job.time + "\n";
     return s;
 }
 
@@ -106,7 +110,8 @@ std::string shell_quote(std::string_view text) {
         return std::isalnum(static_cast<unsigned char>(c)) != 0 ||
                std::string_view("_@%+=:,./-").find(c) != std::string_view::npos;
     });
-    if (safe) return std::string(text);
+    if (safe)
+        return std::string(text);
     std::string out = "'";
     for (const char c : text) {
         if (c == '\'') {
@@ -122,9 +127,11 @@ std::string sbatch_path(const fs::path& path, std::string_view pattern) {
     std::string out;
     for (const char c : path.string()) {
         out += c;
-        if (c == '%') out += '%';
+        if (c == '%')
+            out += '%';
     }
-    if (!pattern.empty()) out += "/" + std::string(pattern);
+    if (!pattern.empty())
+        out += "/" + std::string(pattern);
     return out.find_first_of(" \t") == std::string::npos ? out : "\"" + out + "\"";
 }
 
@@ -218,8 +225,8 @@ std::string merge_dependency(const SlurmJob& job, std::string_view array_id) {
 std::string submit_script(const SlurmJob& job) {
     const SlurmFiles files = slurm_files(job);
     std::string s = "#!/bin/bash\n";
-    s += "# Submits " + what_it_renders(job) + ": shards.sbatch (" +
-         std::to_string(job.shards) + " array tasks), then merge.sbatch\n";
+    s += "# Submits " + what_it_renders(job) + ": shards.sbatch (" + std::to_string(job.shards) +
+         " array tasks), then merge.sbatch\n";
     s += "# to run after them. Prints the two job ids. (quadface slurm --submit does the same.)\n";
     s += "set -euo pipefail\n";
     s += "array=$(sbatch --parsable " + shell_quote(files.shards.string()) + ")\n";
@@ -242,10 +249,9 @@ SlurmFiles slurm_files(const SlurmJob& job) {
 SlurmFiles write_slurm_scripts(const SlurmJob& job) {
     check_slurm_job(job);
     const SlurmFiles files = slurm_files(job);
-    const std::pair<const fs::path*, std::string> scripts[] = {
-        {&files.shards, shards_script(job)},
-        {&files.merge, merge_script(job)},
-        {&files.submit, submit_script(job)}};
+    const std::pair<const fs::path*, std::string> scripts[] = {{&files.shards, shards_script(job)},
+                                                               {&files.merge, merge_script(job)},
+                                                               {&files.submit, submit_script(job)}};
     for (const auto& [path, text] : scripts) {
         write_file_atomically(*path, text);
         if (::chmod(path->c_str(), 0755) != 0) {

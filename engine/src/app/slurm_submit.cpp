@@ -41,11 +41,12 @@ Finished run_program(const std::vector<std::string>& argv) {
     posix_spawn_file_actions_adddup2(&actions, out[1], 1);
     posix_spawn_file_actions_adddup2(&actions, err[1], 2);
     std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    for (const auto& a : argv)
+        args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
     pid_t pid = -1;
-    const int rc = ::posix_spawn(&pid, argv.front().c_str(), &actions, nullptr, args.data(),
-                                 environ);
+    const int rc =
+        ::posix_spawn(&pid, argv.front().c_str(), &actions, nullptr, args.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     ::close(out[1]);
     ::close(err[1]);
@@ -60,11 +61,13 @@ Finished run_program(const std::vector<std::string>& argv) {
     int open = 2;
     while (open > 0) {
         if (::poll(fds, 2, -1) < 0) {
-            if (errno == EINTR) continue;
+            if (errno == EINTR)
+                continue;
             break;
         }
         for (int i = 0; i < 2; ++i) {
-            if (fds[i].fd < 0 || fds[i].revents == 0) continue;
+            if (fds[i].fd < 0 || fds[i].revents == 0)
+                continue;
             char buffer[4096];
             const ssize_t n = ::read(fds[i].fd, buffer, sizeof buffer);
             if (n > 0) {
@@ -77,7 +80,8 @@ Finished run_program(const std::vector<std::string>& argv) {
         }
     }
     for (const auto& f : fds) {
-        if (f.fd >= 0) ::close(f.fd);
+        if (f.fd >= 0)
+            ::close(f.fd);
     }
     int status = 0;
     while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
@@ -92,9 +96,11 @@ std::string last_line(const std::string& text) {
     std::size_t start = 0;
     while (start < text.size()) {
         std::size_t end = text.find('\n', start);
-        if (end == std::string::npos) end = text.size();
+        if (end == std::string::npos)
+            end = text.size();
         std::string line = text.substr(start, end - start);
-        if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+        if (line.find_first_not_of(" \t\r") != std::string::npos)
+            last = line;
         start = end + 1;
     }
     for (const char* prefix : {"sbatch: error: ", "sbatch: "}) {
@@ -144,8 +150,8 @@ SlurmSubmission submit_slurm_job(const SlurmJob& job, const SlurmFiles& files) {
     SlurmSubmission submitted;
     submitted.array_id = sbatch(program, {}, files.shards);
     try {
-        submitted.merge_id = sbatch(program, {merge_dependency(job, submitted.array_id)},
-                                    files.merge);
+        submitted.merge_id =
+            sbatch(program, {merge_dependency(job, submitted.array_id)}, files.merge);
     } catch (const Error& e) {
         // Shards without their merge job would render and never be checked: take them back.
         const std::string scancel = find_on_path("scancel");

@@ -30,7 +30,7 @@ struct SlurmJob {
     std::filesystem::path workdir;  ///< --chdir of every job (relative paths resolve from it)
     std::filesystem::path jobs_dir; ///< the scripts, and logs/ for their output
     std::filesystem::path output;   ///< the dataset folder, or the frame pattern (absolute)
-    std::string name = "quadface"; ///< job name; the merge job is NAME-merge
+    std::string name = "quadface";  ///< job name; the merge job is NAME-merge
     std::uint64_t shards = 1;
     long long first_frame = 1; ///< Frames: the sequence is first_frame .. first_frame+count-1
     long long frame_count = 0;
@@ -98,7 +98,7 @@ std::string find_sbatch();
 /// What the merge/check job found: every sample or frame there, or which are missing and
 /// which array tasks hold them.
 struct ShardCheck {
-    std::string what;                 ///< "samples" or "frames"
+    std::string what; ///< "samples" or "frames"
     std::uint64_t total = 0;
     std::vector<std::string> missing; ///< sample names ("000005") or frame files, in order
     std::vector<std::uint64_t> tasks; ///< the array task ids that hold them, ascending
