@@ -609,6 +609,19 @@ std::vector<Case> catalogue() {
         {"DatasetMergeIncomplete", {{"ds/dataset.json", "{\"schema\": \"quadface.dataset.folder\", "
                                                         "\"count\": 2, \"digits\": 6}"}},
          "dataset --merge ds", 2, {"2 of 2 samples are missing"}},
+
+        // -- slurm: array jobs and their merge/check jobs (issue 20; tests/cli/slurm_cli_test.cpp) --
+        {"SlurmNoSbatch", {{"d.json", "{\"count\": 4}"}}, "slurm d.json -o ds --shards 2 --submit",
+         2, {"sbatch is not on PATH"}, "PATH=/nonexistent"},
+        {"SlurmShardsZero", {{"d.json", "{\"count\": 4}"}}, "slurm d.json -o ds --shards 0", 2,
+         {"--shards 0", "at least 1"}},
+        {"SlurmBadTime", {{"d.json", "{\"count\": 4}"}}, "slurm d.json -o ds --shards 2 --time 90",
+         2, {"--time", "HH:MM:SS"}},
+        {"SlurmMergeIncomplete", {{"ds/dataset.json", "{\"schema\": \"quadface.dataset.folder\", "
+                                                      "\"count\": 2, \"digits\": 6}"}},
+         "slurm --merge ds --shards 2", 1, {"2 of 2 samples are missing", "--array=0-1"}},
+        {"SlurmCheckMissingFrames", {}, "slurm --check f_####.png --frames 1-4 --shards 2", 1,
+         {"4 of 4 frames are missing", "--array=0-1"}},
     };
 }
 
