@@ -3,10 +3,14 @@
 # the shaders test (quadface::Part). CMake writes them into one header, quadface/gpu_layout.h,
 # that both GLSL (glslangValidator -I) and C++ include, so the two cannot drift; the C++ side
 # static_asserts its enums against it (render/gpu_layout_check.cpp).
-set(QF_HEAD_PARAM_TEXELS 128)
+set(QF_HEAD_PARAM_TEXELS 136) # 128 + the identity texels (issue 19)
 set(QF_PARAM_FDT_TEXEL 0)     # 16 regions × 3 texels of displacement-map coefficients
 set(QF_PARAM_FAP_TEXEL 48)    # 68 FAP displacements
 set(QF_PARAM_RIGID_TEXEL 116) # jaw, left eye, right eye, head: 3 row texels each
+# Issue 19: the identity stage's coefficients (slot 0 weighs the basis mean: 1 for a person, 0
+# for the generic neutral), 4 per texel; the basis holds QF_IDENTITY_SLOTS texels per vertex.
+set(QF_PARAM_IDENTITY_TEXEL 128)
+set(QF_IDENTITY_SLOTS 32)
 set(QF_REGION_COUNT 16)
 set(QF_FAP_COUNT 68)
 set(QF_PART_SKIN 0)

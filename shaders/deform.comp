@@ -15,6 +15,10 @@
 //                                        [48, 116) 68 FAP displacements (model space); lid FAPs
 //                                        19-22: eyeball centre xyz, turn w (deform.hpp)
 //                                        [116, 128) jaw, left eye, right eye, head: 3x4 rows
+//                                        [128, 136) identity coefficients (issue 19)
+//   u_identity RGBA32F, IDENTITY_SLOTS·N   the identity basis, vertex-major: [v·S + 0] the mean
+//                                        offset, [v·S + k] component k (xyz); a 1-texel dummy
+//                                        when the head has no basis
 //   (u_params is a storage texel buffer read with imageLoad, see below)
 //   out_pos    SSBO vec4, head-major     out_pos[h·N + v] for the heads of this batch
 // One invocation handles one vertex for HEADS_PER_INVOCATION heads (workgroup y picks the
@@ -37,10 +41,14 @@ layout(constant_id = 5) const bool USE_RIGID = true;
 // The dispatch's vertices all have exactly this many non-zero region slots, first in the vertex's
 // slots (render/gpu_mesh.cpp orders them so at load): no test per slot, no work for empty ones.
 layout(constant_id = 6) const uint FDT_SLOTS = 4;
+// Issue 19: texels of the identity basis per vertex (a multiple of 4); 0 compiles the identity
+// stage out, which is what every batch without an identity gets.
+layout(constant_id = 7) const uint IDENTITY_SLOTS = 0;
 
 const uint FDT_TEXEL = QF_PARAM_FDT_TEXEL;
 const uint FAP_TEXEL = QF_PARAM_FAP_TEXEL;
 const uint RIGID_TEXEL = QF_PARAM_RIGID_TEXEL;
+const uint IDENTITY_TEXEL = QF_PARAM_IDENTITY_TEXEL;
 const uint PART_EYE_LEFT = QF_PART_EYE_LEFT;
 const uint PART_EYE_RIGHT = QF_PART_EYE_RIGHT;
 
@@ -51,6 +59,7 @@ layout(set = 0, binding = 2) uniform usamplerBuffer u_ids;
 // ~46-instruction gather call, an imageLoad into far less (issue 16).
 layout(set = 0, binding = 3, rgba32f) uniform readonly imageBuffer u_params;
 layout(set = 0, binding = 4) writeonly buffer Deformed { vec4 out_pos[]; };
+layout(set = 0, binding = 5) uniform samplerBuffer u_identity;
 
 layout(push_constant) uniform Push {
     vec4 frame_origin; // xyz origin, w = scale (model units per face unit)
@@ -106,6 +115,24 @@ vec3 fap_stage(uint fb0, vec3 p, vec4 fw0, vec4 fw1, uvec4 fa, uvec4 fb) {
 }
 // ---- end of the FAP stage -------------------------------------------------------------------
 
+// ---- identity stage (issue 19; the CPU twin is identity_offset in deform/identity_stage.hpp) --
+// The person's neutral: the generic neutral plus the basis mean (weight c0, 1 for a person) and
+// Σ c_k · component_k. A head whose c0 is 0 is the generic neutral and skips the stage; the
+// branch is uniform (every lane of an invocation handles the same heads).
+vec3 identity_offset(uint base, uint v) {
+    vec3 d = vec3(0.0);
+    uint row = v * IDENTITY_SLOTS;
+    for (uint k = 0u; k < IDENTITY_SLOTS; k += 4u) {
+        vec4 c = head_texel(base + IDENTITY_TEXEL + k / 4u);
+        d += c.x * texelFetch(u_identity, int(row + k)).xyz;
+        d += c.y * texelFetch(u_identity, int(row + k + 1u)).xyz;
+        d += c.z * texelFetch(u_identity, int(row + k + 2u)).xyz;
+        d += c.w * texelFetch(u_identity, int(row + k + 3u)).xyz;
+    }
+    return d;
+}
+// ---- end of the identity stage --------------------------------------------------------------
+
 void main() {
     uint v = pc.vertex_first + gl_GlobalInvocationID.x;
     if (v >= pc.vertex_end) return;
@@ -138,9 +165,17 @@ void main() {
         if (h >= pc.head_count) break;
         uint base = (pc.param_first + h) * HEAD_PARAM_TEXELS;
         vec3 p = p0;
+        vec3 hm2 = m2, hm1 = m1;
+        if (IDENTITY_SLOTS > 0u && head_texel(base + IDENTITY_TEXEL).x != 0.0) {
+            p += identity_offset(base, v);
+            vec3 hrel = p - pc.frame_origin.xyz;
+            float hx = dot(hrel, pc.frame_x.xyz) / s, hy = dot(hrel, pc.frame_y.xyz) / s;
+            hm2 = vec3(hx * hx, hx * hy, hy * hy);
+            hm1 = vec3(hx, hy, 1.0);
+        }
         if (USE_FDT && FDT_SLOTS > 0u) {
             vec2 d = vec2(0.0);
-            for (uint j = 0u; j < FDT_SLOTS; ++j) d += rw[j] * region(base, r[j], m2, m1);
+            for (uint j = 0u; j < FDT_SLOTS; ++j) d += rw[j] * region(base, r[j], hm2, hm1);
             p += d.x * sx + d.y * sy;
         }
         if (USE_FAP && has_fap) {

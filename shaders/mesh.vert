@@ -21,7 +21,8 @@ layout(set = 0, binding = 5) uniform Asset {
 layout(push_constant) uniform Push {
     mat4 view;
     vec4 proj;  // x: focal x, y: focal y (already negated for Vulkan's y-down), z: A, w: B
-    uvec4 info; // x: first element of this head in the deformed buffers, y: has albedo
+    uvec4 info; // x: first element of this head in the deformed buffers, y: has albedo,
+                // z: skin tint (issue 19)
 } pc;
 
 layout(location = 0) out vec3 v_pos;     // view space
@@ -40,6 +41,9 @@ void main() {
     v_pos = vp.xyz;
     v_normal = mat3(pc.view) * n;
     v_albedo = pc.info.y != 0u ? texelFetch(u_albedo, gl_VertexIndex).rgb : vec3(-1.0);
+    // Issue 19: a crowd's skin tone, RGB8 of tint / 2 in info.z (0 = as painted); skin only.
+    if (pc.info.z != 0u && pc.info.y != 0u && part == QF_PART_SKIN)
+        v_albedo *= 2.0 * unpackUnorm4x8(pc.info.z).rgb;
     v_part = part;
     v_eye = vec2(0.0);
     wrinkle_vertex(i, gl_VertexIndex, mat3(pc.view)); // issue 15

@@ -5,8 +5,9 @@ add_library(quadface_import STATIC ${QUADFACE_IMPORT_SOURCES})
 target_include_directories(quadface_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/import)
 # OpenSSL's libcrypto: SHA-256 of the head sources (the HTTP library links it already).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+# Eigen: the PCA of ICT-FaceKit's identities (issue 19).
 target_link_libraries(quadface_import PUBLIC quadface_engine PRIVATE assimp::assimp
-    OpenSSL::Crypto)
+    OpenSSL::Crypto Eigen3::Eigen)
 quadface_warnings(quadface_import)
 set_target_properties(quadface_import PROPERTIES UNITY_BUILD ${QUADFACE_UNITY_BUILD})
 

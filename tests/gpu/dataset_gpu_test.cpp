@@ -4,6 +4,7 @@
 #include "gpu/gpu_support.hpp"
 #include "quadface/dataset.hpp"
 #include "quadface/facs_prototypes.hpp"
+#include "support/synthetic_identity.hpp"
 
 #include <gtest/gtest.h>
 
@@ -45,7 +46,8 @@ struct Labelled {
 
 Labelled render_labelled(qf::Renderer& renderer, const qf::LabelContext& context,
                          const qf::DatasetSample& s) {
-    const qf::HeadInstance instance = qf::sample_instance(s, *context.expressions);
+    const qf::HeadInstance instance =
+        qf::sample_instance(s, *context.expressions, context.head->asset.identity);
     const qf::FrameLayout layout{s.width, s.height, 1};
     Labelled out;
     out.image = renderer.render(std::span(&instance, 1), layout);
@@ -79,10 +81,9 @@ double peak_offset(double left, double centre, double right) {
     return curvature < 0.0 ? std::clamp(0.5 * (left - right) / curvature, -0.5, 0.5) : 0.0;
 }
 
-} // namespace
-
-TEST(DatasetGpu, VisibleFeaturePointLabelsLieOnTheirMarkers) {
-    qf::HeadAsset marked = qf::load_head(QUADFACE_MAKEHUMAN_HEAD);
+// Renders two samples of `marked` as person `identity` (0 = the head's own face) and checks
+// every visible marker against its label.
+void expect_labels_on_markers(qf::HeadAsset marked, int identity) {
     const double es0 = marked.fapu.es0;
     const double radius = 0.05 * es0;
     // Markers only on points with no other feature point near (one blob per point).
@@ -110,13 +111,24 @@ TEST(DatasetGpu, VisibleFeaturePointLabelsLieOnTheirMarkers) {
     QF_RENDERER(renderer, marked, options);
     const qf::Expressions expressions = scene_expressions();
     const qf::SceneHead head = qf::make_scene_head(marked);
-    const qf::LabelContext context{&head, &expressions, nullptr, 6};
+    const qf::IdentityRig people(marked);
+    const qf::LabelContext context{&head, &expressions, nullptr, 6, &people};
 
     int checked = 0;
     double worst = 0.0, mean_dx = 0.0, mean_dy = 0.0;
     for (const auto& s : {sample_at("smile", 1.0, 25.0, 0.0, 384),
                           sample_at("surprise", 0.9, -15.0, 8.0, 384)}) {
-        const Labelled out = render_labelled(*renderer, context, s);
+        qf::DatasetSample person = s;
+        person.identity = identity;
+        const Labelled out = render_labelled(*renderer, context, person);
+        if (identity != 0) { // the person's shape moved the labels
+            const Labelled own = render_labelled(*renderer, context, s);
+            double shift = 0.0;
+            for (std::size_t i = 0; i < out.fdps.size(); ++i)
+                shift = std::max(shift, double(std::hypot(out.fdps[i].x - own.fdps[i].x,
+                                                          out.fdps[i].y - own.fdps[i].y)));
+            EXPECT_GT(shift, 3.0) << "pixels the person moved a label";
+        }
         if (const char* dir = std::getenv("QUADFACE_DUMP_DIR")) {
             qf::write_image(std::string(dir) + "/dataset-markers-" + s.expression + ".png",
                             out.image);
@@ -164,8 +176,23 @@ TEST(DatasetGpu, VisibleFeaturePointLabelsLieOnTheirMarkers) {
     // triangle fans); a convention error (half a pixel, a flipped axis) would show as a bias.
     EXPECT_LT(std::abs(mean_dx / checked), 0.25);
     EXPECT_LT(std::abs(mean_dy / checked), 0.25);
-    std::printf("%d markers, worst label-to-marker distance %.2f px, mean offset (%.2f, %.2f)\n",
-                checked, worst, mean_dx / checked, mean_dy / checked);
+    std::printf("identity %d: %d markers, worst label-to-marker distance %.2f px, mean offset "
+                "(%.2f, %.2f)\n", identity, checked, worst, mean_dx / checked, mean_dy / checked);
+}
+
+} // namespace
+
+TEST(DatasetGpu, VisibleFeaturePointLabelsLieOnTheirMarkers) {
+    expect_labels_on_markers(qf::load_head(QUADFACE_MAKEHUMAN_HEAD), 0);
+}
+
+// Issue 19: the labels follow the person's shape (a made-up basis on the MakeHuman head; the
+// identity stage and the labels are the same code for ICT's).
+TEST(DatasetGpu, LabelsOfPeopleLieOnTheirMarkers) {
+    qf::HeadAsset head = qf::load_head(QUADFACE_MAKEHUMAN_HEAD);
+    qf::testing::add_synthetic_identity(head);
+    expect_labels_on_markers(head, 1);
+    expect_labels_on_markers(head, 3);
 }
 
 TEST(DatasetGpu, PointsOnTheFarSideAreInvisibleInProfile) {

@@ -2,6 +2,7 @@
 #include "gpu_support.hpp"
 
 #include "quadface/deform.hpp"
+#include "support/synthetic_identity.hpp"
 
 #include <cmath>
 #include <random>
@@ -221,4 +222,35 @@ TEST(DeformGpu, BatchesWithDifferentStagesEachGetTheirVariant) {
     EXPECT_EQ(stats.batches, 4u);
     expect_match(head, heads, gpu, axes);
     EXPECT_EQ(r->validation_messages(), 0u);
+}
+
+// Issue 19: the identity stage of deform.comp against its CPU twin, in a batch where people,
+// heads without an identity, expressions and FAPs mix (the CPU backend runs deform_cpu for
+// people; both backends pack the same per-person blocks).
+TEST(DeformGpu, IdentityStageMatchesCpuReference) {
+    auto head = make_synthetic_head({.rings = 18, .segments = 26, .seed = 4, .jitter = 0.1f});
+    qf::testing::add_synthetic_identity(head, 7);
+    auto heads = random_heads(13, 31, true, true);
+    for (std::size_t i = 0; i < heads.size(); ++i)
+        if (i % 4 != 1) heads[i].identity = head.identity.people[i % head.identity.people.size()];
+    const auto axes = qf::testing::synthetic_fap_axes(head.fapu.es0 / 1024);
+    qf::RendererOptions o;
+    o.fap_axes = axes;
+    QF_RENDERER(gpu, head, o);
+    o.backend = qf::DeformBackend::Cpu;
+    QF_RENDERER(cpu, head, o);
+    const auto a = gpu->deform(heads);
+    const auto b = cpu->deform(heads);
+    EXPECT_LE(max_diff(a.positions, b.positions), tolerance);
+    // The people really differ from the head: the same instance without its identity moves.
+    auto plain = heads;
+    for (auto& h : plain) h.identity.clear();
+    const auto c = gpu->deform(plain);
+    EXPECT_GT(max_diff(a.positions, c.positions), 0.01);
+    // Heads without an identity are exactly what a batch without people gives them.
+    const std::size_t n = head.mesh.vertex_count();
+    for (std::size_t i = 1; i < heads.size(); i += 4)
+        for (std::size_t j = 0; j < 4 * n; ++j)
+            ASSERT_EQ(a.positions[i * 4 * n + j], c.positions[i * 4 * n + j]) << "head " << i;
+    EXPECT_EQ(gpu->validation_messages(), 0u);
 }

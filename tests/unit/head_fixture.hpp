@@ -56,6 +56,26 @@ inline const HeadAsset* ict_head() {
     return head.get();
 }
 
+/// Issue 19: the ICT head with the identity basis of ../shared's 100 identities (31 components);
+/// nullptr when ../shared lacks either archive. The extraction is removed after the import.
+inline const HeadAsset* ict_identity_head() {
+    static const std::unique_ptr<HeadAsset> head = []() -> std::unique_ptr<HeadAsset> {
+        const auto archive = shared_dir() / "heads" / "ict-facekit-identities.tar.xz";
+        if (ict_head() == nullptr || !std::filesystem::exists(archive)) {
+            return nullptr;
+        }
+        const auto cache = std::filesystem::temp_directory_path() /
+                           ("quadface-identity-test-cache-" + std::to_string(::getpid()));
+        std::filesystem::remove_all(cache);
+        std::filesystem::create_directories(cache);
+        auto out = std::make_unique<HeadAsset>(*ict_head());
+        import::import_ict_identities(*out, archive, cache, 31);
+        std::filesystem::remove_all(cache);
+        return out;
+    }();
+    return head.get();
+}
+
 inline std::vector<const HeadAsset*> both_heads() {
     std::vector<const HeadAsset*> all{&makehuman_head()};
     if (ict_head() != nullptr) {

@@ -66,6 +66,8 @@ std::string read_expected_sha(const fs::path& archive) {
     return hex;
 }
 
+} // namespace
+
 // Extracts the archive once per content hash; a marker file says the extraction completed.
 fs::path extract_archive(const fs::path& archive, const fs::path& cache_dir,
                          std::string& sha_out) {
@@ -94,6 +96,8 @@ fs::path extract_archive(const fs::path& archive, const fs::path& cache_dir,
     std::ofstream(marker) << actual << "\n";
     return dir;
 }
+
+namespace {
 
 // The gums-and-tongue sub-mesh is one connected piece; its UV islands are not. The tongue is the
 // set of islands that cross the midline, stay within |x| < 2.8 cm and reach back past z = 4.2 cm

@@ -38,6 +38,18 @@ struct IctModel {
 };
 IctModel locate_ict_model(const std::filesystem::path& source,
                           const std::filesystem::path& cache_dir);
+/// Checks `archive` against the .sha256 beside it (Error(Input), one line, on a mismatch) and
+/// extracts it under `cache_dir` once per content hash; returns the folder, sets `sha_out`.
+std::filesystem::path extract_archive(const std::filesystem::path& archive,
+                                      const std::filesystem::path& cache_dir, std::string& sha_out);
+
+/// Issue 19: the identity basis of ICT-FaceKit's 100 identities (ict-facekit-identities.tar.xz:
+/// FaceXModel/identityNNN.obj, the neutral mesh's topology): PCA of their offsets from the head's
+/// neutral, the leading `components` kept (each scaled by its SD), the people's coefficients and
+/// range. Sets the head's identity and provenance. Throws Error(Input) naming the file.
+void import_ict_identities(HeadAsset& head, const std::filesystem::path& archive,
+                           const std::filesystem::path& cache_dir, std::size_t components);
+
 /// One sculpted shape (e.g. "mouthSmile_L") in the neutral mesh's vertex order and units.
 std::vector<glm::vec3> read_ict_shape(const IctModel& model, const std::string& shape);
 

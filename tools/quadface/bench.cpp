@@ -3,6 +3,7 @@
 // same run (these machines are shared and noisy: compare ratios measured together).
 #include "bench_dataset.hpp"
 #include "bench_deform.hpp"
+#include "bench_identity.hpp"
 #include "cli.hpp"
 #include "scene.hpp"
 
@@ -396,6 +397,10 @@ int run_bench(const Args& args) {
         const HeadAsset ict = load_head(*ict_dir);
         auto ict_renderer = gpu_renderer(ict);
         deform_bench(ict, library, *ict_renderer, floors, deform_options, report["deform"]);
+        // Issue 19: the identity stage, when the head has a basis (import ict --identities).
+        report["identity"] = nlohmann::json::array();
+        identity_bench(ict, library, [&](const HeadAsset& h) { return gpu_renderer(h); },
+                       quick ? 16 : 64, repeats, human, report["identity"]);
     }
 
     // Frame cost (issue 6): raster, the sheet end to end, encoders and the turntable pipeline.

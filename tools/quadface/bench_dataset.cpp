@@ -26,7 +26,7 @@ void dataset_bench(const Args& args, const HeadAsset& head, std::uint64_t sample
         "size": 256})";
     const DatasetSpec spec = parse_dataset_spec(spec_text, "bench dataset spec");
     const Expressions expressions = load_scene_expressions(args);
-    check_dataset_names(spec, expressions, 1);
+    check_dataset_names(spec, expressions, IdentityBasis{}, head.name);
     const SceneHead scene_head = make_scene_head(head);
     FacsPrototypes facs;
     const std::string facs_path = data_dir() + "/expressions/facs-prototypes.json";

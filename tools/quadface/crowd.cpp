@@ -3,6 +3,7 @@
 #include "cli.hpp"
 #include "scene.hpp"
 
+#include "quadface/appearance.hpp"
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
 #include "quadface/image_io.hpp"
@@ -15,6 +16,16 @@
 
 namespace quadface::cli {
 namespace {
+
+// The skin preset the head was painted with at import (its provenance says), else "medium".
+std::string painted_skin(const HeadAsset& head) {
+    const auto it = head.provenance.find("albedo");
+    if (it != head.provenance.end())
+        for (const auto& preset : skin_presets())
+            if (it->second.find("skin " + std::string(preset.name)) != std::string::npos)
+                return std::string(preset.name);
+    return "medium";
+}
 
 int run_crowd(const Args& args) {
     if (!args.positional().empty()) {
@@ -34,6 +45,16 @@ int run_crowd(const Args& args) {
     spec.t_max = args.get_double("t-max", 1.1, 0.0, 10.0);
     spec.yaw_jitter = args.get_double("yaw-jitter", 20.0, 0.0, 90.0);
     spec.pitch_jitter = args.get_double("pitch-jitter", 8.0, 0.0, 45.0);
+    // Issue 19: different people and skin tones.
+    spec.identities = static_cast<std::size_t>(args.get_int("identities", 0, 0, 4096));
+    spec.identity_seed = static_cast<std::uint64_t>(
+        args.get_int("identity-seed", static_cast<long long>(spec.seed), 0, 1LL << 62));
+    if (args.has("skins")) {
+        spec.skins = parse_name_list(*args.get("skins"), "--skins");
+        for (const auto& skin : spec.skins) skin_preset(skin); // unknown names fail here
+    } else if (spec.identities > 0) {
+        for (const auto& preset : skin_presets()) spec.skins.emplace_back(preset.name);
+    }
     validate(spec);
     const auto tile = static_cast<std::uint32_t>(args.get_int("tile", 128, 16, 4096));
     check_image_extension(output);
@@ -42,7 +63,11 @@ int run_crowd(const Args& args) {
     write_options.png_compression = static_cast<int>(args.get_int("png-level", 1, 0, 9));
 
     const RenderSetup setup = open_render_setup(args, spec.expressions);
-    const ImageRGBA8 image = render_crowd(*setup.renderer, setup.library, spec, tile);
+    if (spec.identities > 0 && setup.head.identity.empty())
+        throw_usage("--identities: head '" + setup.head.name +
+                    "' has no identity basis (import it with 'quadface import ict --identities')");
+    const ImageRGBA8 image = render_crowd(*setup.renderer, setup.library, spec, tile,
+                                          &setup.head.identity, painted_skin(setup.head));
     write_image(output, image, write_options);
     const double seconds = setup.seconds();
     char line[512];
@@ -61,7 +86,8 @@ int run_crowd(const Args& args) {
 const Registrar crowd_command{Command{
     "crowd",
     "render many heads (64-1024) with varied expressions in one dispatch, tiled",
-    "quadface crowd -o crowd.png [--count 64] [--expressions smile,sad,...] [--seed 1]",
+    "quadface crowd -o crowd.png [--count 64] [--expressions smile,sad,...] [--seed 1] "
+    "[--identities N] [--identity-seed S] [--skins light,dark,...]",
     scene_options({
         {"output", true, "the tiled image (png, exr, tif or jpg)"},
         {"count", true, "number of heads (default 64)"},
@@ -71,6 +97,13 @@ const Registrar crowd_command{Command{
         {"yaw-jitter", true, "random camera yaw per head, +- degrees (default 20)"},
         {"pitch-jitter", true, "random camera pitch per head, +- degrees (default 8)"},
         {"seed", true, "random seed (default 1); the same seed gives the same crowd"},
+        {"identities", true,
+         "N different people (issue 19; needs a head with an identity basis): alternately one "
+         "of its source identities and a random mix within their range (default 0: one face)"},
+        {"identity-seed", true, "seed of the people (default --seed)"},
+        {"skins", true,
+         "skin tones drawn per head from these presets (light,medium,tan,dark; default all of "
+         "them with --identities, else the painted one)"},
         {"tile", true, "pixels per head (default 128)"},
         {"png-level", true, "PNG zlib level 0-9 (default 1)"},
     }),

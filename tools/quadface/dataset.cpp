@@ -84,13 +84,14 @@ int run_dataset_command(const Args& args) {
     const Args scene_args(argv, with_common_options(scene_options({})));
     const SceneHead head = make_scene_head(load_scene_head(scene_args));
     const Expressions expressions = load_scene_expressions(scene_args);
-    check_dataset_names(spec, expressions, 1);
+    check_dataset_names(spec, expressions, head.asset.identity, head.name);
     FacsPrototypes facs;
     const std::string facs_path = data_dir() + "/expressions/facs-prototypes.json";
     if (fs::is_regular_file(facs_path)) {
         facs = load_facs_prototypes(facs_path);
     }
-    LabelContext context{&head, &expressions, facs.empty() ? nullptr : &facs, 6};
+    const IdentityRig people(head.asset); // issue 19
+    LabelContext context{&head, &expressions, facs.empty() ? nullptr : &facs, 6, &people};
 
     std::map<std::string, std::unique_ptr<Renderer>> renderers;
     const bool talk = !args.has("quiet") && !args.has("json");

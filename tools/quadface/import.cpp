@@ -4,6 +4,7 @@
 #include "import.hpp"
 #include "quadface/appearance.hpp"
 #include "quadface/error.hpp"
+#include "quadface/deform.hpp"
 #include "quadface/head.hpp"
 
 #include <nlohmann/json.hpp>
@@ -34,9 +35,22 @@ int run_import(const Args& args) {
         const std::string cache = args.get_or(
             "cache", (fs::temp_directory_path() / "quadface-cache").string());
         head = import::import_ict(source, cache);
+        if (args.has("identities")) { // issue 19
+            const std::string ids = args.get_or(
+                "identity-source", default_shared_dir() + "/heads/ict-facekit-identities.tar.xz");
+            const auto k = static_cast<std::size_t>(args.get_int(
+                "identity-components", 31, 1, static_cast<long long>(max_identity_components)));
+            import::import_ict_identities(head, ids, cache, k);
+        }
     } else {
         throw_usage("unknown head kind '" + kind + "' (expected 'makehuman' or 'ict')");
     }
+    if (kind != "ict" && (args.has("identities") || args.has("identity-source") ||
+                          args.has("identity-components")))
+        throw_usage("--identities: only the ICT head has an identity basis ('import ict')");
+    if (kind == "ict" && !args.has("identities") &&
+        (args.has("identity-source") || args.has("identity-components")))
+        throw_usage("--identity-source and --identity-components need --identities");
     head.provenance["importer"] = "quadface import " + kind;
     if (!args.has("no-fdp")) {
         const std::string fdp_path =
@@ -66,11 +80,19 @@ int run_import(const Args& args) {
                          {"vertices", head.mesh.vertex_count()},
                          {"triangles", head.mesh.triangle_count()},
                          {"fdps", head.fdp_vertex.size()}};
+        if (!head.identity.empty())
+            j["identity"] = {{"people", head.identity.people.size()},
+                             {"components", head.identity.components},
+                             {"explained_variance", head.identity.explained},
+                             {"max_error_cm", head.identity.max_error}};
         std::cout << j.dump(2) << "\n";
     } else if (!args.has("quiet")) {
         std::cerr << "imported " << head.name << ": " << head.mesh.vertex_count()
                   << " vertices, " << head.mesh.triangle_count() << " triangles, "
                   << head.fdp_vertex.size() << " feature points -> " << *output << "\n";
+        if (!head.identity.empty())
+            std::cerr << "identities: " << head.identity.people.size() << " people, "
+                      << head.provenance["identity_basis"] << "\n";
     }
     return 0;
 }
@@ -79,7 +101,7 @@ const Registrar import_command{Command{
     "import",
     "write a head asset (head.glb + head.json) from MakeHuman or ICT-FaceKit",
     "quadface import makehuman|ict -o DIR [--source PATH] [--fdp FILE] [--cache DIR] "
-    "[--skin light|medium|tan|dark] [--iris brown|hazel|blue|grey]",
+    "[--skin light|medium|tan|dark] [--iris brown|hazel|blue|grey] [--identities]",
     {
         {"output", true, "head directory to write (head.glb, head.json)"},
         {"source", true,
@@ -90,6 +112,11 @@ const Registrar import_command{Command{
         {"cache", true, "where the ICT archive is extracted (default a temp dir)"},
         {"skin", true, "skin tone of the painted albedo: light, medium, tan, dark (default medium)"},
         {"iris", true, "iris colour: brown, hazel, blue, grey (default brown)"},
+        {"identities", false,
+         "ict: add the identity basis of ICT-FaceKit's 100 people (issue 19)"},
+        {"identity-source", true,
+         "the identity archive (default ../shared/heads/ict-facekit-identities.tar.xz)"},
+        {"identity-components", true, "principal components kept (default 31, at most 31)"},
     },
     run_import}};
 

@@ -32,7 +32,7 @@
 
 namespace quadface {
 
-// ---- per-head parameter block: 128 vec4 (512 floats), shared by the CPU and GPU kernels -------
+// ---- per-head parameter block: 136 vec4 (544 floats), shared by the CPU and GPU kernels -------
 // The offsets come from the generated quadface/gpu_layout.h, which deform.comp includes too.
 inline constexpr std::size_t head_param_texels = QF_HEAD_PARAM_TEXELS;
 inline constexpr std::size_t head_param_floats = head_param_texels * 4;
@@ -46,6 +46,12 @@ inline constexpr std::size_t param_fdt_texel = QF_PARAM_FDT_TEXEL;
 inline constexpr std::size_t param_fap_texel = QF_PARAM_FAP_TEXEL;
 /// 4 matrices × 3 row texels (3×4 affine, row-major): jaw, left eye, right eye, head.
 inline constexpr std::size_t param_rigid_texel = QF_PARAM_RIGID_TEXEL;
+/// Issue 19: identity_slots floats: slot 0 weighs the basis mean (1 for a person, 0 for the
+/// generic neutral, which skips the stage), slots 1.. the coefficients; all 0 without identity.
+inline constexpr std::size_t param_identity_texel = QF_PARAM_IDENTITY_TEXEL;
+inline constexpr std::size_t identity_slots = QF_IDENTITY_SLOTS;
+/// The most basis components a head asset may carry (slot 0 is the mean).
+inline constexpr std::size_t max_identity_components = identity_slots - 1;
 
 /// Per FAP: the unit direction of its +motion in the face frame, and model units per FAP unit.
 /// (The host's table; fap_table() in mpeg4.hpp with the head's Fapu gives it.)
@@ -78,6 +84,10 @@ struct DeformMesh {
     double mns_unit = 0.0;   ///< model units per MNS (MNS0 / 1024)
     double mw_unit = 0.0;    ///< model units per MW (MW0 / 1024)
     double jaw_reach = 0.0;  ///< 2.1's distance from the vertical axis through the jaw pivot
+    /// Issue 19: the identity basis, identity_slots texels (xyz0) per vertex, vertex-major:
+    /// [v·S + 0] the mean offset, [v·S + k] component k (zero past the head's components).
+    /// Empty when the head has no basis.
+    std::vector<float> identity;
 };
 
 /// Packs a head's annotations. Throws Error(Input) naming the head when per-vertex arrays have the
@@ -94,12 +104,17 @@ void turn_lid(const float* frame, const float* lid, float weight, float p[3]);
 /// one contour moves the lip.
 int lip_twin_fap(int fap_number);
 
-/// Fills one head's 512-float block. `fdt` must already be interpolated/blended. `axes` is empty
+/// Fills one head's block. `fdt` must already be interpolated/blended. `axes` is empty
 /// (only rigid FAPs may then be non-zero) or holds all 68 FAPs. Contract: out.size() ==
 /// head_param_floats. Throws Error(Usage) for non-finite values or when non-rigid FAPs are set and
 /// `axes` is empty, Error(Input) when FAP 3 is set on a head without a jaw.
 void pack_head_params(const DeformMesh& mesh, const Fdt& fdt, const FapFrame& faps,
                       std::span<const FapAxis> axes, std::span<float> out);
+
+/// Issue 19: writes one head's identity coefficients into its block (after pack_head_params):
+/// slot 0 = 1, then the coefficients. Empty coefficients leave the head the generic neutral.
+/// Throws Error(Usage) for more than max_identity_components or non-finite values.
+void pack_identity(std::span<const float> coefficients, std::span<float> out);
 
 /// Deforms `head_count` heads. Contract: params.size() == head_count × head_param_floats;
 /// out.size() == head_count × vertex_count × 4 (xyzw, head-major: out[(h·N + v)·4 + c]).

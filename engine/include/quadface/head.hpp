@@ -94,6 +94,22 @@ struct HeadMesh {
     std::size_t triangle_count() const { return indices.size() / 3; }
 };
 
+/// A compact identity basis (issue 19): people of one topology as the generic neutral plus
+/// mean + Σ_k c_k · component_k (per-vertex offsets in model units). Built at import from the
+/// source's identity shapes by PCA; `components` are the leading principal axes, each scaled by
+/// its standard deviation over the source people, so a coefficient of 1 is one SD. Empty
+/// (components == 0) for heads with a single identity.
+struct IdentityBasis {
+    std::size_t components = 0;
+    std::vector<float> mean;   ///< 3 per vertex
+    std::vector<float> basis;  ///< components × 3 × vertices, component-major
+    std::vector<std::vector<float>> people; ///< each source identity's coefficients
+    std::vector<float> lo, hi; ///< per component: the range observed over `people`
+    double explained = 0.0;    ///< fraction of the people's variance the components keep
+    double max_error = 0.0;    ///< worst vertex error of a person rebuilt from its coefficients
+    bool empty() const { return components == 0; }
+};
+
 struct HeadAsset {
     std::string name;            ///< "makehuman", "ict"
     HeadMesh mesh;
@@ -109,6 +125,7 @@ struct HeadAsset {
     std::vector<std::uint8_t> feature_side;
     RigidParts rigid;
     Provenance provenance;       ///< source files, licence, importer version
+    IdentityBasis identity;      ///< issue 19: empty for a head with one identity
 };
 
 /// Loads <dir>/head.glb + <dir>/head.json. Throws Error(Input) naming the file and the problem.

@@ -105,6 +105,12 @@ struct HeadInstance {
     FapFrame faps;
     double yaw_deg = 0.0;
     double pitch_deg = 0.0;
+    /// Issue 19: the person, as coefficients of the head's identity basis (identity.hpp); empty
+    /// = the head's own neutral. Its FAPUs, face frame and pivots follow from it.
+    std::vector<float> identity;
+    /// Issue 19: multiplies the painted albedo of the skin (e.g. one skin preset over the one
+    /// the head was painted with, appearance.hpp); each channel in [0, 2), 1 = as painted.
+    glm::vec3 skin_tint{1.0f};
 };
 
 /// The camera of one head's tile, for labels (issue 19): `view` takes model space to view space

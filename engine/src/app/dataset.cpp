@@ -179,7 +179,7 @@ DatasetResult run_dataset(const DatasetSpec& spec, const DatasetRun& run,
         std::vector<HeadInstance> heads;
         heads.reserve(batch.size());
         for (const auto& s : batch) {
-            heads.push_back(sample_instance(s, *context.expressions));
+            heads.push_back(sample_instance(s, *context.expressions, context.head->asset.identity));
         }
         const std::uint32_t w = batch.front().width, h = batch.front().height;
         // Tiles in rows of at most 4096 pixels, so large sizes stay within the device's limits.

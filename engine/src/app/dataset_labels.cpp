@@ -191,7 +191,16 @@ json sample_label(const LabelContext& context, const DatasetSample& sample,
     }
     label["aus"] = aus;
     // All 68 FAP values: the FDT's (paper §V, the standard mapping) and head roll (FAP 50).
-    FapFrame faps = fdt_to_fap(instance.fdt, head.neutral);
+    // Issue 19: a person's FAPs are in its own FAPUs (its feature points and frame).
+    NeutralFace person_face;
+    if (!instance.identity.empty() && context.people != nullptr) {
+        const PersonShape who = context.people->person(instance.identity);
+        person_face = make_neutral_face(who.fdp_positions, who.frame, who.fapu);
+        person_face.region_weights = head.neutral.region_weights;
+    }
+    FapFrame faps = fdt_to_fap(instance.fdt, instance.identity.empty() || context.people == nullptr
+                                                 ? head.neutral
+                                                 : person_face);
     if (instance.faps.has(50)) {
         faps.set(50, instance.faps.get(50));
     }
@@ -225,7 +234,10 @@ json sample_label(const LabelContext& context, const DatasetSample& sample,
                        {"orbit_pitch", sample.pitch}};
     label["light"] = sample.light;
     label["look"] = sample.look;
-    label["identity"] = {{"index", sample.identity}, {"coefficients", json::array()}};
+    json coefficients = json::array();
+    for (const float c : instance.identity) coefficients.push_back(round_to(c, 6));
+    label["identity"] = {{"index", sample.identity == identity_mix ? json("mix") : json(sample.identity)},
+                         {"coefficients", coefficients}};
     return label;
 }
 

@@ -4,6 +4,7 @@
 #include "io/json_reader.hpp"
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
+#include "quadface/identity.hpp"
 #include "quadface/job_file.hpp"
 #include "quadface/job_plan.hpp"
 
@@ -321,6 +322,12 @@ DatasetSpec parse_dataset_spec(std::string_view text, std::string_view source) {
     }
     if (doc.contains("identity")) {
         spec.identity = read_choice<int>(r, "identity", doc.at("identity"), [&](const json& x) {
+            if (x.is_string()) { // issue 19: a random person within the basis' range
+                if (x.get<std::string>() != "mix")
+                    r.fail("identity", "expected an identity index or \"mix\", got \"" +
+                                           x.get<std::string>() + "\"");
+                return identity_mix;
+            }
             return static_cast<int>(std::min<std::uint64_t>(read_count(r, "identity", x, 0),
                                                             1u << 30));
         });
@@ -335,7 +342,8 @@ DatasetSpec read_dataset_spec(const std::string& path) {
 }
 
 void check_dataset_names(const DatasetSpec& spec, const Expressions& expressions,
-                         std::size_t identity_count) {
+                         const IdentityBasis& basis, std::string_view head_name) {
+    const std::size_t identity_count = basis.empty() ? 1 : basis.people.size();
     for (const auto& name : spec.expression.values) {
         try {
             expressions.require(expressions.resolve(name, 1.0).parts);
@@ -354,6 +362,15 @@ void check_dataset_names(const DatasetSpec& spec, const Expressions& expressions
         }
     }
     for (int identity : spec.identity.values) {
+        if (basis.empty() && identity != 0)
+            throw_usage(spec.at(
+                "identity", "identity: no identity " +
+                                (identity == identity_mix ? std::string("mix")
+                                                          : std::to_string(identity)) +
+                                " (head '" + std::string(head_name) +
+                                "' has no identity basis: one face, identity 0; 'quadface import "
+                                "ict --identities' gives people)"));
+        if (identity == identity_mix) continue;
         if (identity < 0 || static_cast<std::size_t>(identity) >= identity_count) {
             throw_usage(spec.at("identity", "identity: no identity " + std::to_string(identity) +
                                                 " (the head has " +
@@ -381,11 +398,17 @@ DatasetSample draw_sample(const DatasetSpec& spec, std::uint64_t k) {
     s.width = size.first;
     s.height = size.second;
     s.identity = draw(spec.identity, k, Stream(spec.seed, k, 9));
+    s.identity_seed = Stream(spec.seed, k, 10).state;
     return s;
 }
 
-HeadInstance sample_instance(const DatasetSample& sample, const Expressions& expressions) {
+HeadInstance sample_instance(const DatasetSample& sample, const Expressions& expressions,
+                             const IdentityBasis& basis) {
     HeadInstance head;
+    if (!basis.empty()) // issue 19: the person
+        head.identity = sample.identity == identity_mix
+                            ? random_identity(basis, sample.identity_seed)
+                            : identity_of(basis, sample.identity);
     head.fdt = expressions.blend(expressions.resolve(sample.expression, sample.t).parts);
     head.yaw_deg = sample.yaw;
     head.pitch_deg = sample.pitch;

@@ -124,6 +124,16 @@ std::vector<CrowdHead> plan_crowd(const CrowdSpec& spec) {
         head.pitch_deg = spec.pitch_jitter * (2.0 * rng.unit() - 1.0);
         heads.push_back(std::move(head));
     }
+    // Issue 19: people and skins from a stream of their own, so a crowd without them draws as
+    // before.
+    SplitMix looks{spec.identity_seed ^ 0x5be0cd19137e2179ULL};
+    for (std::size_t i = 0; i < heads.size(); ++i) {
+        if (spec.identities > 0) heads[i].person = static_cast<int>(i % spec.identities);
+        if (!spec.skins.empty())
+            heads[i].skin = static_cast<int>(
+                std::min(spec.skins.size() - 1,
+                         static_cast<std::size_t>(looks.unit() * double(spec.skins.size()))));
+    }
     return heads;
 }
 

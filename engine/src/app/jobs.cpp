@@ -1,6 +1,8 @@
 #include "quadface/jobs.hpp"
 
+#include "quadface/appearance.hpp"
 #include "quadface/error.hpp"
+#include "quadface/identity.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -169,11 +171,21 @@ ImageRGBA8 TurntableFrames::image(std::size_t index) {
 }
 
 ImageRGBA8 render_crowd(Renderer& renderer, const FdtLibrary& library, const CrowdSpec& spec,
-                        std::uint32_t tile) {
+                        std::uint32_t tile, const IdentityBasis* identities,
+                        std::string_view painted_skin) {
     if (tile < 16 || tile > 4096) {
         throw_usage("tile: " + std::to_string(tile) + " is out of range [16, 4096]");
     }
     const auto plan = plan_crowd(spec);
+    // Issue 19: the crowd's people and skin tones.
+    std::vector<std::vector<float>> people;
+    if (spec.identities > 0) {
+        if (!identities || identities->empty())
+            throw_usage("--identities: this head has no identity basis (import ict --identities)");
+        people = draw_people(*identities, spec.identities, spec.identity_seed);
+    }
+    std::vector<glm::vec3> tints;
+    for (const auto& skin : spec.skins) tints.push_back(skin_preset(skin) / skin_preset(painted_skin));
     std::vector<HeadInstance> heads;
     heads.reserve(plan.size());
     for (const auto& member : plan) {
@@ -181,6 +193,8 @@ ImageRGBA8 render_crowd(Renderer& renderer, const FdtLibrary& library, const Cro
         head.fdt = interpolate(expression_fdt(library, member.expression), member.t);
         head.yaw_deg = member.yaw_deg;
         head.pitch_deg = member.pitch_deg;
+        if (member.person >= 0) head.identity = people[static_cast<std::size_t>(member.person)];
+        if (member.skin >= 0) head.skin_tint = tints[static_cast<std::size_t>(member.skin)];
         heads.push_back(std::move(head));
     }
     return renderer.render(heads, {tile, tile, crowd_columns(spec.count)});

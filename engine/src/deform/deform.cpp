@@ -5,6 +5,7 @@
 #include "quadface/error.hpp"
 
 #include "concurrency/thread_pool.hpp"
+#include "deform/identity_stage.hpp"
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -93,6 +94,27 @@ bool is_rigid_fap(int fap_number) {
     return fap_number == 3 || fap_number == 14 || fap_number == 15 ||
            (fap_number >= 23 && fap_number <= 26) ||
            (fap_number >= 48 && fap_number <= 50);
+}
+
+// Issue 19: the basis as the kernels read it (deform.hpp DeformMesh::identity).
+static void fill_identity(const HeadAsset& head, DeformMesh& out) {
+    const IdentityBasis& b = head.identity;
+    if (b.empty()) return;
+    const std::size_t n = out.vertex_count;
+    const std::string who = "head '" + head.name + "'";
+    if (b.components > max_identity_components)
+        throw_input(who + ": " + std::to_string(b.components) + " identity components (at most " +
+                    std::to_string(max_identity_components) + ")");
+    if (b.mean.size() != 3 * n || b.basis.size() != b.components * 3 * n)
+        throw_input(who + ": the identity basis does not match the mesh");
+    out.identity.assign(n * identity_slots * 4, 0.0f);
+    for (std::size_t v = 0; v < n; ++v) {
+        float* row = &out.identity[v * identity_slots * 4];
+        for (std::size_t k = 0; k <= b.components; ++k) {
+            const float* src = k == 0 ? &b.mean[3 * v] : &b.basis[(k - 1) * 3 * n + 3 * v];
+            std::copy_n(src, 3, row + 4 * k);
+        }
+    }
 }
 
 DeformMesh make_deform_mesh(const HeadAsset& head) {
@@ -198,12 +220,29 @@ DeformMesh make_deform_mesh(const HeadAsset& head) {
         out.jaw_reach = std::sqrt(ahead * ahead + across * across);
         if (!(out.jaw_reach > 0.0)) out.jaw_radius = 0.0;
     }
+    fill_identity(head, out); // issue 19
     return out;
+}
+
+void pack_identity(std::span<const float> coefficients, std::span<float> out) {
+    if (out.size() != head_param_floats) throw_usage("pack_identity: out must hold a head block");
+    if (coefficients.size() > max_identity_components)
+        throw_usage("pack_identity: " + std::to_string(coefficients.size()) +
+                    " identity coefficients (at most " +
+                    std::to_string(max_identity_components) + ")");
+    if (coefficients.empty()) return;
+    float* c = &out[param_identity_texel * 4];
+    c[0] = 1.0f;
+    for (std::size_t k = 0; k < coefficients.size(); ++k) {
+        if (!std::isfinite(coefficients[k]))
+            throw_usage("pack_identity: an identity coefficient is not finite");
+        c[k + 1] = coefficients[k];
+    }
 }
 
 void pack_head_params(const DeformMesh& mesh, const Fdt& fdt, const FapFrame& faps,
                       std::span<const FapAxis> axes, std::span<float> out) {
-    if (out.size() != head_param_floats) throw_usage("pack_head_params: out must hold 512 floats");
+    if (out.size() != head_param_floats) throw_usage("pack_head_params: out must hold one head block");
     if (!axes.empty() && axes.size() != fap_count)
         throw_usage("pack_head_params: the FAP axis table must have 68 entries");
     std::fill(out.begin(), out.end(), 0.0f);
@@ -344,7 +383,7 @@ void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span
                 unsigned threads) {
     const std::size_t n = mesh.vertex_count;
     if (params.size() % head_param_floats != 0)
-        throw_usage("deform_cpu: params must hold a whole number of 512-float head blocks");
+        throw_usage("deform_cpu: params must hold a whole number of head blocks");
     const std::size_t heads = params.size() / head_param_floats;
     if (out.size() != heads * n * 4) throw_usage("deform_cpu: out must hold heads × vertices × 4");
     const float* fr = mesh.frame.data();
@@ -352,16 +391,19 @@ void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span
 
     ThreadPool::shared().parallel_for(n, threads, 2048, [&](std::size_t begin, std::size_t end) {
         for (std::size_t v = begin; v < end; ++v) {
-            const float* p0 = &mesh.positions[v * 4];
+            const float* neutral = &mesh.positions[v * 4];
             const float* w = &mesh.weights[v * 16];
             const std::uint32_t* id = &mesh.indices[v * 4];
-            const float rel[3] = {p0[0] - fr[0], p0[1] - fr[1], p0[2] - fr[2]};
-            const float x = (rel[0] * fr[4] + rel[1] * fr[5] + rel[2] * fr[6]) * inv_scale;
-            const float y = (rel[0] * fr[8] + rel[1] * fr[9] + rel[2] * fr[10]) * inv_scale;
-            const float xx = x * x, xy = x * y, yy = y * y;
             const std::uint32_t part = id[3];
             for (std::size_t h = 0; h < heads; ++h) {
                 const float* hp = &params[h * head_param_floats];
+                // The identity stage first: the person's neutral (issue 19).
+                float p0[3] = {neutral[0], neutral[1], neutral[2]};
+                if (deform_detail::uses_identity(mesh, hp)) deform_detail::identity_offset(mesh, v, hp, p0);
+                const float rel[3] = {p0[0] - fr[0], p0[1] - fr[1], p0[2] - fr[2]};
+                const float x = (rel[0] * fr[4] + rel[1] * fr[5] + rel[2] * fr[6]) * inv_scale;
+                const float y = (rel[0] * fr[8] + rel[1] * fr[9] + rel[2] * fr[10]) * inv_scale;
+                const float xx = x * x, xy = x * y, yy = y * y;
                 float dx = 0.0f, dy = 0.0f;
                 for (unsigned j = 0; j < 4; ++j) {
                     const std::uint32_t r = (id[0] >> (8 * j)) & 0xffu;

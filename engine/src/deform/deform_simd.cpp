@@ -11,6 +11,7 @@
 #include "quadface/error.hpp"
 
 #include "concurrency/thread_pool.hpp"
+#include "deform/identity_stage.hpp"
 
 #include <cstring>
 #include <memory>
@@ -276,7 +277,7 @@ void deform_cpu_simd(const DeformMesh& mesh, std::span<const float> params, std:
                      unsigned threads, SimdLevel level) {
     const std::size_t n = mesh.vertex_count;
     if (params.size() % head_param_floats != 0)
-        throw_usage("deform_cpu_simd: params must hold a whole number of 512-float head blocks");
+        throw_usage("deform_cpu_simd: params must hold a whole number of head blocks");
     const std::size_t heads = params.size() / head_param_floats;
     if (out.size() != heads * n * 4)
         throw_usage("deform_cpu_simd: out must hold heads × vertices × 4");
@@ -288,6 +289,11 @@ void deform_cpu_simd(const DeformMesh& mesh, std::span<const float> params, std:
                     simd_level_name(level) + " kernel");
     if (heads == 0 || n == 0) return;
     if (level == SimdLevel::Auto) level = best_simd_level();
+    // Issue 19: people (the identity stage) run on the scalar twin; the vectorised kernel's
+    // lanes share one neutral per vertex.
+    for (std::size_t h = 0; h < heads; ++h)
+        if (deform_detail::uses_identity(mesh, &params[h * head_param_floats]))
+            return deform_cpu(mesh, params, out, threads);
 
     const std::size_t block_count = (heads + lanes - 1) / lanes;
     std::vector<Block> blocks(block_count);

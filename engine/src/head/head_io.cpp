@@ -7,6 +7,7 @@
 
 #include "head/vertex_attributes.hpp"
 #include "head/fdp_vertices.hpp"
+#include "head/identity_io.hpp"
 #include "io/json_reader.hpp"
 
 #include <tiny_gltf.h>
@@ -277,6 +278,7 @@ void save_head(const HeadAsset& head, const std::string& dir) {
     }
     doc["fdp"] = fdp;
     doc["provenance"] = head.provenance;
+    if (!head.identity.empty()) doc["identity"] = head_file::identity_json(head.identity);
     if (derived) {
         nlohmann::json d;
         d["fapu"] = {{"irisd0", head.fapu.irisd0}, {"es0", head.fapu.es0},
@@ -300,6 +302,7 @@ void save_head(const HeadAsset& head, const std::string& dir) {
     check_output_path(glb_path);
     check_output_path(json_path);
     write_file_atomically(glb_path, glb.str());
+    if (!head.identity.empty()) head_file::write_identity(head.identity, dir); // issue 19
     write_file_atomically(json_path, doc.dump(2) + "\n");
 }
 
@@ -429,6 +432,8 @@ HeadAsset load_head(const std::string& dir) {
     head.rigid.head_pivot = glm::vec3(rigid.at("head_pivot").vec3());
 
     read_rows(true);
+    if (const auto identity = doc.find("identity")) // issue 19
+        head.identity = head_file::read_identity(*identity, dir, n);
     for (std::size_t i = 0; i < n; ++i) {
         float sum = 0.0f;
         for (const float w : head.regions[i].weight) {

@@ -20,7 +20,9 @@ constexpr std::uint32_t normals_heads_per_invocation = 1;
 
 // deform.comp's optional stages (its USE_FDT, USE_FAP, USE_RIGID specialisation constants): a batch
 // whose parameters leave a stage exactly zero (or the identity) runs a pipeline without it.
-constexpr std::uint8_t stage_fdt = 1, stage_fap = 2, stage_rigid = 4, stage_all = 7;
+constexpr std::uint8_t stage_fdt = 1, stage_fap = 2, stage_rigid = 4;
+constexpr std::uint8_t stage_identity = 8; // issue 19: IDENTITY_SLOTS > 0
+constexpr std::uint8_t stage_all = 15;
 
 std::uint8_t stages_used(std::span<const float> block) {
     std::uint8_t stages = 0;
@@ -35,6 +37,8 @@ std::uint8_t stages_used(std::span<const float> block) {
         if (block[param_rigid_texel * 4 + i] != identity)
             stages |= stage_rigid;
     }
+    if (block[param_identity_texel * 4] != 0.0f)
+        stages |= stage_identity;
     return stages;
 }
 
@@ -61,7 +65,8 @@ public:
         const auto storage_texel = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
         const std::array deform_b{vk::binding(0, texel, cs), vk::binding(1, texel, cs),
                                   vk::binding(2, texel, cs), vk::binding(3, storage_texel, cs),
-                                  vk::binding(4, storage, cs)};
+                                  vk::binding(4, storage, cs),
+                                  vk::binding(5, texel, cs)}; // 5: identity basis (issue 19)
         // 4-6: the compression beside the normals (issue 15, wrinkles; compression.glsl).
         const std::array normals_b{vk::binding(0, texel, cs), vk::binding(1, texel, cs),
                                    vk::binding(2, texel, cs), vk::binding(3, storage, cs),
@@ -80,7 +85,7 @@ public:
             normals_pipe_ = ctx.compute_pipeline(normals_pl_.get(), module, spec);
         }
         const std::array<VkDescriptorPoolSize, 3> sizes{
-            VkDescriptorPoolSize{texel, 3 * slots + 5}, VkDescriptorPoolSize{storage, slots + 2},
+            VkDescriptorPoolSize{texel, 4 * slots + 5}, VkDescriptorPoolSize{storage, slots + 2},
             VkDescriptorPoolSize{storage_texel, slots}};
         descriptors_ = vk::DescriptorAllocator(ctx, sizes, slots + 1);
         const VkDevice dev = ctx.device();
@@ -90,6 +95,7 @@ public:
             vk::write_texel(dev, s.set, 0, mesh.pos_view.get());
             vk::write_texel(dev, s.set, 1, mesh.weights_view.get());
             vk::write_texel(dev, s.set, 2, mesh.ids_view.get());
+            vk::write_texel(dev, s.set, 5, mesh.identity_view.get()); // issue 19
         }
         normals_set_ = descriptors_.allocate(normals_layout_.get());
         vk::write_texel(dev, normals_set_, 0, mesh.offsets_view.get());
@@ -203,13 +209,15 @@ private:
     VkPipeline pipeline(std::uint8_t stages, std::uint32_t slots) {
         vk::Pipeline& p = deform_pipes_[stages * (max_regions_per_vertex + 1) + slots];
         if (!p) {
-            const std::array<std::uint32_t, 7> spec{compute_workgroup,
+            const bool identity = (stages & stage_identity) && !mesh_.mesh.identity.empty();
+            const std::array<std::uint32_t, 8> spec{compute_workgroup,
                                                     std::uint32_t{head_param_texels},
                                                     heads_per_invocation,
                                                     (stages & stage_fdt) ? 1u : 0u,
                                                     (stages & stage_fap) ? 1u : 0u,
                                                     (stages & stage_rigid) ? 1u : 0u,
-                                                    slots};
+                                                    slots,
+                                                    identity ? std::uint32_t{identity_slots} : 0u};
             p = ctx_.compute_pipeline(deform_pl_.get(), deform_module_, spec);
         }
         return p.get();

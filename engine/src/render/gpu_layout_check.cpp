@@ -26,6 +26,9 @@ static_assert(fap_count == QF_FAP_COUNT);
 // The blocks follow each other: 3 texels per region, one per FAP, 4 rigid 3x4 matrices.
 static_assert(QF_PARAM_FAP_TEXEL == QF_PARAM_FDT_TEXEL + 3 * QF_REGION_COUNT);
 static_assert(QF_PARAM_RIGID_TEXEL == QF_PARAM_FAP_TEXEL + QF_FAP_COUNT);
-static_assert(QF_HEAD_PARAM_TEXELS == QF_PARAM_RIGID_TEXEL + 12);
+static_assert(QF_PARAM_IDENTITY_TEXEL == QF_PARAM_RIGID_TEXEL + 12);
+// Issue 19: the identity coefficients last, 4 per texel; the basis' texels come in fours.
+static_assert(QF_IDENTITY_SLOTS % 4 == 0);
+static_assert(QF_HEAD_PARAM_TEXELS == QF_PARAM_IDENTITY_TEXEL + QF_IDENTITY_SLOTS / 4);
 
 } // namespace quadface

@@ -70,6 +70,7 @@ DeformMesh permuted(const DeformMesh& mesh, std::span<const std::uint32_t> order
     gather(out.positions, mesh.positions);
     gather(out.weights, mesh.weights);
     gather(out.indices, mesh.indices);
+    if (!mesh.identity.empty()) gather(out.identity, mesh.identity); // issue 19
     return out;
 }
 
@@ -151,6 +152,11 @@ GpuMesh upload_mesh(const vk::Context& ctx, const HeadAsset& head) {
     g.comp_entry_view = ctx.texel_view(g.comp_entry, VK_FORMAT_R32G32B32A32_SFLOAT);
     g.comp_tangent_view = ctx.texel_view(g.comp_tangent, VK_FORMAT_R32G32B32A32_SFLOAT);
     g.wrinkle_sites_view = ctx.texel_view(g.wrinkle_sites, VK_FORMAT_R32G32B32A32_SFLOAT);
+    // Issue 19: the identity basis.
+    g.identity = g.mesh.identity.empty()
+                     ? make_static(ctx, std::span<const float>(std::vector<float>(4, 0.0f)), texel)
+                     : make_static(ctx, std::span<const float>(g.mesh.identity), texel);
+    g.identity_view = ctx.texel_view(g.identity, VK_FORMAT_R32G32B32A32_SFLOAT);
     return g;
 }
 

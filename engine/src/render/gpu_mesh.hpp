@@ -43,6 +43,11 @@ struct GpuMesh {
     CompressionRest compression_rest;
     vk::Buffer comp_entry, comp_tangent, wrinkle_sites;
     vk::BufferViewHandle comp_entry_view, comp_tangent_view, wrinkle_sites_view;
+
+    // Issue 19: the identity basis (DeformMesh::identity in device order; one zero texel when
+    // the head has none, so the deform set is always complete).
+    vk::Buffer identity;
+    vk::BufferViewHandle identity_view;
 };
 
 /// Throws Error(Input) when the head has no visible triangle.

@@ -124,9 +124,25 @@ void MeshPass::bind(const DeformTargets& t) {
     vk::write_texel(ctx_.device(), set_, 7, t.compression_view.get()); // wrinkles
 }
 
+std::vector<std::uint32_t> pack_skin_tints(std::span<const HeadInstance> heads) {
+    std::vector<std::uint32_t> out(heads.size(), 0u);
+    for (std::size_t i = 0; i < heads.size(); ++i) {
+        const glm::vec3 t = heads[i].skin_tint;
+        if (t == glm::vec3(1.0f)) continue;
+        for (int c = 0; c < 3; ++c) {
+            if (!std::isfinite(t[c]) || t[c] < 0.0f || t[c] >= 2.0f)
+                throw_usage("a skin tint channel must lie in [0, 2)");
+            out[i] |= static_cast<std::uint32_t>(std::lround(t[c] * 127.5f)) << (8 * c);
+        }
+        out[i] |= 0xffu << 24; // marks a tint even when every channel is 0
+    }
+    return out;
+}
+
 void MeshPass::record(VkCommandBuffer cmd, bool first_batch, std::uint32_t first,
                       std::uint32_t count, const FrameLayout& layout,
-                      std::span<const CameraMatrices> cameras) const {
+                      std::span<const CameraMatrices> cameras,
+                      std::span<const std::uint32_t> skin_tints) const {
     VkClearValue clears[3]{};
     clears[0].color = {{background_.r, background_.g, background_.b, 1.0f}};
     clears[1].depthStencil = {1.0f, 0};
@@ -161,6 +177,7 @@ void MeshPass::record(VkCommandBuffer cmd, bool first_batch, std::uint32_t first
         push.proj = cameras[i].proj;
         push.info[0] = i * mesh_.vertex_count;
         push.info[1] = mesh_.has_albedo ? 1u : 0u;
+        push.info[2] = skin_tints.empty() ? 0u : skin_tints[i]; // issue 19
         vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push),
                            &push);
         vkCmdDrawIndexed(cmd, mesh_.index_count, 1, 0, 0, 0);

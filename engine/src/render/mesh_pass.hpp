@@ -9,6 +9,9 @@
 
 namespace quadface::render {
 
+/// Issue 19: each head's skin tint for mesh.vert, RGB8 of tint / 2 (0 = as painted).
+std::vector<std::uint32_t> pack_skin_tints(std::span<const HeadInstance> heads);
+
 class MeshPass {
 public:
     /// Throws Error(Usage) for bad samples or lights.
@@ -19,7 +22,8 @@ public:
     /// One batch: heads [first, first + count) of the frame, cameras[i] for head first + i;
     /// their deformed vertices start at element 0 of the targets.
     void record(VkCommandBuffer cmd, bool first_batch, std::uint32_t first, std::uint32_t count,
-                const FrameLayout& layout, std::span<const CameraMatrices> cameras) const;
+                const FrameLayout& layout, std::span<const CameraMatrices> cameras,
+                std::span<const std::uint32_t> skin_tints = {}) const;
     /// The single-sampled image the readback copies (TRANSFER_SRC after record()).
     VkImage resolved() const { return resolve_.get(); }
     VkExtent2D extent() const { return extent_; }

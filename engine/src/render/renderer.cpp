@@ -2,6 +2,7 @@
 // readback copy. Each part is its own module (frame_ring, deform_pass, mesh_pass, camera,
 // gpu_mesh); this file owns their order and the public API (quadface/renderer.hpp).
 #include "quadface/renderer.hpp"
+#include "quadface/identity.hpp"
 
 #include "quadface/error.hpp"
 #include "render/camera.hpp"
@@ -70,13 +71,16 @@ struct Renderer::Impl {
     std::unique_ptr<render::GeometryPasses> geometry;
     render::MeshPass mesh_pass;
     render::FrameRing ring;
+    IdentityRig people;              // issue 19
+    bool standard_axes = false;      // issue 19: the FAP axes follow each person's FAPU
 
     Impl(const HeadAsset& head, const RendererOptions& opts)
         : options(validated(head, opts)), ctx(vk::ContextOptions{opts.device, opts.validation}),
           mesh(render::upload_mesh(ctx, head)), n(mesh.vertex_count),
           geometry(render::make_geometry_passes(options.backend, ctx, mesh, ring_size(),
                                                 options.cpu_threads)),
-          mesh_pass(ctx, mesh, options), ring(ctx, ring_size()) {
+          mesh_pass(ctx, mesh, options), ring(ctx, ring_size()), people(head),
+          standard_axes(opts.fap_axes.empty()) {
         choose_batch_limit();
     }
 
@@ -131,9 +135,19 @@ struct Renderer::Impl {
     void prepare(std::uint32_t slot, std::span<const HeadInstance> heads,
                  render::FrameSlot* frame) {
         std::vector<float> params(heads.size() * head_param_floats);
-        for (std::size_t i = 0; i < heads.size(); ++i)
-            pack_head_params(mesh.mesh, heads[i].fdt, heads[i].faps, options.fap_axes,
-                             std::span(params).subspan(i * head_param_floats, head_param_floats));
+        for (std::size_t i = 0; i < heads.size(); ++i) {
+            const auto block = std::span(params).subspan(i * head_param_floats, head_param_floats);
+            if (heads[i].identity.empty()) {
+                pack_head_params(mesh.mesh, heads[i].fdt, heads[i].faps, options.fap_axes, block);
+                continue;
+            }
+            // Issue 19 (marked lines): a person's FAPUs, frame and pivots, then its coefficients.
+            const PersonShape who = people.person(heads[i].identity);
+            const DeformMesh constants = person_constants(mesh.mesh, who);
+            pack_head_params(constants, heads[i].fdt, heads[i].faps,
+                             standard_axes ? standard_fap_axes(who.fapu) : options.fap_axes, block);
+            pack_identity(heads[i].identity, block);
+        }
         const auto [deform_ms, normals_ms] = geometry->prepare(slot, params);
         if (frame) {
             frame->host_deform_ms = deform_ms;
@@ -183,6 +197,7 @@ struct Renderer::Impl {
         std::vector<render::CameraMatrices> cameras(heads.size());
         for (std::size_t i = 0; i < heads.size(); ++i)
             cameras[i] = camera(heads[i], aspect);
+        const std::vector<std::uint32_t> tints = render::pack_skin_tints(heads); // issue 19
 
         VkCommandBuffer cmd = ring.begin(s);
         std::uint32_t batch = 0;
@@ -201,7 +216,8 @@ struct Renderer::Impl {
             stamp(3);
             stamp(4);
             mesh_pass.record(cmd, batch == 0, first, count, layout,
-                             std::span(cameras).subspan(first, count));
+                             std::span(cameras).subspan(first, count),
+                             std::span(tints).subspan(first, count)); // issue 19: skin tints
             stamp(5);
         }
         s.batches = batch;

@@ -5,6 +5,7 @@
 // samples of the full run and the same bytes. Each sample is an image and a label; the manifest
 // and the iBUG-68 landmark CSV are built from the labels once every sample is there.
 #include "quadface/facs_prototypes.hpp"
+#include "quadface/identity.hpp"
 #include "quadface/renderer.hpp"
 #include "quadface/scene.hpp"
 
@@ -52,7 +53,9 @@ struct DatasetSpec {
     Choice<std::string> light{{"soft"}, {}, false};
     Choice<std::string> look{{"painted"}, {}, false};
     Choice<std::pair<std::uint32_t, std::uint32_t>> size{{{256, 256}}, {}, false};
-    Choice<int> identity{{0}, {}, false}; ///< 0 = the head's own face
+    /// Issue 19: source identity indices of the head's basis, or identity_mix (a random person
+    /// within the basis' observed range). A head without a basis has one identity, 0.
+    Choice<int> identity{{0}, {}, false};
     /// The spec in canonical form (dataset.json of the output folder: equal for every shard).
     nlohmann::json canonical;
     /// Line of each top-level key, for "file:line:" messages.
@@ -67,10 +70,14 @@ struct DatasetSpec {
 DatasetSpec parse_dataset_spec(std::string_view text, std::string_view source);
 DatasetSpec read_dataset_spec(const std::string& path);
 
+/// DatasetSpec::identity's value for "mix".
+inline constexpr int identity_mix = -1;
+
 /// Error(Usage) "source:line: ..." for an expression the resolver does not know (or without an
-/// FDT), a light or look that is none of the renderer's, an identity index the head lacks.
+/// FDT), a light or look that is none of the renderer's, an identity index the head lacks, or
+/// identities other than 0 on a head without an identity basis (`basis` empty).
 void check_dataset_names(const DatasetSpec& spec, const Expressions& expressions,
-                         std::size_t identity_count);
+                         const IdentityBasis& basis, std::string_view head_name);
 
 /// What sample k shows.
 struct DatasetSample {
@@ -81,6 +88,7 @@ struct DatasetSample {
     std::uint32_t width = 256, height = 256;
     std::string light, look;
     int identity = 0;
+    std::uint64_t identity_seed = 0; ///< issue 19: draws the person of an identity_mix sample
 };
 
 /// Deterministic on every platform for (spec, k): own generator and mappings.
@@ -88,7 +96,9 @@ DatasetSample draw_sample(const DatasetSpec& spec, std::uint64_t k);
 
 /// The head instance of a sample: the resolved blend on the FDT path, the camera orbit for yaw
 /// and pitch, head roll as FAP 50 (MPEG-4 head_roll, 1e-5 rad).
-HeadInstance sample_instance(const DatasetSample& sample, const Expressions& expressions);
+/// Issue 19: with a non-empty `basis` the instance carries the sample's person.
+HeadInstance sample_instance(const DatasetSample& sample, const Expressions& expressions,
+                             const IdentityBasis& basis = {});
 
 /// What the labels are computed from.
 struct LabelContext {
@@ -96,6 +106,8 @@ struct LabelContext {
     const Expressions* expressions = nullptr;
     const FacsPrototypes* facs = nullptr; ///< may be null: no AU intensities then
     std::size_t digits = 6;               ///< zero padding of file names
+    /// Issue 19: the head's people (FAP labels in each person's FAPUs); may be null.
+    const IdentityRig* people = nullptr;
 };
 
 /// Pixel position (x right, y down, pixel i spans [i, i+1)), view depth and visibility of every

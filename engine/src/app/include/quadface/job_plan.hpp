@@ -48,6 +48,12 @@ struct CrowdSpec {
     double t_max = 1.1;
     double yaw_jitter = 20.0; ///< degrees, uniform in [-j, j]
     double pitch_jitter = 8.0;
+    /// Issue 19: different people (0 = every head the head's own face): head i is person
+    /// i mod identities of draw_people(basis, identities, identity_seed).
+    std::size_t identities = 0;
+    std::uint64_t identity_seed = 1;
+    /// Skin tones (appearance presets) drawn per head; empty = the head's painted albedo.
+    std::vector<std::string> skins;
 };
 
 struct CrowdHead {
@@ -55,6 +61,8 @@ struct CrowdHead {
     double t = 0.0;
     double yaw_deg = 0.0;
     double pitch_deg = 0.0;
+    int person = -1;  ///< issue 19: index into the crowd's people, -1 = the head's own face
+    int skin = -1;    ///< index into CrowdSpec::skins, -1 = the painted albedo
 };
 
 /// Error(Usage) for count outside [1, 4096], empty expressions, bad t range or jitter.

@@ -80,9 +80,12 @@ private:
     std::size_t next_collect_ = 0;
 };
 
-/// All heads of the crowd in one frame, tiled crowd_columns(count) wide.
+/// All heads of the crowd in one frame, tiled crowd_columns(count) wide. Issue 19: people come
+/// from `identities` (Error(Usage) when spec.identities > 0 and the head has no basis), skin
+/// tones are spec.skins over the one the head was painted with.
 ImageRGBA8 render_crowd(Renderer& renderer, const FdtLibrary& library, const CrowdSpec& spec,
-                        std::uint32_t tile);
+                        std::uint32_t tile, const IdentityBasis* identities = nullptr,
+                        std::string_view painted_skin = "medium");
 
 /// FAPs that the stream sets (in any frame) but the head cannot show: no vertex follows them
 /// and they are not one of the rigid motions the head supports (jaw only with a jaw).
