@@ -53,18 +53,18 @@ TEST(DatasetSpec, ReadsEveryDistribution) {
 
 TEST(DatasetSpec, ErrorsNameFileAndLine) {
     EXPECT_EQ(error_of("{\n\"count\": 10,\n\"colour\": 1\n}"),
-              "spec.json:3: colour: unknown key (known: count, seed, expression, t, yaw, pitch, "
+              "spec.json:3: colour is an unknown key (known: count, seed, expression, t, yaw, pitch, "
               "roll, light, look, size, identity, head, fdt, schema, version, description)");
-    EXPECT_NE(error_of("{\n\"count\": -4\n}").find("spec.json:2: count: -4 is negative"),
+    EXPECT_NE(error_of("{\n\"count\": -4\n}").find("spec.json:2: count is -4: negative, must be at least 1"),
               std::string::npos);
-    EXPECT_NE(error_of("{\n\"count\": 0\n}").find("spec.json:2: count:"), std::string::npos);
-    EXPECT_NE(error_of("{\"seed\": 1}").find("spec.json:1: count: missing"), std::string::npos);
+    EXPECT_NE(error_of("{\n\"count\": 0\n}").find("spec.json:2: count is 0, must be at least 1"), std::string::npos);
+    EXPECT_NE(error_of("{\"seed\": 1}").find("spec.json:1: count is missing"), std::string::npos);
     EXPECT_NE(error_of("{\n\"count\": 3,\n\n\"t\": {\"uniform\": [1, 0.5]}\n}")
-                  .find("spec.json:4: t: uniform: high is below low"),
+                  .find("spec.json:4: t.uniform has its high below its low"),
               std::string::npos);
-    EXPECT_NE(error_of("{\"count\": 3, \"t\": -1}").find("t: value -1 is out of range"),
+    EXPECT_NE(error_of("{\"count\": 3, \"t\": -1}").find("spec.json:1: t is -1, out of range [0, 10]"),
               std::string::npos);
-    EXPECT_NE(error_of("{\"count\": 3, \"size\": 8}").find("size: must be at least 16"),
+    EXPECT_NE(error_of("{\"count\": 3, \"size\": 8}").find("spec.json:1: size is 8, must be at least 16"),
               std::string::npos);
     EXPECT_NE(error_of("{\"count\": 3, \"expression\": {\"choice\": []}}").find("empty"),
               std::string::npos);
@@ -73,6 +73,10 @@ TEST(DatasetSpec, ErrorsNameFileAndLine) {
                   .find("1 weights for 2 values"),
               std::string::npos);
     EXPECT_NE(error_of("{\"count\": 3,").find("spec.json:1"), std::string::npos);
+    // Paths name the element (the shared reader's form): the third identity is the bad one.
+    EXPECT_NE(error_of("{\"count\": 3,\n\"identity\": {\"choice\": [1, 2,\n \"every\"]}}")
+                  .find("spec.json:2: identity.choice[2] must be an identity index or \"mix\""),
+              std::string::npos);
 }
 
 TEST(DatasetSpec, DrawsAreDeterministicPerSample) {

@@ -9,6 +9,7 @@
 #include "quadface/job_plan.hpp"
 
 #include <cmath>
+#include <optional>
 #include <set>
 
 namespace quadface {
@@ -20,167 +21,103 @@ const std::set<std::string, std::less<>> known_keys{
     "schema", "version", "description", "count", "seed", "head", "fdt", "expression", "t",
     "yaw", "pitch", "roll", "light", "look", "size", "identity"};
 
-struct Reader {
-    const DatasetSpec& spec;
-    [[noreturn]] void fail(std::string_view key, const std::string& problem) const {
-        throw_input(spec.at(key, std::string(key) + ": " + problem));
-    }
-};
-
-double finite_number(const Reader& r, std::string_view key, const json& v) {
-    if (!v.is_number()) {
-        r.fail(key, std::string("expected a number, got ") + v.type_name());
-    }
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) {
-        r.fail(key, "not a finite number");
-    }
-    return d;
-}
+// Field reads go through the shared JSON reader: every error is "file:line: path problem".
 
 /// {"choice": [...], "weights": [...], "balanced": bool}, or a bare value / list (a choice).
+/// `bare_pair`: a bare [a, b] of numbers is one value (a size), not a choice of two.
 template <typename T, typename Item>
-Choice<T> read_choice(const Reader& r, std::string_view key, const json& v, Item&& item) {
+Choice<T> read_choice(const JsonField& f, Item&& item, bool bare_pair = false) {
     Choice<T> out;
-    const json* values = &v;
-    if (v.is_object()) {
-        for (const auto& [name, _] : v.items()) {
-            if (name != "choice" && name != "weights" && name != "balanced") {
-                r.fail(key, "unknown field '" + name + "' (choice, weights, balanced)");
-            }
-        }
-        if (!v.contains("choice")) {
-            r.fail(key, "expected {\"choice\": [...]}");
-        }
-        values = &v.at("choice");
-        if (v.contains("balanced")) {
-            if (!v.at("balanced").is_boolean()) {
-                r.fail(key, "balanced: expected true or false");
-            }
-            out.balanced = v.at("balanced").get<bool>();
-        }
-        if (v.contains("weights")) {
-            const json& w = v.at("weights");
-            if (!w.is_array()) {
-                r.fail(key, "weights: expected a list of numbers");
-            }
+    std::optional<JsonField> values;
+    if (f.json().is_object()) {
+        f.only_keys({"choice", "weights", "balanced"});
+        values = f.at("choice");
+        if (const auto balanced = f.find("balanced")) out.balanced = balanced->boolean();
+        if (const auto weights = f.find("weights")) {
             double sum = 0.0;
-            for (const auto& x : w) {
-                const double d = finite_number(r, key, x);
-                if (d < 0.0) {
-                    r.fail(key, "weights: a weight is negative");
-                }
+            for (const JsonField& w : weights->elements()) {
+                const double d = w.number();
+                if (d < 0.0) w.fail("is negative: a weight is 0 or more");
                 out.weights.push_back(d);
                 sum += d;
             }
-            if (!(sum > 0.0)) {
-                r.fail(key, "weights: they must not all be zero");
-            }
+            if (!(sum > 0.0)) weights->fail("are all zero");
         }
+    } else {
+        values = f;
     }
-    // A bare [w, h] is one size; lists of sizes are written {"choice": [...]}.
-    const bool bare_size = std::is_same_v<T, std::pair<std::uint32_t, std::uint32_t>> &&
-                           !v.is_object() && v.is_array() && v.size() == 2 && v[0].is_number();
-    if (values->is_array() && !bare_size) {
-        for (const auto& x : *values) {
-            out.values.push_back(item(x));
-        }
+    const json& v = values->json();
+    const bool bare = bare_pair && !f.json().is_object() && v.is_array() && v.size() == 2 &&
+                      v[0].is_number();
+    if (v.is_array() && !bare) {
+        for (const JsonField& x : values->elements()) out.values.push_back(item(x));
     } else {
         out.values.push_back(item(*values));
     }
-    if (out.values.empty()) {
-        r.fail(key, "the choice is empty");
-    }
+    if (out.values.empty()) values->fail("is an empty choice");
     if (!out.weights.empty() && out.weights.size() != out.values.size()) {
-        r.fail(key, "weights: " + std::to_string(out.weights.size()) + " weights for " +
-                        std::to_string(out.values.size()) + " values");
+        f.at("weights").fail("are " + std::to_string(out.weights.size()) + " weights for " +
+                             std::to_string(out.values.size()) + " values");
     }
     return out;
 }
 
-NumberDistribution read_number(const Reader& r, std::string_view key, const json& v, double min,
-                               double max) {
-    auto in_range = [&](double d) {
+NumberDistribution read_number(const JsonField& f, double min, double max) {
+    auto in_range = [&](const JsonField& x) {
+        const double d = x.number();
         if (d < min || d > max) {
-            r.fail(key, "value " + format_number(d) + " is out of range [" + format_number(min) +
-                            ", " + format_number(max) + "]");
+            x.fail("is " + format_number(d) + ", out of range [" + format_number(min) + ", " +
+                   format_number(max) + "]");
         }
         return d;
     };
     NumberDistribution out;
+    const json& v = f.json();
     if (v.is_object() && (v.contains("uniform") || v.contains("normal"))) {
+        f.only_keys({"uniform", "normal", "range"});
         const bool uniform = v.contains("uniform");
-        for (const auto& [name, _] : v.items()) {
-            if (name != "uniform" && name != "normal" && name != "range") {
-                r.fail(key, "unknown field '" + name + "' (uniform, normal, range)");
-            }
-        }
-        if (v.contains("uniform") && v.contains("normal")) {
-            r.fail(key, "give uniform or normal, not both");
-        }
-        const json& pair = v.at(uniform ? "uniform" : "normal");
-        if (!pair.is_array() || pair.size() != 2) {
-            r.fail(key, uniform ? "uniform: expected [low, high]" : "normal: expected [mean, sd]");
-        }
+        if (uniform && v.contains("normal")) f.fail("gives uniform and normal: give one");
+        const JsonField pair_field = f.at(uniform ? "uniform" : "normal");
+        const auto pair = pair_field.elements(2, 2);
         out.kind = uniform ? NumberDistribution::Kind::Uniform : NumberDistribution::Kind::Normal;
-        out.a = finite_number(r, key, pair[0]);
-        out.b = finite_number(r, key, pair[1]);
         if (uniform) {
-            in_range(out.a), in_range(out.b);
-            if (out.b < out.a) {
-                r.fail(key, "uniform: high is below low");
-            }
+            out.a = in_range(pair[0]);
+            out.b = in_range(pair[1]);
+            if (out.b < out.a) pair_field.fail("has its high below its low");
             out.lo = out.a, out.hi = out.b;
         } else {
-            in_range(out.a);
-            if (out.b < 0.0) {
-                r.fail(key, "normal: the sd is negative");
-            }
+            out.a = in_range(pair[0]);
+            out.b = pair[1].number();
+            if (out.b < 0.0) pair[1].fail("is negative: the sd is 0 or more");
             out.lo = min, out.hi = max;
         }
-        if (v.contains("range")) {
-            const json& range = v.at("range");
-            if (!range.is_array() || range.size() != 2) {
-                r.fail(key, "range: expected [low, high]");
-            }
-            out.lo = in_range(finite_number(r, key, range[0]));
-            out.hi = in_range(finite_number(r, key, range[1]));
-            if (out.hi < out.lo) {
-                r.fail(key, "range: high is below low");
-            }
+        if (const auto range_field = f.find("range")) {
+            const auto range = range_field->elements(2, 2);
+            out.lo = in_range(range[0]);
+            out.hi = in_range(range[1]);
+            if (out.hi < out.lo) range_field->fail("has its high below its low");
         }
         return out;
     }
-    out.choice = read_choice<double>(r, key, v, [&](const json& x) {
-        return in_range(finite_number(r, key, x));
-    });
+    out.choice = read_choice<double>(f, in_range);
     return out;
 }
 
-std::string read_name(const Reader& r, std::string_view key, const json& v) {
-    if (!v.is_string() || v.get<std::string>().empty()) {
-        r.fail(key, std::string("expected a name, got ") + v.type_name());
-    }
-    return v.get<std::string>();
-}
+std::string read_name(const JsonField& x) { return x.string(); }
 
-std::uint64_t read_count(const Reader& r, std::string_view key, const json& v, std::uint64_t min) {
-    if (!v.is_number_integer()) {
-        r.fail(key, std::string("expected a whole number, got ") +
-                        (v.is_number() ? "a fraction" : v.type_name()));
-    }
+std::uint64_t read_count(const JsonField& x, std::uint64_t min) {
+    const json& v = x.json();
+    if (!v.is_number_integer()) x.fail(v.is_number() ? "must be a whole number, not a fraction"
+                                                     : "must be a whole number");
     if (v.is_number_unsigned()) {
         const auto n = v.get<std::uint64_t>();
-        if (n < min) {
-            r.fail(key, "must be at least " + std::to_string(min));
-        }
+        if (n < min) x.fail("is " + std::to_string(n) + ": must be at least " + std::to_string(min));
         return n;
     }
     const auto n = v.get<std::int64_t>();
     if (n < static_cast<std::int64_t>(min)) {
-        r.fail(key, std::to_string(n) + " is negative" +
-                        (min > 0 ? std::string(" or zero: must be at least ") + std::to_string(min)
-                                 : std::string()));
+        x.fail("is " + std::to_string(n) + (n < 0 ? ": negative" : "") +
+               (min > 0 ? std::string(", must be at least ") + std::to_string(min) : std::string()));
     }
     return static_cast<std::uint64_t>(n);
 }
@@ -256,83 +193,59 @@ DatasetSpec parse_dataset_spec(std::string_view text, std::string_view source) {
     spec.source = std::string(source);
     // The shared reader: malformed JSON and keys given twice are refused with their line.
     const JsonDocument document = JsonDocument::parse(text, spec.source);
-    const json& doc = document.root().json();
-    if (!doc.is_object()) {
-        throw_input(spec.source + ":1: a dataset spec is a JSON object");
-    }
-    for (const auto& [key, value] : doc.items()) {
+    const JsonField root = document.root();
+    if (!root.json().is_object()) root.fail("must be an object (a dataset spec)");
+    for (const auto& [key, field] : root.members()) {
         spec.key_lines.emplace(key, std::max<std::size_t>(1, document.line_of(key)));
-    }
-    const Reader r{spec};
-    for (const auto& [key, _] : doc.items()) {
         if (!known_keys.contains(key)) {
-            r.fail(key, "unknown key (known: count, seed, expression, t, yaw, pitch, roll, light, "
-                        "look, size, identity, head, fdt, schema, version, description)");
+            field.fail("is an unknown key (known: count, seed, expression, t, yaw, pitch, roll, "
+                       "light, look, size, identity, head, fdt, schema, version, description)");
         }
     }
-    if (doc.contains("schema") && doc.at("schema") != "quadface.dataset") {
-        r.fail("schema", "expected \"quadface.dataset\"");
-    }
-    if (doc.contains("version") && doc.at("version") != 1) {
-        r.fail("version", "only version 1 is known");
-    }
-    if (!doc.contains("count")) {
-        throw_input(spec.source + ":1: count: missing (the number of samples)");
-    }
-    spec.count = read_count(r, "count", doc.at("count"), 1);
-    if (doc.contains("seed")) {
-        spec.seed = read_count(r, "seed", doc.at("seed"), 0);
-    }
-    auto name = [&](std::string_view key) {
-        return [&r, key](const json& x) { return read_name(r, key, x); };
-    };
-    if (doc.contains("head")) spec.head = read_name(r, "head", doc.at("head"));
-    if (doc.contains("fdt")) spec.fdt = read_name(r, "fdt", doc.at("fdt"));
-    if (doc.contains("expression")) {
-        spec.expression = read_choice<std::string>(r, "expression", doc.at("expression"),
-                                                   name("expression"));
-    }
-    if (doc.contains("t")) spec.t = read_number(r, "t", doc.at("t"), 0.0, 10.0);
+    if (const auto schema = root.find("schema")) schema->expect_string("quadface.dataset");
+    if (const auto version = root.find("version")) version->integer_in(1, 1);
+    spec.count = read_count(root.at("count"), 1);
+    if (const auto seed = root.find("seed")) spec.seed = read_count(*seed, 0);
+    if (const auto head = root.find("head")) spec.head = read_name(*head);
+    if (const auto fdt = root.find("fdt")) spec.fdt = read_name(*fdt);
+    if (const auto e = root.find("expression")) spec.expression = read_choice<std::string>(*e, read_name);
+    if (const auto t = root.find("t")) spec.t = read_number(*t, 0.0, 10.0);
     else spec.t.choice.values = {1.0};
-    if (doc.contains("yaw")) spec.yaw = read_number(r, "yaw", doc.at("yaw"), -180.0, 180.0);
-    if (doc.contains("pitch")) spec.pitch = read_number(r, "pitch", doc.at("pitch"), -89.0, 89.0);
-    if (doc.contains("roll")) spec.roll = read_number(r, "roll", doc.at("roll"), -90.0, 90.0);
-    if (doc.contains("light")) {
-        spec.light = read_choice<std::string>(r, "light", doc.at("light"), name("light"));
-    }
-    if (doc.contains("look")) {
-        spec.look = read_choice<std::string>(r, "look", doc.at("look"), name("look"));
-    }
-    if (doc.contains("size")) {
+    if (const auto yaw = root.find("yaw")) spec.yaw = read_number(*yaw, -180.0, 180.0);
+    if (const auto pitch = root.find("pitch")) spec.pitch = read_number(*pitch, -89.0, 89.0);
+    if (const auto roll = root.find("roll")) spec.roll = read_number(*roll, -90.0, 90.0);
+    if (const auto light = root.find("light")) spec.light = read_choice<std::string>(*light, read_name);
+    if (const auto look = root.find("look")) spec.look = read_choice<std::string>(*look, read_name);
+    if (const auto size = root.find("size")) {
         spec.size = read_choice<std::pair<std::uint32_t, std::uint32_t>>(
-            r, "size", doc.at("size"), [&](const json& x) {
+            *size,
+            [](const JsonField& x) {
                 // 256 (square) or [width, height]
-                auto side = [&](const json& n) {
-                    const auto v = read_count(r, "size", n, 16);
-                    if (v > 4096) r.fail("size", std::to_string(v) + " is over 4096 pixels");
+                auto side = [](const JsonField& n) {
+                    const auto v = read_count(n, 16);
+                    if (v > 4096) n.fail("is " + std::to_string(v) + ": over 4096 pixels");
                     return static_cast<std::uint32_t>(v);
                 };
-                if (x.is_array()) {
-                    if (x.size() != 2) r.fail("size", "expected 256 or [width, height]");
-                    return std::pair{side(x[0]), side(x[1])};
+                if (x.json().is_array()) {
+                    const auto wh = x.elements(2, 2);
+                    return std::pair{side(wh[0]), side(wh[1])};
                 }
                 const auto s = side(x);
                 return std::pair{s, s};
-            });
+            },
+            true);
     }
-    if (doc.contains("identity")) {
-        spec.identity = read_choice<int>(r, "identity", doc.at("identity"), [&](const json& x) {
-            if (x.is_string()) { // issue 19: a random person within the basis' range
-                if (x.get<std::string>() != "mix")
-                    r.fail("identity", "expected an identity index or \"mix\", got \"" +
-                                           x.get<std::string>() + "\"");
+    if (const auto identity = root.find("identity")) {
+        spec.identity = read_choice<int>(*identity, [](const JsonField& x) {
+            if (x.json().is_string()) { // issue 19: a random person within the basis' range
+                if (x.json().get<std::string>() != "mix")
+                    x.fail("must be an identity index or \"mix\"");
                 return identity_mix;
             }
-            return static_cast<int>(std::min<std::uint64_t>(read_count(r, "identity", x, 0),
-                                                            1u << 30));
+            return static_cast<int>(std::min<std::uint64_t>(read_count(x, 0), 1u << 30));
         });
     }
-    spec.canonical = doc;
+    spec.canonical = root.json();
     spec.canonical.erase("description");
     return spec;
 }

@@ -395,15 +395,28 @@ void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span
             const float* w = &mesh.weights[v * 16];
             const std::uint32_t* id = &mesh.indices[v * 4];
             const std::uint32_t part = id[3];
+            // The vertex in the face frame: the FDT maps' monomials.
+            auto monomials = [&](const float* q, float m[5]) {
+                const float rel[3] = {q[0] - fr[0], q[1] - fr[1], q[2] - fr[2]};
+                m[0] = (rel[0] * fr[4] + rel[1] * fr[5] + rel[2] * fr[6]) * inv_scale;
+                m[1] = (rel[0] * fr[8] + rel[1] * fr[9] + rel[2] * fr[10]) * inv_scale;
+                m[2] = m[0] * m[0], m[3] = m[0] * m[1], m[4] = m[1] * m[1];
+            };
+            float own[5];
+            monomials(neutral, own);
             for (std::size_t h = 0; h < heads; ++h) {
                 const float* hp = &params[h * head_param_floats];
-                // The identity stage first: the person's neutral (issue 19).
+                // The identity stage first (issue 19): the person's neutral, and its monomials.
+                // Heads without a person skip it.
                 float p0[3] = {neutral[0], neutral[1], neutral[2]};
-                if (deform_detail::uses_identity(mesh, hp)) deform_detail::identity_offset(mesh, v, hp, p0);
-                const float rel[3] = {p0[0] - fr[0], p0[1] - fr[1], p0[2] - fr[2]};
-                const float x = (rel[0] * fr[4] + rel[1] * fr[5] + rel[2] * fr[6]) * inv_scale;
-                const float y = (rel[0] * fr[8] + rel[1] * fr[9] + rel[2] * fr[10]) * inv_scale;
-                const float xx = x * x, xy = x * y, yy = y * y;
+                float person[5];
+                const float* m = own;
+                if (deform_detail::uses_identity(mesh, hp)) {
+                    deform_detail::identity_offset(mesh, v, hp, p0);
+                    monomials(p0, person);
+                    m = person;
+                }
+                const float x = m[0], y = m[1], xx = m[2], xy = m[3], yy = m[4];
                 float dx = 0.0f, dy = 0.0f;
                 for (unsigned j = 0; j < 4; ++j) {
                     const std::uint32_t r = (id[0] >> (8 * j)) & 0xffu;
