@@ -164,7 +164,7 @@ TEST(DatasetCli, BadInputIsOneLineAndWritesNothing) {
                spec + ":3: expression: unknown expression 'glee'");
     expect_bad("{\n  \"count\": 4,\n  \"identity\": [0, 3]\n}", "", 2,
                spec + ":3: identity: no identity 3");
-    expect_bad("{\n  \"count\": -5\n}", "", 2, spec + ":2: count: -5 is negative");
+    expect_bad("{\n  \"count\": -5\n}", "", 2, spec + ":2: count is -5: negative");
     expect_bad("{\"count\": 4}", " --shard 3/3", 2, "--shard 3/3: I must be in 0 .. N-1");
     expect_bad("{\"count\": 4}", " --shard 1/0", 2, "--shard 1/0: N must be at least 1");
     expect_bad("{\n\"count\": 6000000\n}", "", 2, spec + ":2: count: 6000000 samples make "

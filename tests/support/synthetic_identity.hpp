@@ -1,7 +1,7 @@
 #pragma once
 // Issue 19: a small made-up identity basis for any head, so the identity stage can be tested
 // without the ICT archive: smooth offsets (a wider or narrower face, a longer or shorter one, a
-// rounder profile), a few centimetres at most on a head of ES0 units.
+// rounder profile) of up to about a third of ES0.
 #include "quadface/head.hpp"
 
 #include <cmath>
@@ -28,9 +28,9 @@ inline void add_synthetic_identity(HeadAsset& head, std::size_t components = 5,
         for (std::size_t k = 0; k < components; ++k) {
             float* c = &b.basis[k * 3 * n + 3 * v];
             const double phase = 0.7 * double(k);
-            c[0] = static_cast<float>(0.03 * s * p.x * std::cos(phase + 0.5 * p.y));
-            c[1] = static_cast<float>(0.02 * s * p.y * std::sin(phase + 0.4 * p.x + 1.0));
-            c[2] = static_cast<float>(0.015 * s * std::cos(phase + p.x + p.y));
+            c[0] = static_cast<float>(0.06 * s * p.x * std::cos(phase + 0.5 * p.y));
+            c[1] = static_cast<float>(0.04 * s * p.y * std::sin(phase + 0.4 * p.x + 1.0));
+            c[2] = static_cast<float>(0.03 * s * std::cos(phase + p.x + p.y));
         }
     }
     b.lo.assign(components, -2.0f);

@@ -12,10 +12,13 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 namespace quadface::cli {
 namespace {
+
+namespace fs = std::filesystem;
 
 // The skin preset the head was painted with at import (its provenance says), else "medium".
 std::string painted_skin(const HeadAsset& head) {
@@ -25,6 +28,16 @@ std::string painted_skin(const HeadAsset& head) {
             if (it->second.find("skin " + std::string(preset.name)) != std::string::npos)
                 return std::string(preset.name);
     return "medium";
+}
+
+// Error(Usage) when the head folder's head.json has no identity block (a head with one face).
+void require_identity_basis(const std::string& dir) {
+    const fs::path file = fs::path(dir) / "head.json";
+    if (!fs::is_regular_file(file)) return; // loading the head names the problem
+    const auto doc = nlohmann::json::parse(read_text_file(file), nullptr, false);
+    if (doc.is_object() && !doc.contains("identity"))
+        throw_usage("--identities: head " + dir +
+                    " has no identity basis (import one with 'quadface import ict --identities')");
 }
 
 int run_crowd(const Args& args) {
@@ -62,10 +75,8 @@ int run_crowd(const Args& args) {
     ImageWriteOptions write_options;
     write_options.png_compression = static_cast<int>(args.get_int("png-level", 1, 0, 9));
 
+    if (spec.identities > 0) require_identity_basis(scene_head_dir(args)); // before the device
     const RenderSetup setup = open_render_setup(args, spec.expressions);
-    if (spec.identities > 0 && setup.head.identity.empty())
-        throw_usage("--identities: head '" + setup.head.name +
-                    "' has no identity basis (import it with 'quadface import ict --identities')");
     const ImageRGBA8 image = render_crowd(*setup.renderer, setup.library, spec, tile,
                                           &setup.head.identity, painted_skin(setup.head));
     write_image(output, image, write_options);
@@ -78,6 +89,8 @@ int run_crowd(const Args& args) {
                   {"heads", spec.count},  {"columns", crowd_columns(spec.count)},
                   {"width", image.width}, {"height", image.height},
                   {"seed", spec.seed},    {"heads_per_batch", setup.renderer->heads_per_batch()},
+                  {"identities", spec.identities}, {"identity_seed", spec.identity_seed},
+                  {"skins", spec.skins},
                   {"seconds", seconds}},
                  line);
     return 0;

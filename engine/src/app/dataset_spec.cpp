@@ -9,6 +9,7 @@
 #include "quadface/job_plan.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <set>
 
@@ -62,12 +63,18 @@ Choice<T> read_choice(const JsonField& f, Item&& item, bool bare_pair = false) {
     return out;
 }
 
+std::string shortest(double d) { // 10, 0.5, -180
+    char text[32];
+    std::snprintf(text, sizeof text, "%.10g", d);
+    return text;
+}
+
 NumberDistribution read_number(const JsonField& f, double min, double max) {
     auto in_range = [&](const JsonField& x) {
         const double d = x.number();
         if (d < min || d > max) {
-            x.fail("is " + format_number(d) + ", out of range [" + format_number(min) + ", " +
-                   format_number(max) + "]");
+            x.fail("is " + shortest(d) + ", out of range [" + shortest(min) + ", " +
+                   shortest(max) + "]");
         }
         return d;
     };
@@ -111,7 +118,7 @@ std::uint64_t read_count(const JsonField& x, std::uint64_t min) {
                                                      : "must be a whole number");
     if (v.is_number_unsigned()) {
         const auto n = v.get<std::uint64_t>();
-        if (n < min) x.fail("is " + std::to_string(n) + ": must be at least " + std::to_string(min));
+        if (n < min) x.fail("is " + std::to_string(n) + ", must be at least " + std::to_string(min));
         return n;
     }
     const auto n = v.get<std::int64_t>();

@@ -130,7 +130,8 @@ PersonShape IdentityRig::person(std::span<const float> c) const {
         auto moved = [&](std::initializer_list<FdpId> ids) {
             glm::dvec3 d(0.0);
             for (const FdpId& id : ids) {
-                const auto now = p.fdp_positions.find(id), was = base_.fdp_positions.find(id);
+                const auto now = p.fdp_positions.find(id);
+                const auto was = base_.fdp_positions.find(id);
                 if (now != p.fdp_positions.end() && was != base_.fdp_positions.end())
                     d += now->second - was->second;
             }
