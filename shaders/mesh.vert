@@ -41,9 +41,10 @@ void main() {
     v_pos = vp.xyz;
     v_normal = mat3(pc.view) * n;
     v_albedo = pc.info.y != 0u ? texelFetch(u_albedo, gl_VertexIndex).rgb : vec3(-1.0);
-    // Issue 19: a crowd's skin tone, RGB8 of tint / 2 in info.z (0 = as painted); skin only.
+    // Issue 19: a crowd's skin tone, 10 bits a channel of tint × 128 in info.z (0 = as
+    // painted; mesh_pass.hpp pack_skin_tints); skin only.
     if (pc.info.z != 0u && pc.info.y != 0u && part == QF_PART_SKIN)
-        v_albedo *= 2.0 * unpackUnorm4x8(pc.info.z).rgb;
+        v_albedo *= vec3(uvec3(pc.info.z, pc.info.z >> 10u, pc.info.z >> 20u) & 1023u) / 128.0;
     v_part = part;
     v_eye = vec2(0.0);
     wrinkle_vertex(i, gl_VertexIndex, mat3(pc.view)); // issue 15

@@ -109,7 +109,7 @@ struct HeadInstance {
     /// = the head's own neutral. Its FAPUs, face frame and pivots follow from it.
     std::vector<float> identity;
     /// Issue 19: multiplies the painted albedo of the skin (e.g. one skin preset over the one
-    /// the head was painted with, appearance.hpp); each channel in [0, 2), 1 = as painted.
+    /// the head was painted with, appearance.hpp); each channel in [0, 8), 1 = as painted.
     glm::vec3 skin_tint{1.0f};
 };
 

@@ -130,11 +130,11 @@ std::vector<std::uint32_t> pack_skin_tints(std::span<const HeadInstance> heads) 
         const glm::vec3 t = heads[i].skin_tint;
         if (t == glm::vec3(1.0f)) continue;
         for (int c = 0; c < 3; ++c) {
-            if (!std::isfinite(t[c]) || t[c] < 0.0f || t[c] >= 2.0f)
-                throw_usage("a skin tint channel must lie in [0, 2)");
-            out[i] |= static_cast<std::uint32_t>(std::lround(t[c] * 127.5f)) << (8 * c);
+            if (!std::isfinite(t[c]) || t[c] < 0.0f || t[c] > 7.99f)
+                throw_usage("a skin tint channel must lie in [0, 8)");
+            out[i] |= static_cast<std::uint32_t>(std::lround(t[c] * 128.0f)) << (10 * c);
         }
-        out[i] |= 0xffu << 24; // marks a tint even when every channel is 0
+        out[i] |= 1u << 30; // marks a tint even when every channel is 0
     }
     return out;
 }

@@ -9,7 +9,9 @@
 
 namespace quadface::render {
 
-/// Issue 19: each head's skin tint for mesh.vert, RGB8 of tint / 2 (0 = as painted).
+/// Issue 19: each head's skin tint for mesh.vert, 10 bits a channel of tint × 128 (so [0, 8)
+/// in steps of 1/128: dark over light skin is ~0.16, light over dark ~6) and bit 30 set; 0 = as
+/// painted.
 std::vector<std::uint32_t> pack_skin_tints(std::span<const HeadInstance> heads);
 
 class MeshPass {
