@@ -9,6 +9,11 @@
 
 namespace quadface::render {
 
+/// Issue 19: each head's skin tint for mesh.vert, 10 bits a channel of tint × 128 (so [0, 8)
+/// in steps of 1/128: dark over light skin is ~0.16, light over dark ~6) and bit 30 set; 0 = as
+/// painted.
+std::vector<std::uint32_t> pack_skin_tints(std::span<const HeadInstance> heads);
+
 class MeshPass {
 public:
     /// Throws Error(Usage) for bad samples or lights.
@@ -19,7 +24,8 @@ public:
     /// One batch: heads [first, first + count) of the frame, cameras[i] for head first + i;
     /// their deformed vertices start at element 0 of the targets.
     void record(VkCommandBuffer cmd, bool first_batch, std::uint32_t first, std::uint32_t count,
-                const FrameLayout& layout, std::span<const CameraMatrices> cameras) const;
+                const FrameLayout& layout, std::span<const CameraMatrices> cameras,
+                std::span<const std::uint32_t> skin_tints = {}) const;
     /// The single-sampled image the readback copies (TRANSFER_SRC after record()).
     VkImage resolved() const { return resolve_.get(); }
     VkExtent2D extent() const { return extent_; }
