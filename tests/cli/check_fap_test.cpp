@@ -90,6 +90,20 @@ TEST(CheckFap, ATearingStreamExitsOneNamingTheDefect) {
     const CliResult r = run_quadface("check --fap " + path + head_arg());
     EXPECT_EQ(r.code, 1) << r.out;
     EXPECT_NE(r.out.find("1 of 2 frames with defects"), std::string::npos) << r.out;
+    // Where it breaks: FAP 5 (raise_b_midlip) at 60000 folds the lower lip, and the report names
+    // feature points of the mouth (groups 2 and 8) as nearest the flipped triangles.
+    const CliResult j = run_quadface_stdout("check --fap " + path + head_arg() + " --json");
+    const json doc = json::parse(j.out);
+    const json& near = doc["rows"][1]["flipped_near"];
+    ASSERT_FALSE(near.empty()) << j.out.substr(0, 2000);
+    std::size_t mouth = 0, all = 0;
+    for (const auto& [point, count] : near.items()) {
+        all += count.get<std::size_t>();
+        mouth += (point.rfind("2.", 0) == 0 || point.rfind("8.", 0) == 0) ? count.get<std::size_t>() : 0;
+    }
+    EXPECT_EQ(all, doc["rows"][1]["flipped"].get<std::size_t>());
+    EXPECT_GE(2 * mouth, all) << near.dump();
+    EXPECT_TRUE(doc["rows"][0]["flipped_near"].empty());
 }
 
 TEST(CheckFap, BadInputIsOneLineAndExitTwo) {

@@ -7,6 +7,7 @@
 // FDT/FAP agreement of Deliver 8. They are the measure of what is left to do.
 #include "quadface/deform.hpp"
 #include "quadface/fap_check.hpp"
+#include "quadface/fap_stream.hpp"
 #include "quadface/fdt.hpp"
 #include "quadface/fdt_to_fap.hpp"
 #include "unit/head_fixture.hpp"
@@ -129,6 +130,27 @@ TEST(FapGates, AUniformBrowRaiseMovesTheBrowAsOneCurve) {
             if (value == 100.0) {
                 EXPECT_TRUE(p.measure(frame, deformed).defects.empty()) << describe(p.measure(frame, deformed));
             }
+        }
+    }
+}
+
+// The speech stream of a text-to-animation tool (tests/data/fap/speech_25fps.fap: jaw, lips,
+// cheeks, brows, gaze and head at 25 fps) without its blinks keeps every face triangle
+// whole on both heads. Before the corner FAPs were smoothed across the lip split, MakeHuman
+// folded two thin triangles at the mouth corners in 24 of its 100 frames whenever the stream
+// narrowed the mouth (stretch_cornerlip < 0).
+TEST(FapGates, ASpeechStreamWithoutBlinksKeepsTheMouthCornersWhole) {
+    const FapStream stream = read_fap_stream(test::source_dir() + "/tests/data/fap/speech_25fps.fap");
+    for (const HeadAsset* h : test::both_heads()) {
+        SCOPED_TRACE(h->name);
+        const auto& p = probe(*h);
+        for (std::size_t i = 0; i < stream.frames.size(); ++i) {
+            FapFrame frame = stream.frames[i];
+            for (int lid = 19; lid <= 22; ++lid) {
+                frame.mask.reset(static_cast<std::size_t>(lid - 1));
+            }
+            const FapFrameQuality q = p.measure(frame);
+            EXPECT_EQ(q.flipped_face, 0u) << "frame " << i + 1 << ": " << describe(q);
         }
     }
 }

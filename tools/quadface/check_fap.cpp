@@ -24,6 +24,15 @@ nlohmann::json number_or_null(double v) {
     return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
+// {"8.4": 2, ...}: how many flipped triangles lie nearest each feature point.
+nlohmann::json near_json(const FapFrameQuality& q) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& [id, count] : q.flipped_near) {
+        j[id.to_string()] = count;
+    }
+    return j;
+}
+
 } // namespace
 
 int run_check_fap(const Args& args) {
@@ -86,6 +95,7 @@ int run_check_fap(const Args& args) {
             list.push_back({{"frame", i + 1},
                             {"flipped", q.flipped_face},
                             {"flipped_lips", q.flipped_lips},
+                            {"flipped_near", near_json(q)},
                             {"stretch_max", q.stretch_max},
                             {"stretch_min", q.stretch_min},
                             {"lip_order_mns0", number_or_null(q.lip_order)},

@@ -25,6 +25,9 @@ struct FapQualityLimits {
 struct FapFrameQuality {
     std::size_t flipped_face = 0; ///< face triangles whose normal turned more than 90° from neutral
     std::size_t flipped_lips = 0; ///< of those, triangles on the lips
+    /// Where they are: the feature point nearest each flipped triangle (neutral mesh) with how
+    /// many flipped there, most first, so an animator sees which part of the face breaks.
+    std::vector<std::pair<FdpId, std::size_t>> flipped_near;
     double stretch_max = 1.0;     ///< longest face edge / its neutral length
     double stretch_min = 1.0;
     /// Worst (lowest) upper-minus-lower height of the inner lip pairs 2.2/2.3, 2.6/2.8, 2.7/2.9

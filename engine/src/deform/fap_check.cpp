@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <set>
 
 namespace quadface {
@@ -36,6 +37,19 @@ struct LipPair {
     int upper_fap, lower_fap; ///< + moves the upper point down / the lower point up (MNS)
 };
 
+FdpId nearest_fdp(const HeadAsset& head, glm::vec3 p) {
+    FdpId best{};
+    float best_d = std::numeric_limits<float>::infinity();
+    for (const auto& [id, v] : head.fdp_vertex) {
+        const float d = glm::distance(p, head.mesh.positions[v]);
+        if (d < best_d) {
+            best_d = d;
+            best = id;
+        }
+    }
+    return best;
+}
+
 } // namespace fap_check_impl
 
 struct FapQualityProbe::Impl {
@@ -47,6 +61,7 @@ struct FapQualityProbe::Impl {
     std::vector<glm::vec3> neutral;
     std::vector<std::array<std::uint32_t, 3>> triangles; ///< face triangles
     std::vector<std::uint8_t> on_lips;                   ///< per face triangle
+    std::vector<FdpId> near;                             ///< nearest feature point, per triangle
     std::vector<glm::vec3> normal0;                      ///< neutral normal per face triangle
     std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
     std::vector<float> length0;
@@ -108,6 +123,7 @@ FapQualityProbe::FapQualityProbe(const HeadAsset& head, FapQualityLimits limits)
         }
         m.triangles.push_back(tri);
         m.on_lips.push_back(lips ? 1 : 0);
+        m.near.push_back(nearest_fdp(head, (m.neutral[tri[0]] + m.neutral[tri[1]] + m.neutral[tri[2]]) / 3.0f));
         m.normal0.push_back(nrm);
         for (int k = 0; k < 3; ++k) {
             edge_set.insert(std::minmax(tri[k], tri[(k + 1) % 3]));
@@ -178,14 +194,19 @@ FapFrameQuality FapQualityProbe::measure(const FapFrame& faps,
     }
     auto at = [&](std::uint32_t v) { return glm::vec3(p[v * 4], p[v * 4 + 1], p[v * 4 + 2]); };
     FapFrameQuality q;
+    std::map<FdpId, std::size_t> near;
     for (std::size_t t = 0; t < m.triangles.size(); ++t) {
         const auto& tri = m.triangles[t];
         const glm::vec3 nrm = glm::cross(at(tri[1]) - at(tri[0]), at(tri[2]) - at(tri[0]));
         if (glm::dot(nrm, m.normal0[t]) <= 0.0f) {
             ++q.flipped_face;
             q.flipped_lips += m.on_lips[t];
+            ++near[m.near[t]];
         }
     }
+    q.flipped_near.assign(near.begin(), near.end());
+    std::stable_sort(q.flipped_near.begin(), q.flipped_near.end(),
+                     [](const auto& a, const auto& b) { return a.second > b.second; });
     for (std::size_t e = 0; e < m.edges.size(); ++e) {
         const double r =
             glm::distance(at(m.edges[e].first), at(m.edges[e].second)) / m.length0[e];
@@ -238,9 +259,14 @@ FapFrameQuality FapQualityProbe::measure(const FapFrame& faps,
     }
 
     if (q.flipped_face > 0) {
+        std::string where;
+        for (std::size_t i = 0; i < std::min<std::size_t>(q.flipped_near.size(), 4); ++i) {
+            where += (i == 0 ? "" : ", ") + q.flipped_near[i].first.to_string() + " (" +
+                     std::to_string(q.flipped_near[i].second) + ")";
+        }
         q.defects.push_back(std::to_string(q.flipped_face) + " face triangle" +
                             (q.flipped_face > 1 ? "s" : "") + " flipped (" +
-                            std::to_string(q.flipped_lips) + " on the lips)");
+                            std::to_string(q.flipped_lips) + " on the lips) near " + where);
     }
     if (q.stretch_max > m.limits.stretch_max) {
         q.defects.push_back(format("an edge stretched to %.2f x its neutral length (limit %.2f)",

@@ -459,6 +459,47 @@ void points(const Helper& h, const FeatureSides& sides, std::span<const float> f
     }
 }
 
+// The corner FAPs (6, 7, 12, 13 and their outer twins 53, 54, 59, 60) move both lips' skin at
+// the commissure. Each lip builds its share from its own geodesic fields, which do not agree
+// across the split there: on MakeHuman the upper side of the corner took 0.9 of a stretch and
+// the lower side beside it 0.25, and the thin triangles between them folded whenever a speech
+// stream narrowed the mouth. A few rounds of neighbour averaging (Jacobi, over the skin) smooth
+// that jump out. Nothing is held: holding the corner FDPs, or scaling the field back to 1 there,
+// left a steeper rise next to them and folded the corner again (speech_25fps: 10 bad frames
+// of 100 as it is, 20 rescaled). The split stays exact for every FAP of one lip: these FAPs
+// belong to both.
+void smooth_corner_faps(const Helper& h, Accumulator& acc, int rounds) {
+    const auto& g = h.c.graph;
+    std::vector<float> next;
+    for (int fap : {6, 7, 12, 13, 53, 54, 59, 60}) {
+        const auto slot = static_cast<std::size_t>(fap - 1);
+        auto w = [&](std::size_t v) -> float& { return acc.w[v * fap_count + slot]; };
+        for (int r = 0; r < rounds; ++r) {
+            next.assign(h.n(), 0.0f);
+            for (std::size_t v = 0; v < h.n(); ++v) {
+                next[v] = w(v);
+                if (h.c.skin[v] == 0) {
+                    continue;
+                }
+                double sum = 0.0;
+                std::size_t count = 0;
+                for (std::uint32_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e) {
+                    if (const std::uint32_t u = g.neighbours[e]; h.c.skin[u] != 0) {
+                        sum += w(u);
+                        ++count;
+                    }
+                }
+                if (count != 0) {
+                    next[v] = static_cast<float>(0.5 * w(v) + 0.5 * sum / static_cast<double>(count));
+                }
+            }
+            for (std::size_t v = 0; v < h.n(); ++v) {
+                w(v) = next[v];
+            }
+        }
+    }
+}
+
 std::vector<FapInfluences> pack(const Accumulator& acc) {
     std::vector<FapInfluences> out(acc.n);
     for (std::size_t v = 0; v < acc.n; ++v) {
@@ -600,6 +641,7 @@ std::vector<FapInfluences> fap_field_influences(const FieldContext& c, const Fea
     lips(h, sides, acc);
     lids(h, sides, acc, lower_lid_field);
     points(h, sides, face_mask, lower_lid_field, acc);
+    smooth_corner_faps(h, acc, 6);
     auto out = pack(acc);
     lashes(h, out);
     return out;
