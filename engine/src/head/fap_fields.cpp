@@ -330,6 +330,9 @@ double turn_to_height(glm::dvec3 q, double target, bool upper, double overlap) {
 
 // How far past the other margin a lid closes, IRISD0.
 constexpr double lid_overlap = 0.02;
+// ES0: how far past the corners, off the split line, a lid's share of the canthus skin reaches 1.
+// 0.1 closes the lids to -0.02 IRISD0 on both heads; 0.14 leaves them 0.09-0.17 apart.
+constexpr double canthus_band = 0.1;
 
 // Lids: the margins 3.7-3.1-3.11 / 3.7-3.3-3.11 (left) and 3.12-3.2-3.8 / 3.12-3.4-3.8 (right).
 // Each margin vertex's weight is the turn about the eyeball centre that brings it to the other
@@ -386,13 +389,17 @@ void lids(const Helper& h, const FeatureSides& sides, Accumulator& acc,
             // a quarter IRISD0 open at the closing value.
             const auto& own_d = margin_d[m];
             const auto& other_d = margin_d[1 - m];
-            const double band = 0.03 * c.es0;
+            // Past the corners the lids' skin is one sheet and the two lids turn it in opposite
+            // directions, so the share of each falls to 0 on the line where both margins are
+            // equally far and rises to 1 over canthus_band: a share of one half there (as before)
+            // turned both halves of the sheet past each other and folded the canthus at every
+            // blink (MakeHuman 34, ICT 70 triangles at 19 = 20 = 1024).
+            const double band = canthus_band * c.es0;
             for (std::size_t v = 0; v < h.n(); ++v) {
                 if (f.nearest[v] == no_seed) {
                     continue;
                 }
-                // Past the corners the lids' skin is one: share it smoothly between them.
-                const double share = smooth((other_d[v] - own_d[v]) / (2.0 * band) + 0.5);
+                const double share = smooth((other_d[v] - own_d[v]) / band);
                 const double off = share * fall((f.d[v] - flat) / fade);
                 acc.add(v, fap, weight[f.nearest[v]] * off);
             }
