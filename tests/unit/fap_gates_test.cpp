@@ -155,6 +155,21 @@ TEST(FapGates, ASpeechStreamWithoutBlinksKeepsTheMouthCornersWhole) {
     }
 }
 
+// Half the range of lift_cheek (41/42 = 450 ENS, both sides) keeps the skin under the lower lids
+// whole on both heads: when the cheek's weight faded over a quarter ES0 from the lid margin, the
+// lift folded 154 (MakeHuman) and 246 (ICT) triangles there. (The full 900 still folds some: the
+// DISABLED_ sweep below.)
+TEST(FapGates, AHalfCheekLiftKeepsTheSkinUnderTheLidsWhole) {
+    for (const HeadAsset* h : test::both_heads()) {
+        SCOPED_TRACE(h->name);
+        FapFrame frame;
+        frame.set(41, 450);
+        frame.set(42, 450);
+        const FapFrameQuality q = probe(*h).measure(frame);
+        EXPECT_TRUE(q.defects.empty()) << describe(q);
+    }
+}
+
 TEST(FapGates, DISABLED_SpeechFramesOfJawAndLips) {
     for (const HeadAsset* h : test::both_heads()) {
         SCOPED_TRACE(h->name);

@@ -333,6 +333,11 @@ constexpr double lid_overlap = 0.02;
 // ES0: how far past the corners, off the split line, a lid's share of the canthus skin reaches 1.
 // 0.1 closes the lids to -0.02 IRISD0 on both heads; 0.14 leaves them 0.09-0.17 apart.
 constexpr double canthus_band = 0.1;
+// ES0: the distance from the lower lid margin over which a lifted cheek (41/42) fades out. The
+// cheek moves up, so a fade steeper than 1 / the lift folds the skin under the lid: over 0.25
+// ES0, lift_cheek = 450 ENS alone flipped 154 (MakeHuman) and 246 (ICT) triangles there; over 0.7
+// none (900 still flips 14 and 111).
+constexpr double cheek_lid_fade = 0.7;
 
 // Lids: the margins 3.7-3.1-3.11 / 3.7-3.3-3.11 (left) and 3.12-3.2-3.8 / 3.12-3.4-3.8 (right).
 // Each margin vertex's weight is the turn about the eyeball centre that brings it to the other
@@ -381,7 +386,7 @@ void lids(const Helper& h, const FeatureSides& sides, Accumulator& acc,
             const int fap = m == 0 ? (left ? 19 : 20) : (left ? 21 : 22);
             if (m == 1) {
                 // How far from the lower margin, for the cheek FAPs (their own, wider reach).
-                lower_lid_field[eye] = line_field(h, own.line, allowed[m], 0.3 * c.es0).d;
+                lower_lid_field[eye] = line_field(h, own.line, allowed[m], cheek_lid_fade * c.es0).d;
             }
             // Which lid a vertex belongs to is decided by the nearer margin, not the nearer lid
             // FDPs: towards the corners a margin runs nearer to the other lid's FDPs (3.3/3.9
@@ -454,11 +459,11 @@ void points(const Helper& h, const FeatureSides& sides, std::span<const float> f
                 w *= p.side > 0 ? l : 1.0 - l;
             }
             if (p.fap == 41 || p.fap == 42) {
-                // The lower lid has FAPs of its own: a lifted cheek stops short of its margin.
-                // (Distance from the lower lid margin, over a quarter ES0.)
+                // The lower lid has FAPs of its own: a lifted cheek stops short of its margin,
+                // fading over cheek_lid_fade from it.
                 const auto& lid = lower_lid_field[p.fap == 41 ? 0 : 1];
                 if (!lid.empty()) {
-                    w *= smooth(lid[v] / (0.25 * c.es0));
+                    w *= smooth(lid[v] / (cheek_lid_fade * c.es0));
                 }
             }
             acc.add(v, p.fap, w);
