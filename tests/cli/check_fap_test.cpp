@@ -99,7 +99,8 @@ TEST(CheckFap, ATearingStreamExitsOneNamingTheDefect) {
     std::size_t mouth = 0, all = 0;
     for (const auto& [point, count] : near.items()) {
         all += count.get<std::size_t>();
-        mouth += (point.rfind("2.", 0) == 0 || point.rfind("8.", 0) == 0) ? count.get<std::size_t>() : 0;
+        mouth +=
+            (point.rfind("2.", 0) == 0 || point.rfind("8.", 0) == 0) ? count.get<std::size_t>() : 0;
     }
     EXPECT_EQ(all, doc["rows"][1]["flipped"].get<std::size_t>());
     EXPECT_GE(2 * mouth, all) << near.dump();

@@ -140,7 +140,8 @@ TEST(FapGates, AUniformBrowRaiseMovesTheBrowAsOneCurve) {
 // folded two thin triangles at the mouth corners in 24 of its 100 frames whenever the stream
 // narrowed the mouth (stretch_cornerlip < 0).
 TEST(FapGates, ASpeechStreamWithoutBlinksKeepsTheMouthCornersWhole) {
-    const FapStream stream = read_fap_stream(test::source_dir() + "/tests/data/fap/speech_25fps.fap");
+    const FapStream stream =
+        read_fap_stream(test::source_dir() + "/tests/data/fap/speech_25fps.fap");
     for (const HeadAsset* h : test::both_heads()) {
         SCOPED_TRACE(h->name);
         const auto& p = probe(*h);

@@ -123,7 +123,8 @@ FapQualityProbe::FapQualityProbe(const HeadAsset& head, FapQualityLimits limits)
         }
         m.triangles.push_back(tri);
         m.on_lips.push_back(lips ? 1 : 0);
-        m.near.push_back(nearest_fdp(head, (m.neutral[tri[0]] + m.neutral[tri[1]] + m.neutral[tri[2]]) / 3.0f));
+        m.near.push_back(
+            nearest_fdp(head, (m.neutral[tri[0]] + m.neutral[tri[1]] + m.neutral[tri[2]]) / 3.0f));
         m.normal0.push_back(nrm);
         for (int k = 0; k < 3; ++k) {
             edge_set.insert(std::minmax(tri[k], tri[(k + 1) % 3]));

@@ -386,7 +386,8 @@ void lids(const Helper& h, const FeatureSides& sides, Accumulator& acc,
             const int fap = m == 0 ? (left ? 19 : 20) : (left ? 21 : 22);
             if (m == 1) {
                 // How far from the lower margin, for the cheek FAPs (their own, wider reach).
-                lower_lid_field[eye] = line_field(h, own.line, allowed[m], cheek_lid_fade * c.es0).d;
+                lower_lid_field[eye] =
+                    line_field(h, own.line, allowed[m], cheek_lid_fade * c.es0).d;
             }
             // Which lid a vertex belongs to is decided by the nearer margin, not the nearer lid
             // FDPs: towards the corners a margin runs nearer to the other lid's FDPs (3.3/3.9
@@ -502,7 +503,8 @@ void smooth_corner_faps(const Helper& h, Accumulator& acc, int rounds) {
                     }
                 }
                 if (count != 0) {
-                    next[v] = static_cast<float>(0.5 * w(v) + 0.5 * sum / static_cast<double>(count));
+                    next[v] =
+                        static_cast<float>(0.5 * w(v) + 0.5 * sum / static_cast<double>(count));
                 }
             }
             for (std::size_t v = 0; v < h.n(); ++v) {
