@@ -330,6 +330,14 @@ double turn_to_height(glm::dvec3 q, double target, bool upper, double overlap) {
 
 // How far past the other margin a lid closes, IRISD0.
 constexpr double lid_overlap = 0.02;
+// ES0: how far past the corners, off the split line, a lid's share of the canthus skin reaches 1.
+// 0.1 closes the lids to -0.02 IRISD0 on both heads; 0.14 leaves them 0.09-0.17 apart.
+constexpr double canthus_band = 0.1;
+// ES0: the distance from the lower lid margin over which a lifted cheek (41/42) fades out. The
+// cheek moves up, so a fade steeper than 1 / the lift folds the skin under the lid: over 0.25
+// ES0, lift_cheek = 450 ENS alone flipped 154 (MakeHuman) and 246 (ICT) triangles there; over 0.7
+// none (900 still flips 14 and 111).
+constexpr double cheek_lid_fade = 0.7;
 
 // Lids: the margins 3.7-3.1-3.11 / 3.7-3.3-3.11 (left) and 3.12-3.2-3.8 / 3.12-3.4-3.8 (right).
 // Each margin vertex's weight is the turn about the eyeball centre that brings it to the other
@@ -378,7 +386,8 @@ void lids(const Helper& h, const FeatureSides& sides, Accumulator& acc,
             const int fap = m == 0 ? (left ? 19 : 20) : (left ? 21 : 22);
             if (m == 1) {
                 // How far from the lower margin, for the cheek FAPs (their own, wider reach).
-                lower_lid_field[eye] = line_field(h, own.line, allowed[m], 0.3 * c.es0).d;
+                lower_lid_field[eye] =
+                    line_field(h, own.line, allowed[m], cheek_lid_fade * c.es0).d;
             }
             // Which lid a vertex belongs to is decided by the nearer margin, not the nearer lid
             // FDPs: towards the corners a margin runs nearer to the other lid's FDPs (3.3/3.9
@@ -386,13 +395,17 @@ void lids(const Helper& h, const FeatureSides& sides, Accumulator& acc,
             // a quarter IRISD0 open at the closing value.
             const auto& own_d = margin_d[m];
             const auto& other_d = margin_d[1 - m];
-            const double band = 0.03 * c.es0;
+            // Past the corners the lids' skin is one sheet and the two lids turn it in opposite
+            // directions, so the share of each falls to 0 on the line where both margins are
+            // equally far and rises to 1 over canthus_band: a share of one half there (as before)
+            // turned both halves of the sheet past each other and folded the canthus at every
+            // blink (MakeHuman 34, ICT 70 triangles at 19 = 20 = 1024).
+            const double band = canthus_band * c.es0;
             for (std::size_t v = 0; v < h.n(); ++v) {
                 if (f.nearest[v] == no_seed) {
                     continue;
                 }
-                // Past the corners the lids' skin is one: share it smoothly between them.
-                const double share = smooth((other_d[v] - own_d[v]) / (2.0 * band) + 0.5);
+                const double share = smooth((other_d[v] - own_d[v]) / band);
                 const double off = share * fall((f.d[v] - flat) / fade);
                 acc.add(v, fap, weight[f.nearest[v]] * off);
             }
@@ -447,14 +460,56 @@ void points(const Helper& h, const FeatureSides& sides, std::span<const float> f
                 w *= p.side > 0 ? l : 1.0 - l;
             }
             if (p.fap == 41 || p.fap == 42) {
-                // The lower lid has FAPs of its own: a lifted cheek stops short of its margin.
-                // (Distance from the lower lid margin, over a quarter ES0.)
+                // The lower lid has FAPs of its own: a lifted cheek stops short of its margin,
+                // fading over cheek_lid_fade from it.
                 const auto& lid = lower_lid_field[p.fap == 41 ? 0 : 1];
                 if (!lid.empty()) {
-                    w *= smooth(lid[v] / (0.25 * c.es0));
+                    w *= smooth(lid[v] / (cheek_lid_fade * c.es0));
                 }
             }
             acc.add(v, p.fap, w);
+        }
+    }
+}
+
+// The corner FAPs (6, 7, 12, 13 and their outer twins 53, 54, 59, 60) move both lips' skin at
+// the commissure. Each lip builds its share from its own geodesic fields, which do not agree
+// across the split there: on MakeHuman the upper side of the corner took 0.9 of a stretch and
+// the lower side beside it 0.25, and the thin triangles between them folded whenever a speech
+// stream narrowed the mouth. A few rounds of neighbour averaging (Jacobi, over the skin) smooth
+// that jump out. Nothing is held: holding the corner FDPs, or scaling the field back to 1 there,
+// left a steeper rise next to them and folded the corner again (speech_25fps: 10 bad frames
+// of 100 as it is, 20 rescaled). The split stays exact for every FAP of one lip: these FAPs
+// belong to both.
+void smooth_corner_faps(const Helper& h, Accumulator& acc, int rounds) {
+    const auto& g = h.c.graph;
+    std::vector<float> next;
+    for (int fap : {6, 7, 12, 13, 53, 54, 59, 60}) {
+        const auto slot = static_cast<std::size_t>(fap - 1);
+        auto w = [&](std::size_t v) -> float& { return acc.w[v * fap_count + slot]; };
+        for (int r = 0; r < rounds; ++r) {
+            next.assign(h.n(), 0.0f);
+            for (std::size_t v = 0; v < h.n(); ++v) {
+                next[v] = w(v);
+                if (h.c.skin[v] == 0) {
+                    continue;
+                }
+                double sum = 0.0;
+                std::size_t count = 0;
+                for (std::uint32_t e = g.offsets[v]; e < g.offsets[v + 1]; ++e) {
+                    if (const std::uint32_t u = g.neighbours[e]; h.c.skin[u] != 0) {
+                        sum += w(u);
+                        ++count;
+                    }
+                }
+                if (count != 0) {
+                    next[v] =
+                        static_cast<float>(0.5 * w(v) + 0.5 * sum / static_cast<double>(count));
+                }
+            }
+            for (std::size_t v = 0; v < h.n(); ++v) {
+                w(v) = next[v];
+            }
         }
     }
 }
@@ -600,6 +655,7 @@ std::vector<FapInfluences> fap_field_influences(const FieldContext& c, const Fea
     lips(h, sides, acc);
     lids(h, sides, acc, lower_lid_field);
     points(h, sides, face_mask, lower_lid_field, acc);
+    smooth_corner_faps(h, acc, 6);
     auto out = pack(acc);
     lashes(h, out);
     return out;
