@@ -24,6 +24,7 @@ if(QUADFACE_CLI_TESTS)
     # renderer's camera to check where the head was drawn.
     target_link_libraries(quadface_cli_tests PRIVATE quadface_engine nlohmann_json::nlohmann_json
         GTest::gtest GTest::gtest_main ZLIB::ZLIB)
+    target_include_directories(quadface_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(quadface_cli_tests PRIVATE
         QUADFACE_BINARY="$<TARGET_FILE:quadface>"
         QUADFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -3,30 +3,18 @@
 # the head assets quadface writes: the embedded MakeHuman head of the build, and an ICT-FaceKit
 # head imported here from ../shared/heads. Every one must have 0 errors and 0 warnings.
 # usage: run.sh QUADFACE_BINARY WORK_DIR MAKEHUMAN_HEAD_DIR ICT_ARCHIVE
-# The npm package is installed into WORK_DIR (in the build tree) from the committed lock file,
-# again only when the lock file changes; node_modules is never in the source tree.
+# The npm package is installed into WORK_DIR by tools/npm-modules.sh.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 binary=$1
 work=$2
 makehuman=$3
 ict_archive=$4
-for tool in node npm; do
-  if ! command -v "$tool" > /dev/null; then
-    echo "gltf: $tool not found: install Debian's nodejs and npm (tools/install-deps.sh)" >&2
-    exit 1
-  fi
-done
 if [[ ! -f $ict_archive ]]; then
   echo "gltf: $ict_archive not found: the ICT-FaceKit head comes from ../shared/heads" >&2
   exit 1
 fi
-mkdir -p "$work"
-if ! cmp -s "$here/package-lock.json" "$work/package-lock.json" ||
-   [[ ! -f $work/node_modules/gltf-validator/package.json ]]; then
-  cp "$here/package.json" "$here/package-lock.json" "$work/"
-  (cd "$work" && npm ci --no-audit --no-fund --ignore-scripts --loglevel=error)
-fi
+bash "$here/../../tools/npm-modules.sh" gltf "$here" "$work" gltf-validator/package.json
 # A fresh import each time: the asset under test is what this build's importer writes.
 rm -rf "$work/ict"
 "$binary" import ict -o "$work/ict" --source "$ict_archive" --cache "$work/ict-cache" --quiet

@@ -112,6 +112,9 @@ TEST(JsonReader, AKeyGivenTwiceIsAnErrorAtItsSecondPlace) {
               "d.json:3: key 'a' appears more than once");
     // The same key in different objects is fine.
     EXPECT_NO_THROW(JsonDocument::parse(R"({"p": [{"a": 1}, {"a": 2}], "q": {"a": 3}})", "ok.json"));
+    // A key with a dot in it is its own key, not the member of another object.
+    EXPECT_NO_THROW(JsonDocument::parse(R"({"x": {"y": 1}, "x.y": 2})", "dots.json"));
+    EXPECT_NO_THROW(JsonDocument::parse(R"({"x.y": 2, "x": {"y": 1}})", "dots.json"));
 }
 
 TEST(JsonReader, NumbersAtLineEndsAndCrlf) {

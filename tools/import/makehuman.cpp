@@ -68,9 +68,8 @@ Welded weld(const aiMesh& m) {
     return out;
 }
 
-} // namespace
-
-HeadAsset import_makehuman(const fs::path& source) {
+// The two meshes of the model, welded: the body (the largest mesh) and the eyes.
+std::pair<Welded, Welded> read_body_and_eyes(const fs::path& source) {
     if (!fs::is_regular_file(source)) {
         throw_input(source.string() +
                     ": MakeHuman model not found (install Debian's assimp-testmodels)");
@@ -95,11 +94,13 @@ HeadAsset import_makehuman(const fs::path& source) {
     if (body == nullptr || eyes == nullptr) {
         throw_input(source.string() + ": expected a body mesh and an eyes mesh");
     }
-    const Welded b = weld(*body);
-    const Welded e = weld(*eyes);
+    return {weld(*body), weld(*eyes)};
+}
 
+// The height of the neck cut, checked to be on a body in metres.
+float neck_cut_height(const Welded& body, const fs::path& source) {
     float top = -1e9f, bottom = 1e9f;
-    for (const auto& p : b.positions) {
+    for (const auto& p : body.positions) {
         top = std::max(top, p.y);
         bottom = std::min(bottom, p.y);
     }
@@ -108,16 +109,26 @@ HeadAsset import_makehuman(const fs::path& source) {
         throw_input(source.string() + ": body is " + std::to_string(height) +
                     " units tall; expected a MakeHuman body in metres");
     }
-    const float cut = top - neck_cut_below_top_m;
+    return top - neck_cut_below_top_m;
+}
 
-    // Clip the body at the plane: triangles wholly above it are kept, and triangles across it
-    // are cut at the plane, so the neck ends in one planar rim and no triangle is stretched (the
-    // earlier cut flattened the ragged ring of whole triangles, which streaked the neck).
-    // Vertex order: the kept source vertices in source order, one cap centre per rim, the eyes,
-    // then the vertices the clip makes and the cap's own copies of the rim, so that fdp.json's
-    // vertex numbers (eyes included) do not depend on how the plane cuts the triangles.
-    // The source vertices of the wholly kept triangles are numbered first: above-plane vertices
-    // that only clipped triangles use join the clip's own vertices at the end.
+// Until the final numbering is known, a clip vertex k is named clip_base + k.
+constexpr std::uint32_t clip_base = 1u << 30;
+
+// The body above the plane y = cut: the wholly kept source vertices (appended to `mesh` in
+// source order), and the triangles, which name the vertices the clip makes clip_base + k.
+struct ClippedBody {
+    std::vector<std::uint32_t> tris;
+    std::vector<glm::vec3> clip_positions;
+    std::vector<glm::vec2> clip_uvs;
+};
+
+// Clip the body at the plane: triangles wholly above it are kept, and triangles across it are
+// cut at the plane, so the neck ends in one planar rim and no triangle is stretched (the earlier
+// cut flattened the ragged ring of whole triangles, which streaked the neck).
+// The source vertices of the wholly kept triangles are numbered first: above-plane vertices that
+// only clipped triangles use join the clip's own vertices at the end.
+ClippedBody clip_body(const Welded& b, float cut, HeadMesh& mesh) {
     auto above = [&](std::uint32_t v) { return b.positions[v].y >= cut; };
     std::vector<bool> used(b.positions.size(), false);
     for (std::size_t t = 0; t + 2 < b.indices.size(); t += 3) {
@@ -126,9 +137,6 @@ HeadAsset import_makehuman(const fs::path& source) {
         }
     }
     std::vector<std::uint32_t> new_index(b.positions.size(), 0);
-    HeadAsset head;
-    head.name = "makehuman";
-    HeadMesh& mesh = head.mesh;
     for (std::size_t v = 0; v < b.positions.size(); ++v) {
         if (used[v]) {
             new_index[v] = static_cast<std::uint32_t>(mesh.positions.size());
@@ -137,21 +145,18 @@ HeadAsset import_makehuman(const fs::path& source) {
             mesh.parts.push_back(Part::Skin);
         }
     }
-    // Until the final numbering is known, a clip vertex k is named clip_base + k.
-    constexpr std::uint32_t clip_base = 1u << 30;
-    std::vector<glm::vec3> clip_positions;
-    std::vector<glm::vec2> clip_uvs;
+    ClippedBody out;
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> clip_of_edge;
     auto clip_vertex = [&](std::uint32_t a, std::uint32_t c) {
         const auto key = std::minmax(a, c);
         auto [it, inserted] = clip_of_edge.emplace(
-            key, clip_base + static_cast<std::uint32_t>(clip_positions.size()));
+            key, clip_base + static_cast<std::uint32_t>(out.clip_positions.size()));
         if (inserted) {
             const float f = (cut - b.positions[a].y) / (b.positions[c].y - b.positions[a].y);
             glm::vec3 p = b.positions[a] + f * (b.positions[c] - b.positions[a]);
             p.y = cut;
-            clip_positions.push_back(p);
-            clip_uvs.push_back(b.uvs[a] + f * (b.uvs[c] - b.uvs[a]));
+            out.clip_positions.push_back(p);
+            out.clip_uvs.push_back(b.uvs[a] + f * (b.uvs[c] - b.uvs[a]));
         }
         return it->second;
     };
@@ -161,14 +166,13 @@ HeadAsset import_makehuman(const fs::path& source) {
             return new_index[v];
         }
         auto [it, inserted] = clip_of_source.emplace(
-            v, clip_base + static_cast<std::uint32_t>(clip_positions.size()));
+            v, clip_base + static_cast<std::uint32_t>(out.clip_positions.size()));
         if (inserted) {
-            clip_positions.push_back(b.positions[v]);
-            clip_uvs.push_back(b.uvs[v]);
+            out.clip_positions.push_back(b.positions[v]);
+            out.clip_uvs.push_back(b.uvs[v]);
         }
         return it->second;
     };
-    std::vector<std::uint32_t> tris;
     for (std::size_t t = 0; t + 2 < b.indices.size(); t += 3) {
         std::vector<std::uint32_t> polygon; // the part above the plane, in the triangle's order
         for (std::size_t k = 0; k < 3; ++k) {
@@ -181,11 +185,14 @@ HeadAsset import_makehuman(const fs::path& source) {
             }
         }
         for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
-            tris.insert(tris.end(), {polygon[0], polygon[k], polygon[k + 1]});
+            out.tris.insert(out.tris.end(), {polygon[0], polygon[k], polygon[k + 1]});
         }
     }
+    return out;
+}
 
-    // The rims: boundary edges (used by one triangle), chained in triangle order.
+// The rims: boundary edges (used by one triangle), chained in triangle order.
+std::vector<std::vector<std::uint32_t>> boundary_rims(const std::vector<std::uint32_t>& tris) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> edge_count;
     for (std::size_t t = 0; t < tris.size(); t += 3) {
         for (std::size_t k = 0; k < 3; ++k) {
@@ -215,11 +222,44 @@ HeadAsset import_makehuman(const fs::path& source) {
             rims.push_back(std::move(rim));
         }
     }
+    return rims;
+}
+
+// Metres -> centimetres (ICT's unit, so both heads share one scale), centred on the bounding box
+// so cameras can frame either head alike; returns the offset applied.
+glm::vec3 to_centred_centimetres(std::vector<glm::vec3>& positions) {
+    glm::vec3 lo(1e9f), hi(-1e9f);
+    for (auto& p : positions) {
+        p *= 100.0f;
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    glm::vec3 offset = -(lo + hi) * 0.5f;
+    offset.x = 0.0f; // the body is modelled symmetric about x = 0: keep the midline exact
+    for (auto& p : positions) {
+        p += offset;
+    }
+    return offset;
+}
+
+} // namespace
+
+// Vertex order: the kept source vertices in source order, one cap centre per rim, the eyes, then
+// the vertices the clip makes and the cap's own copies of the rim, so that fdp.json's vertex
+// numbers (eyes included) do not depend on how the plane cuts the triangles.
+HeadAsset import_makehuman(const fs::path& source) {
+    const auto [b, e] = read_body_and_eyes(source);
+    const float cut = neck_cut_height(b, source);
+    HeadAsset head;
+    head.name = "makehuman";
+    HeadMesh& mesh = head.mesh;
+    const ClippedBody clipped = clip_body(b, cut, mesh);
+    const auto rims = boundary_rims(clipped.tris);
     if (rims.empty()) {
         throw_input(source.string() + ": the neck cut left no boundary to close");
     }
     auto position_of = [&](std::uint32_t v) {
-        return v >= clip_base ? clip_positions[v - clip_base] : mesh.positions[v];
+        return v >= clip_base ? clipped.clip_positions[v - clip_base] : mesh.positions[v];
     };
     const auto centre_base = static_cast<std::uint32_t>(mesh.positions.size());
     for (const auto& rim : rims) {
@@ -243,13 +283,14 @@ HeadAsset import_makehuman(const fs::path& source) {
     }
 
     const auto clip_first = static_cast<std::uint32_t>(mesh.positions.size());
-    mesh.positions.insert(mesh.positions.end(), clip_positions.begin(), clip_positions.end());
-    mesh.uvs.insert(mesh.uvs.end(), clip_uvs.begin(), clip_uvs.end());
+    mesh.positions.insert(mesh.positions.end(), clipped.clip_positions.begin(),
+                          clipped.clip_positions.end());
+    mesh.uvs.insert(mesh.uvs.end(), clipped.clip_uvs.begin(), clipped.clip_uvs.end());
     mesh.parts.resize(mesh.positions.size(), Part::Skin);
     auto final_index = [&](std::uint32_t v) {
         return v >= clip_base ? clip_first + (v - clip_base) : v;
     };
-    for (auto v : tris) {
+    for (auto v : clipped.tris) {
         mesh.indices.push_back(final_index(v));
     }
     for (std::uint32_t i : e.indices) {
@@ -272,19 +313,7 @@ HeadAsset import_makehuman(const fs::path& source) {
         }
     }
 
-    // Units: metres -> centimetres (ICT's unit, so both heads share one scale); centre the head
-    // on its bounding box so cameras can frame either head alike.
-    glm::vec3 lo(1e9f), hi(-1e9f);
-    for (auto& p : mesh.positions) {
-        p *= 100.0f;
-        lo = glm::min(lo, p);
-        hi = glm::max(hi, p);
-    }
-    glm::vec3 offset = -(lo + hi) * 0.5f;
-    offset.x = 0.0f; // the body is modelled symmetric about x = 0: keep the midline exact
-    for (auto& p : mesh.positions) {
-        p += offset;
-    }
+    const glm::vec3 offset = to_centred_centimetres(mesh.positions);
     compute_normals(mesh);
 
     head.provenance["source"] = source.string() + " (Debian assimp-testmodels, MakeHuman body)";

@@ -82,40 +82,57 @@ std::string scene_head_dir(const Args& args) {
 
 HeadAsset load_scene_head(const Args& args) { return load_head(scene_head_dir(args)); }
 
-FdtLibrary load_scene_library(const Args& args) {
+namespace {
+
+bool has_json_files(const fs::path& dir) {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+        if (entry.path().extension() == ".json") {
+            return true;
+        }
+    }
+    return false;
+}
+
+} // namespace
+
+ExpressionFiles scene_expression_files(const Args& args) {
+    ExpressionFiles files;
     if (auto given = args.get("fdt")) {
-        return load_fdt_library(*given);
+        files.fdt = *given;
+    } else if (has_json_files(data_dir() + "/fdt")) {
+        files.fdt = data_dir() + "/fdt";
     }
-    const std::string dir = data_dir() + "/fdt";
-    if (fs::is_directory(dir)) {
-        return load_fdt_library(dir);
-    }
-    return {};
+    files.whissell = args.get_or("whissell", data_dir() + "/affect/whissell.json");
+    files.plutchik = args.get_or("plutchik", data_dir() + "/affect/plutchik.json");
+    return files;
+}
+
+FdtLibrary load_scene_library(const Args& args) {
+    const std::string path = scene_expression_files(args).fdt;
+    return path.empty() ? FdtLibrary{} : load_fdt_library(path);
 }
 
 Expressions load_scene_expressions(const Args& args) {
-    FdtLibrary library = load_scene_library(args);
-    std::string path = args.get_or("fdt", "");
-    if (path.empty() && library.size() > 0) {
-        path = data_dir() + "/fdt";
+    return Expressions::load(scene_expression_files(args));
+}
+
+DeformBackend scene_backend(const Args& args) {
+    const std::string backend = args.get_or("backend", "gpu");
+    if (backend == "gpu") {
+        return DeformBackend::Gpu;
     }
-    return Expressions(std::move(library), std::move(path),
-                       read_whissell_file(args.get_or("whissell", data_dir() + "/affect/whissell.json")),
-                       read_plutchik_file(args.get_or("plutchik", data_dir() + "/affect/plutchik.json")));
+    if (backend == "cpu") {
+        return DeformBackend::Cpu;
+    }
+    throw_usage("--backend: '" + backend + "' is not gpu or cpu");
 }
 
 std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args& args,
                                               std::string_view default_framing) {
     RendererOptions options;
     options.device = args.get_or("device", "");
-    const std::string backend = args.get_or("backend", "gpu");
-    if (backend == "gpu") {
-        options.backend = DeformBackend::Gpu;
-    } else if (backend == "cpu") {
-        options.backend = DeformBackend::Cpu;
-    } else {
-        throw_usage("--backend: '" + backend + "' is not gpu or cpu");
-    }
+    options.backend = scene_backend(args);
     apply_look_options(args, options, default_framing);
     auto renderer =
         on_device_flag(args, [&] { return std::make_unique<Renderer>(head, options); });
@@ -125,18 +142,10 @@ std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args&
     return renderer;
 }
 
-double RenderSetup::seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 RenderSetup open_render_setup(const Args& args, const std::vector<std::string>& expressions,
                               std::string_view default_framing) {
-    RenderSetup setup;
-    setup.head = load_scene_head(args);
-    setup.library = load_scene_library(args);
-    for (const auto& name : expressions) {
-        (void)expression_fdt(setup.library, name);
-    }
+    RenderSetup setup =
+        load_render_setup({scene_head_dir(args), scene_expression_files(args).fdt, expressions});
     setup.renderer = make_scene_renderer(setup.head, args, default_framing);
     return setup;
 }

@@ -6,6 +6,7 @@
 
 #include "quadface/fdt.hpp"
 #include "quadface/head.hpp"
+#include "quadface/render_setup.hpp"
 #include "quadface/renderer.hpp"
 #include "quadface/scene.hpp"
 
@@ -13,7 +14,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <memory>
 #include <string_view>
 
@@ -35,12 +35,16 @@ void apply_look_options(const Args& args, RendererOptions& options,
 HeadAsset load_scene_head(const Args& args);
 /// The directory load_scene_head reads, checked to be a directory.
 std::string scene_head_dir(const Args& args);
-/// --fdt (a file or a directory of FDT files), else scenes/fdt when it exists, else empty (only
-/// "neutral" is then known).
+/// The expression data the flags name: --fdt (a file or a directory of FDT files), else
+/// scenes/fdt when it holds FDTs, else none (only "neutral" is then known); --whissell /
+/// --plutchik where the command has them, else scenes/affect/whissell.json and plutchik.json.
+ExpressionFiles scene_expression_files(const Args& args);
+/// The library of scene_expression_files (empty when none).
 FdtLibrary load_scene_library(const Args& args);
-/// load_scene_library with the affect tables: --whissell / --plutchik where the command has them,
-/// else scenes/affect/whissell.json and plutchik.json.
+/// The library with the affect tables.
 Expressions load_scene_expressions(const Args& args);
+/// --backend gpu|cpu (default gpu); Error(Usage) otherwise.
+DeformBackend scene_backend(const Args& args);
 /// Runs `make` (something that opens the --device: a Renderer, the server). The engine names a
 /// device that matches nothing; the command line adds its flag.
 template <typename Make>
@@ -59,18 +63,8 @@ auto on_device_flag(const Args& args, Make&& make) -> decltype(make()) {
 std::unique_ptr<Renderer> make_scene_renderer(const HeadAsset& head, const Args& args,
                                               std::string_view default_framing = "face");
 
-/// What a rendering command sets up before its first frame: the head, the FDT library and a
-/// Renderer on the device the flags name, timed from the start of loading.
-struct RenderSetup {
-    HeadAsset head;
-    FdtLibrary library;
-    std::unique_ptr<Renderer> renderer;
-    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
-    double seconds() const;
-};
-
-/// Loads the head and the library, checks that every name of `expressions` has an FDT (so an
-/// unknown name fails before the device is opened), then makes the renderer.
+/// The application layer's render setup (quadface/render_setup.hpp) of the head and FDTs the flags
+/// name, every name of `expressions` checked before the renderer opens on the --device.
 RenderSetup open_render_setup(const Args& args, const std::vector<std::string>& expressions,
                               std::string_view default_framing = "face");
 

@@ -61,34 +61,16 @@ std::vector<serve::HeadSource> head_sources(const Args& args) {
     return heads;
 }
 
-bool has_json_files(const fs::path& dir) {
-    std::error_code ec;
-    for (const auto& entry : fs::directory_iterator(dir, ec)) {
-        if (entry.path().extension() == ".json") {
-            return true;
-        }
-    }
-    return false;
-}
-
 serve::ServeOptions serve_options(const Args& args) {
     serve::ServeOptions o;
     o.heads = head_sources(args);
-    if (auto fdt = args.get("fdt")) {
-        o.fdt_path = *fdt;
-    } else if (has_json_files(data_dir() + "/fdt")) {
-        o.fdt_path = data_dir() + "/fdt";
-    }
-    o.whissell_path = data_dir() + "/affect/whissell.json";
-    o.plutchik_path = data_dir() + "/affect/plutchik.json";
+    const ExpressionFiles files = scene_expression_files(args);
+    o.fdt_path = files.fdt;
+    o.whissell_path = files.whissell;
+    o.plutchik_path = files.plutchik;
     o.web_dir = args.get_or("web", QUADFACE_SERVE_WEB_DIR);
     o.renderer.device = args.get_or("device", "");
-    const std::string backend = args.get_or("backend", "gpu");
-    if (backend == "cpu") {
-        o.renderer.backend = DeformBackend::Cpu;
-    } else if (backend != "gpu") {
-        throw_usage("--backend: '" + backend + "' is not gpu or cpu");
-    }
+    o.renderer.backend = scene_backend(args);
     return o;
 }
 

@@ -32,12 +32,10 @@ int run_sheet(const Args& args) {
     // Everything about the arguments is checked before the head is loaded.
     SheetSpec spec;
     if (auto family = args.get("words")) {
-        const auto table =
-            read_whissell_file(args.get_or("whissell", data_dir() + "/affect/whissell.json"));
+        const auto table = read_whissell_file(scene_expression_files(args).whissell);
         spec = sheet_by_words(table, *family);
     } else if (auto dyads = args.get("blends")) {
-        const auto table =
-            read_plutchik_file(args.get_or("plutchik", data_dir() + "/affect/plutchik.json"));
+        const auto table = read_plutchik_file(scene_expression_files(args).plutchik);
         const double t = args.get_double("t", 1.0, 0.0, 10.0);
         spec = sheet_by_blends(table, parse_name_list(*dyads, "--blends"), t);
     } else {

@@ -75,6 +75,8 @@ struct Batch {
     std::condition_variable done_cv;
     std::size_t done = 0;
     std::exception_ptr failure;
+    /// Set with `failure`, read without the lock: the loop has failed, the rest is not worth doing.
+    std::atomic<bool> failed{false};
 
     void run_ranges() {
         for (;;) {
@@ -83,12 +85,7 @@ struct Batch {
                 return;
             }
             std::exception_ptr error;
-            bool skip = false;
-            {
-                std::lock_guard lock(mutex);
-                skip = failure != nullptr; // the loop has failed: the rest is not worth doing
-            }
-            if (!skip) {
+            if (!failed.load(std::memory_order_relaxed)) {
                 try {
                     const std::size_t begin = r * step;
                     (*fn)(begin, std::min(count, begin + step));
@@ -99,6 +96,7 @@ struct Batch {
             std::lock_guard lock(mutex);
             if (error && !failure) {
                 failure = error;
+                failed.store(true, std::memory_order_relaxed);
             }
             if (++done == ranges) {
                 done_cv.notify_all();

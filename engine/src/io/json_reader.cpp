@@ -10,6 +10,7 @@
 #include <iterator>
 #include <limits>
 #include <sstream>
+#include <unordered_set>
 
 namespace quadface {
 
@@ -71,10 +72,11 @@ public:
         Frame& parent = frames_.back();
         parent.key = name;
         // nlohmann keeps the last of two equal keys without a word; a second value for the same
-        // field is a mistake in the file, so it is reported where it is.
-        const std::string path = parent.path.empty() ? name : parent.path + "." + name;
-        if (!duplicate_ && lines_.count(path) != 0) {
-            duplicate_ = std::pair{path, current_line(false)};
+        // field is a mistake in the file, so it is reported where it is. Each object keeps its
+        // own keys: dotted paths could not tell a key "x.y" from y in an object x.
+        if (!parent.keys.insert(name).second && !duplicate_) {
+            duplicate_ = std::pair{parent.path.empty() ? name : parent.path + "." + name,
+                                   current_line(false)};
         }
         return true;
     }
@@ -91,6 +93,7 @@ private:
         bool array = false;
         std::size_t index = 0;
         std::string key;
+        std::unordered_set<std::string> keys; ///< of an object, so far
     };
 
     /// The line of the value just read: its last character is the last one consumed, except
@@ -126,7 +129,7 @@ private:
     bool open(bool array) {
         std::string path = next_path();
         lines_.emplace(path, current_line(false));
-        frames_.push_back({std::move(path), array, 0, {}});
+        frames_.push_back({std::move(path), array, 0, {}, {}});
         return true;
     }
 

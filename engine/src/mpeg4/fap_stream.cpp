@@ -23,6 +23,8 @@
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
 
+#include "io/token_lines.hpp"
+
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -45,52 +47,7 @@ constexpr long long max_frame_number = 1'000'000'000;
 constexpr int viseme_fap = 1;
 constexpr int expression_fap = 2;
 
-struct Line {
-    std::size_t number; // 1-based physical line
-    std::vector<std::string_view> tokens;
-};
-
-bool is_space(char c) {
-    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
-
-/// Splits the text into non-empty logical lines of tokens, dropping comments.
-std::vector<Line> tokenize(std::string_view text) {
-    std::vector<Line> lines;
-    std::size_t number = 0;
-    std::size_t pos = 0;
-    while (pos <= text.size()) {
-        std::size_t end = text.find('\n', pos);
-        if (end == std::string_view::npos) {
-            end = text.size();
-        }
-        ++number;
-        const std::string_view raw = text.substr(pos, end - pos);
-        Line line{number, {}};
-        std::size_t i = 0;
-        while (i < raw.size()) {
-            while (i < raw.size() && is_space(raw[i])) {
-                ++i;
-            }
-            if (i >= raw.size() || raw[i] == '#') {
-                break;
-            }
-            const std::size_t start = i;
-            while (i < raw.size() && !is_space(raw[i])) {
-                ++i;
-            }
-            line.tokens.push_back(raw.substr(start, i - start));
-        }
-        if (!line.tokens.empty()) {
-            lines.push_back(std::move(line));
-        }
-        if (end == text.size()) {
-            break;
-        }
-        pos = end + 1;
-    }
-    return lines;
-}
+using Line = TokenLine;
 
 std::string shown_token(std::string_view token) {
     constexpr std::size_t max_shown = 24;
@@ -313,7 +270,7 @@ std::string fap_number(double value) {
 
 FapStream parse_fap_stream(std::string_view text, std::string_view source) {
     const FapReader reader(source);
-    const std::vector<Line> lines = tokenize(text);
+    const std::vector<Line> lines = token_lines(text, '#');
     if (lines.empty()) {
         reader.fail(1, "missing header: the stream is empty");
     }
@@ -363,7 +320,7 @@ std::string format_fap_stream(const FapStream& stream) {
     // The header name is one token: whitespace would split it, '#' would start a comment.
     std::string name = stream.name.empty() ? std::string("quadface") : stream.name;
     for (char& c : name) {
-        if (is_space(c) || c == '\n' || c == '#') {
+        if (is_token_space(c) || c == '\n' || c == '#') {
             c = '_';
         }
     }

@@ -3,6 +3,8 @@
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
 
+#include "io/token_lines.hpp"
+
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -189,25 +191,6 @@ const std::array<LandmarkInfo, ibug_landmark_count>& landmark_table() {
     throw_input(std::string(source) + ":" + std::to_string(line) + ": " + problem);
 }
 
-std::vector<std::string_view> split(std::string_view line) {
-    std::vector<std::string_view> tokens;
-    std::size_t i = 0;
-    const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
-    while (i < line.size()) {
-        while (i < line.size() && space(line[i])) {
-            ++i;
-        }
-        const std::size_t start = i;
-        while (i < line.size() && !space(line[i])) {
-            ++i;
-        }
-        if (i > start) {
-            tokens.push_back(line.substr(start, i - start));
-        }
-    }
-    return tokens;
-}
-
 std::optional<double> to_number(std::string_view token) {
     double value = 0;
     const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
@@ -242,53 +225,37 @@ const LandmarkInfo& ibug_landmark(std::size_t index) {
 }
 
 std::vector<glm::dvec2> parse_pts(std::string_view text, std::string_view source) {
-    std::vector<std::pair<std::size_t, std::vector<std::string_view>>> lines;
-    std::size_t number = 0;
-    std::size_t pos = 0;
-    while (pos <= text.size()) {
-        std::size_t end = text.find('\n', pos);
-        if (end == std::string_view::npos) {
-            end = text.size();
-        }
-        ++number;
-        auto tokens = split(text.substr(pos, end - pos));
-        if (!tokens.empty()) {
-            lines.emplace_back(number, std::move(tokens));
-        }
-        if (end == text.size()) {
-            break;
-        }
-        pos = end + 1;
-    }
+    const std::vector<TokenLine> lines = token_lines(text);
+    const std::size_t number = physical_line_count(text);
     if (lines.empty()) {
         fail_at(source, 1, "empty file: expected an iBUG .pts file starting with 'version: 1'");
     }
     std::size_t k = 0;
     const auto& version = lines[k];
-    if (version.second.size() != 2 || version.second[0] != "version:" || version.second[1] != "1") {
-        fail_at(source, version.first, "expected 'version: 1' (iBUG .pts header)");
+    if (version.tokens.size() != 2 || version.tokens[0] != "version:" || version.tokens[1] != "1") {
+        fail_at(source, version.number, "expected 'version: 1' (iBUG .pts header)");
     }
     ++k;
-    if (k >= lines.size() || lines[k].second.size() != 2 || lines[k].second[0] != "n_points:") {
-        fail_at(source, k < lines.size() ? lines[k].first : number,
+    if (k >= lines.size() || lines[k].tokens.size() != 2 || lines[k].tokens[0] != "n_points:") {
+        fail_at(source, k < lines.size() ? lines[k].number : number,
                 "expected 'n_points: 68' after the version line");
     }
-    const auto declared = to_number(lines[k].second[1]);
+    const auto declared = to_number(lines[k].tokens[1]);
     if (!declared || *declared != static_cast<double>(ibug_landmark_count)) {
-        fail_at(source, lines[k].first,
-                "n_points is " + std::string(lines[k].second[1]) +
+        fail_at(source, lines[k].number,
+                "n_points is " + std::string(lines[k].tokens[1]) +
                     ": only the 68-point iBUG mark-up is supported");
     }
     ++k;
-    if (k >= lines.size() || lines[k].second.size() != 1 || lines[k].second[0] != "{") {
-        fail_at(source, k < lines.size() ? lines[k].first : number,
+    if (k >= lines.size() || lines[k].tokens.size() != 1 || lines[k].tokens[0] != "{") {
+        fail_at(source, k < lines.size() ? lines[k].number : number,
                 "expected '{' before the points");
     }
     ++k;
     std::vector<glm::dvec2> points;
     // Image coordinates beyond this are not pixels of any camera.
     constexpr double max_pixel_coordinate = 1e7;
-    while (k < lines.size() && !(lines[k].second.size() == 1 && lines[k].second[0] == "}")) {
+    while (k < lines.size() && !(lines[k].tokens.size() == 1 && lines[k].tokens[0] == "}")) {
         const auto& [line, tokens] = lines[k];
         if (points.size() == ibug_landmark_count) {
             fail_at(source, line, "more than 68 points (or a missing '}')");
@@ -322,11 +289,11 @@ std::vector<glm::dvec2> parse_pts(std::string_view text, std::string_view source
                 "file ends after " + std::to_string(points.size()) + " of 68 points (no '}')");
     }
     if (points.size() != ibug_landmark_count) {
-        fail_at(source, lines[k].first,
+        fail_at(source, lines[k].number,
                 "'}' after " + std::to_string(points.size()) + " points, expected 68");
     }
     if (k + 1 < lines.size()) {
-        fail_at(source, lines[k + 1].first, "unexpected text after '}'");
+        fail_at(source, lines[k + 1].number, "unexpected text after '}'");
     }
     return points;
 }
