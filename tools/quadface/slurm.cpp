@@ -155,7 +155,8 @@ void check_dataset(const std::string& spec_path, const fs::path& dir, std::uint6
         }
     }
     const Args scene_args(argv, with_common_options(scene_options({})));
-    check_dataset_names(spec, load_scene_expressions(scene_args), 1);
+    const HeadAsset head = load_scene_head(scene_args);
+    check_dataset_names(spec, load_scene_expressions(scene_args), head.identity, head.name);
 }
 
 /// The output pattern of a frame job: a placeholder, an image extension, a writable place.
