@@ -11,6 +11,8 @@
 // (the current directory of the run); "{dir}" in args is that directory's path.
 #include "support/fdps_json.hpp"
 
+#include "cli_support.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -29,6 +31,7 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using quadface::cli_test::read_bytes;
 using nlohmann::json;
 
 namespace {
@@ -609,20 +612,13 @@ struct RunResult {
     std::string out, err;
 };
 
-std::string slurp(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
 /// Every path under `dir` with its size and contents hash, so any new, removed or changed file
 /// shows.
 std::map<std::string, std::string> snapshot(const fs::path& dir) {
     std::map<std::string, std::string> files;
     for (const auto& e : fs::recursive_directory_iterator(dir)) {
         const std::string name = fs::relative(e.path(), dir).string();
-        files[name] = e.is_regular_file() ? std::to_string(std::hash<std::string>{}(slurp(e)))
+        files[name] = e.is_regular_file() ? std::to_string(std::hash<std::string>{}(read_bytes(e)))
                                           : std::string("dir");
     }
     return files;
@@ -655,8 +651,8 @@ protected:
         const int status = std::system(cmd.c_str());
         RunResult r;
         r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        r.out = slurp(out);
-        r.err = slurp(err);
+        r.out = read_bytes(out);
+        r.err = read_bytes(err);
         return r;
     }
 

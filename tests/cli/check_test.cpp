@@ -2,6 +2,8 @@
 // and no files written.
 #include "support/fdps_json.hpp"
 
+#include "cli_support.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -18,6 +20,7 @@
 #include <string>
 
 namespace fs = std::filesystem;
+using quadface::cli_test::read_bytes;
 using nlohmann::json;
 
 namespace {
@@ -26,13 +29,6 @@ struct RunResult {
     int code = -1;
     std::string out, err;
 };
-
-std::string slurp(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 
 class CheckCli : public ::testing::Test {
 protected:
@@ -57,8 +53,8 @@ protected:
         const int status = std::system(cmd.c_str());
         RunResult r;
         r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        r.out = slurp(out);
-        r.err = slurp(err);
+        r.out = read_bytes(out);
+        r.err = read_bytes(err);
         fs::remove(out);
         fs::remove(err);
         return r;

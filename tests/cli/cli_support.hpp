@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
 #include <string>
 
 #include <sys/wait.h>
@@ -59,6 +62,23 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
 inline std::string test_head() {
     const char* head = std::getenv("QUADFACE_TEST_HEAD");
     return head != nullptr && *head != '\0' ? head : QUADFACE_MAKEHUMAN_HEAD;
+}
+
+/// The whole file, as bytes ("" when it cannot be read).
+inline std::string read_bytes(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// Every regular file under `dir`: relative path -> contents.
+inline std::map<std::string, std::string> read_tree(const std::filesystem::path& dir) {
+    std::map<std::string, std::string> out;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+        if (e.is_regular_file()) {
+            out[std::filesystem::relative(e.path(), dir).string()] = read_bytes(e.path());
+        }
+    }
+    return out;
 }
 
 } // namespace quadface::cli_test

@@ -14,6 +14,8 @@
 #include <sys/mount.h>
 
 namespace fs = std::filesystem;
+using quadface::cli_test::read_bytes;
+using quadface::cli_test::read_tree;
 using quadface::cli_test::CliResult;
 using quadface::cli_test::fresh_dir;
 
@@ -47,24 +49,6 @@ CliResult dataset(const std::string& args) {
     return quadface::cli_test::run_quadface("dataset " + args + " --head " + head + " --quiet");
 }
 
-std::string bytes(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-/// Every file under `dir`, relative path -> contents.
-std::map<std::string, std::string> tree(const fs::path& dir) {
-    std::map<std::string, std::string> out;
-    for (const auto& e : fs::recursive_directory_iterator(dir)) {
-        if (e.is_regular_file()) {
-            out[fs::relative(e.path(), dir).string()] = bytes(e.path());
-        }
-    }
-    return out;
-}
-
 } // namespace
 
 TEST(DatasetCli, WritesImagesLabelsManifestAndLandmarks) {
@@ -73,7 +57,7 @@ TEST(DatasetCli, WritesImagesLabelsManifestAndLandmarks) {
     const fs::path out = dir / "out";
     const CliResult r = dataset(spec.string() + " -o " + out.string());
     ASSERT_EQ(r.code, 0) << r.out;
-    const auto files = tree(out);
+    const auto files = read_tree(out);
     // 9 images, 9 labels, dataset.json, manifest.jsonl, landmarks.csv.
     EXPECT_EQ(files.size(), 21u);
     ASSERT_TRUE(files.contains("images/000008.png"));
@@ -120,7 +104,7 @@ TEST(DatasetCli, ShardsUnionEqualsTheFullRunAndRestartSkipsCompleteSamples) {
         EXPECT_FALSE(fs::exists(out / "manifest.jsonl")) << "a shard alone is not the dataset";
     }
     // Shard 1/3 holds exactly k = 1, 4, 7.
-    EXPECT_EQ(tree(other).size(), 7u);
+    EXPECT_EQ(read_tree(other).size(), 7u);
     EXPECT_TRUE(fs::exists(other / "labels/000007.json"));
     // Merging before every shard is in is an error naming what is missing.
     CliResult merge = quadface::cli_test::run_quadface("dataset --merge " + sharded.string());
@@ -130,11 +114,11 @@ TEST(DatasetCli, ShardsUnionEqualsTheFullRunAndRestartSkipsCompleteSamples) {
     fs::copy(other, sharded, fs::copy_options::recursive | fs::copy_options::skip_existing);
     merge = quadface::cli_test::run_quadface("dataset --merge " + sharded.string() + " --quiet");
     ASSERT_EQ(merge.code, 0) << merge.out;
-    EXPECT_EQ(tree(sharded), tree(full));
+    EXPECT_EQ(read_tree(sharded), read_tree(full));
 
     // An interrupted run: one sample lost its label, another its image, a third left a temporary
     // file. The rerun renders just those two and ends with the same bytes.
-    const auto before = tree(full);
+    const auto before = read_tree(full);
     fs::remove(full / "labels/000002.json");
     fs::remove(full / "images/000005.png");
     std::ofstream(full / "images/000006.png.tmp-1-0") << "half";
@@ -144,7 +128,7 @@ TEST(DatasetCli, ShardsUnionEqualsTheFullRunAndRestartSkipsCompleteSamples) {
     const auto report = nlohmann::json::parse(rerun.out.substr(rerun.out.find('{')));
     EXPECT_EQ(report.at("rendered"), 2);
     EXPECT_EQ(report.at("skipped"), 7);
-    EXPECT_EQ(tree(full), before);
+    EXPECT_EQ(read_tree(full), before);
 }
 
 TEST(DatasetCli, BadInputIsOneLineAndWritesNothing) {
@@ -203,7 +187,7 @@ TEST(DatasetCli, FullDiskStopsWithOneLineAndLeavesOnlyCompleteSamples) {
         const std::string name = e.path().stem().string();
         EXPECT_EQ(e.path().extension(), ".json") << e.path();
         EXPECT_TRUE(fs::exists(out / "images" / (name + ".png"))) << name;
-        EXPECT_TRUE(nlohmann::json::accept(bytes(e.path()))) << e.path();
+        EXPECT_TRUE(nlohmann::json::accept(read_bytes(e.path()))) << e.path();
         ++labels;
     }
     for (const auto& e : fs::directory_iterator(out / "images")) {

@@ -1,5 +1,7 @@
 // `quadface fit` as a user runs it: good inputs write a valid FDT; bad inputs exit 2 with one line
 // on stderr naming the file and the problem, and leave no output file.
+#include "cli_support.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -15,6 +17,7 @@
 #include <unistd.h>
 
 namespace fs = std::filesystem;
+using quadface::cli_test::read_bytes;
 
 namespace {
 
@@ -23,13 +26,6 @@ struct CliRun {
     std::string out;
     std::string err;
 };
-
-std::string slurp(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 
 void write(const fs::path& path, const std::string& text) {
     std::ofstream(path, std::ios::binary) << text;
@@ -57,7 +53,7 @@ protected:
                                     QUADFACE_BINARY + "' fit " + arguments + " >'" + out.string() +
                                     "' 2>'" + err.string() + "'";
         const int status = std::system(command.c_str());
-        CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+        CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_bytes(out), read_bytes(err)};
         fs::remove(out);
         fs::remove(err);
         return r;
@@ -158,7 +154,7 @@ TEST_F(FitCli, GoodJsonFitWritesAValidFdt) {
     EXPECT_TRUE(r.err.empty()) << r.err;
     EXPECT_NE(r.out.find("chin"), std::string::npos);
     EXPECT_NE(r.out.find("quadratic"), std::string::npos);
-    const auto fdt = nlohmann::json::parse(slurp(dir_ / "out.json"));
+    const auto fdt = nlohmann::json::parse(read_bytes(dir_ / "out.json"));
     EXPECT_EQ(fdt["schema"], "quadface.fdt");
     EXPECT_EQ(fdt["expression"], "test_smile");
     EXPECT_EQ(fdt["regions"].size(), 16u);
@@ -197,7 +193,7 @@ TEST_F(FitCli, ModelSpaceWithPupilFrame) {
     write(dir_ / "m.json", text);
     const CliRun r = run("m.json -o m_fdt.json --expression lift");
     ASSERT_EQ(r.code, 0) << r.err;
-    const auto fdt = nlohmann::json::parse(slurp(dir_ / "m_fdt.json"));
+    const auto fdt = nlohmann::json::parse(read_bytes(dir_ / "m_fdt.json"));
     EXPECT_EQ(fdt["expression"], "lift");
     EXPECT_NEAR(fdt["regions"]["nose"]["b6"].get<double>(), 0.1, 1e-9); // 0.6 / 6
 }
@@ -216,7 +212,7 @@ TEST_F(FitCli, PtsPairFitsAndLiftsTheMouthCorners) {
                            name == "lower_lip";
         EXPECT_EQ(region["displacement_rms"].get<double>() > 0, moves) << name;
     }
-    const auto fdt = nlohmann::json::parse(slurp(dir_ / "smile.json"));
+    const auto fdt = nlohmann::json::parse(read_bytes(dir_ / "smile.json"));
     EXPECT_EQ(fdt["expression"], "e");
     EXPECT_EQ(fdt["regions"]["chin"]["b6"], 0.0);
 }

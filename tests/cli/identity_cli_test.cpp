@@ -13,6 +13,8 @@
 #include <sstream>
 
 namespace fs = std::filesystem;
+using quadface::cli_test::read_bytes;
+using quadface::cli_test::read_tree;
 using quadface::cli_test::CliResult;
 using quadface::cli_test::fresh_dir;
 using quadface::cli_test::run_quadface;
@@ -21,20 +23,6 @@ namespace {
 
 const std::string makehuman = QUADFACE_MAKEHUMAN_HEAD;
 const fs::path shared = fs::path(QUADFACE_SOURCE_DIR) / ".." / "shared" / "heads";
-
-std::string bytes(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-std::map<std::string, std::string> tree(const fs::path& dir) {
-    std::map<std::string, std::string> out;
-    for (const auto& e : fs::recursive_directory_iterator(dir))
-        if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = bytes(e.path());
-    return out;
-}
 
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
@@ -68,7 +56,7 @@ std::string ict_people() {
 
 TEST(IdentityCli, ImportStoresACompactBasis) {
     NEED_ICT_PEOPLE(head);
-    const auto doc = nlohmann::json::parse(bytes(fs::path(head) / "head.json"));
+    const auto doc = nlohmann::json::parse(read_bytes(fs::path(head) / "head.json"));
     const auto& id = doc.at("identity");
     EXPECT_EQ(id.at("components"), 31);
     EXPECT_EQ(id.at("people").size(), 100u);
@@ -129,15 +117,15 @@ TEST(IdentityCli, DatasetsOfPeopleAreDeterministicAndShardByteForByte) {
     };
     run(dir / "a", "");
     run(dir / "b", "");
-    EXPECT_EQ(tree(dir / "a"), tree(dir / "b"));
+    EXPECT_EQ(read_tree(dir / "a"), read_tree(dir / "b"));
     run(dir / "s", " --shard 0/2");
     run(dir / "s", " --shard 1/2");
     ASSERT_EQ(run_quadface("dataset --merge " + (dir / "s").string() + " --quiet").code, 0);
-    EXPECT_EQ(tree(dir / "s"), tree(dir / "a"));
+    EXPECT_EQ(read_tree(dir / "s"), read_tree(dir / "a"));
     // Labels carry the person: 31 coefficients, source people by index, a mix by name.
-    const auto l0 = nlohmann::json::parse(bytes(dir / "a" / "labels" / "000000.json"));
-    const auto l1 = nlohmann::json::parse(bytes(dir / "a" / "labels" / "000001.json"));
-    const auto l2 = nlohmann::json::parse(bytes(dir / "a" / "labels" / "000002.json"));
+    const auto l0 = nlohmann::json::parse(read_bytes(dir / "a" / "labels" / "000000.json"));
+    const auto l1 = nlohmann::json::parse(read_bytes(dir / "a" / "labels" / "000001.json"));
+    const auto l2 = nlohmann::json::parse(read_bytes(dir / "a" / "labels" / "000002.json"));
     EXPECT_EQ(l0.at("identity").at("index"), 7);
     EXPECT_EQ(l1.at("identity").at("index"), 42);
     EXPECT_EQ(l2.at("identity").at("index"), "mix");
@@ -158,6 +146,6 @@ TEST(IdentityCli, CrowdOfPeopleRenders) {
                                          " --count 4 --identities 4 --tile 64 --quiet -o " +
                                          (dir / "again.png").string());
     ASSERT_EQ(again.code, 0) << again.out;
-    EXPECT_EQ(bytes(out), bytes(dir / "again.png"));
+    EXPECT_EQ(read_bytes(out), read_bytes(dir / "again.png"));
     fs::remove_all(dir);
 }

@@ -27,18 +27,12 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using quadface::cli_test::read_bytes;
 using quadface::cli_test::fresh_dir;
 using quadface::cli_test::test_head;
 using namespace std::chrono_literals;
 
 namespace {
-
-std::string slurp(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 
 /// Starts quadface in a process group of its own (as a shell starts a foreground job), stderr
 /// to `err`, stdout and stdin to /dev/null.
@@ -153,7 +147,7 @@ std::string png_problem(const std::string& bytes, std::uint32_t width, std::uint
 }
 
 std::string one_line_of(const fs::path& err) {
-    std::string text = slurp(err);
+    std::string text = read_bytes(err);
     EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << "one line:\n" << text;
     return text;
 }
@@ -163,10 +157,10 @@ std::string one_line_of(const fs::path& err) {
 // 130 with one "interrupted" line.
 void interrupt_once_written(pid_t pid, const fs::path& first_frames, const fs::path& err) {
     const bool started = poll_until(pid, 180s, [&] { return fs::exists(first_frames); });
-    ASSERT_TRUE(started) << slurp(err);
+    ASSERT_TRUE(started) << read_bytes(err);
     ::kill(-pid, SIGINT);
     const int code = wait_for(pid, 120s);
-    EXPECT_EQ(code, 130) << slurp(err);
+    EXPECT_EQ(code, 130) << read_bytes(err);
     const std::string message = one_line_of(err);
     EXPECT_EQ(message.rfind("quadface turntable: interrupted", 0), 0u) << message;
 }
@@ -191,7 +185,7 @@ TEST(Interrupt, TurntableLeavesOnlyCompleteFramesInOrder) {
         std::smatch m;
         ASSERT_TRUE(std::regex_match(name, m, frame_name)) << "left behind: " << name;
         numbers.push_back(std::stoi(m[1]));
-        EXPECT_EQ(png_problem(slurp(e.path()), 48, 40), "") << name;
+        EXPECT_EQ(png_problem(read_bytes(e.path()), 48, 40), "") << name;
     }
     std::sort(numbers.begin(), numbers.end());
     ASSERT_GE(numbers.size(), 3u);

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 namespace fs = std::filesystem;
+using quadface::cli_test::read_bytes;
 
 namespace {
 
@@ -24,11 +25,6 @@ Result render(const std::string& args) {
     return quadface::cli_test::run_quadface("render --quiet --head " +
                                             std::string(QUADFACE_MAKEHUMAN_HEAD) +
                                             " --size 96x96 " + args);
-}
-
-std::string bytes(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 } // namespace
@@ -48,7 +44,7 @@ TEST(LookCli, LooksLightsAndFramingsRenderAndDiffer) {
         if (r.code == 3 && allow != nullptr && std::string(allow) == "1")
             GTEST_SKIP() << "no Vulkan device: " << r.out;
         ASSERT_EQ(r.code, 0) << variants[i] << ": " << r.out;
-        images.push_back(bytes(out));
+        images.push_back(read_bytes(out));
         ASSERT_FALSE(images.back().empty());
     }
     for (std::size_t i = 1; i < images.size(); ++i)

@@ -12,6 +12,7 @@
 #include <sstream>
 
 namespace fs = std::filesystem;
+using quadface::cli_test::read_bytes;
 using quadface::cli_test::CliResult;
 using quadface::cli_test::fresh_dir;
 using quadface::cli_test::run_quadface;
@@ -35,13 +36,6 @@ fs::path write_file(const fs::path& path, const std::string& text) {
     fs::create_directories(path.parent_path());
     std::ofstream(path) << text;
     return path;
-}
-
-std::string bytes(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
 }
 
 int line_count(const std::string& text) {
@@ -73,7 +67,7 @@ TEST(SlurmCli, WritesTheArrayMergeAndSubmitScripts) {
     EXPECT_NE(r.out.find("submit both with " + (out / "slurm" / "submit.sh").string()),
               std::string::npos)
         << r.out;
-    const std::string shards = bytes(out / "slurm" / "shards.sbatch");
+    const std::string shards = read_bytes(out / "slurm" / "shards.sbatch");
     for (const std::string& line : std::vector<std::string>{
              "#SBATCH --array=0-1\n", "#SBATCH --requeue\n", "#SBATCH --partition=gpu\n",
              "#SBATCH --time=01:00:00\n", "#SBATCH --gpus-per-task=1\n",
@@ -84,7 +78,7 @@ TEST(SlurmCli, WritesTheArrayMergeAndSubmitScripts) {
                           " --shard \"$task/$shards\""),
               std::string::npos)
         << shards;
-    EXPECT_NE(bytes(out / "slurm" / "merge.sbatch")
+    EXPECT_NE(read_bytes(out / "slurm" / "merge.sbatch")
                   .find(" slurm --merge " + out.string() + " --shards 2\n"),
               std::string::npos);
     EXPECT_TRUE(fs::is_directory(out / "slurm" / "logs"));
@@ -113,7 +107,7 @@ TEST(SlurmCli, MergeJobNamesTheMissingSamplesAndMergesOnlyAWholeDataset) {
     r = run_quadface("slurm --merge " + out.string() + " --shards 2");
     EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_NE(r.out.find("all 4 samples"), std::string::npos) << r.out;
-    EXPECT_EQ(line_count(bytes(out / "manifest.jsonl")), 4);
+    EXPECT_EQ(line_count(read_bytes(out / "manifest.jsonl")), 4);
 }
 
 TEST(SlurmCli, TurntableShardsRunAsSlurmRunsThemEqualTheWholeSequence) {
@@ -149,7 +143,7 @@ TEST(SlurmCli, TurntableShardsRunAsSlurmRunsThemEqualTheWholeSequence) {
     for (int f = 1; f <= 7; ++f) {
         const std::string name = "t_000" + std::to_string(f) + ".png";
         ASSERT_TRUE(fs::exists(dir / "split" / name)) << name;
-        EXPECT_EQ(bytes(dir / "split" / name), bytes(dir / "whole" / name)) << name;
+        EXPECT_EQ(read_bytes(dir / "split" / name), read_bytes(dir / "whole" / name)) << name;
     }
 }
 
@@ -161,13 +155,13 @@ TEST(SlurmCli, PlayShardsSplitTheStreamsFrames) {
         run_quadface("slurm play " + stream + " -o " + (dir / "p_%04d.png").string() +
                      " --shards 4 --frames 3-12 -- --width 64");
     ASSERT_EQ(r.code, 0) << r.out;
-    const std::string shards = bytes(dir / "slurm" / "shards.sbatch");
+    const std::string shards = read_bytes(dir / "slurm" / "shards.sbatch");
     EXPECT_NE(shards.find("first=3\ncount=10\n"), std::string::npos) << shards;
     EXPECT_NE(shards.find(" play " + stream + " -o " + (dir / "p_%04d.png").string() +
                           " --width 64 --frames \"$from-$to\""),
               std::string::npos)
         << shards;
-    EXPECT_NE(bytes(dir / "slurm" / "merge.sbatch").find(" --frames 3-12 --shards 4\n"),
+    EXPECT_NE(read_bytes(dir / "slurm" / "merge.sbatch").find(" --frames 3-12 --shards 4\n"),
               std::string::npos);
 }
 
