@@ -181,7 +181,8 @@ ImageRGBA8 render_crowd(Renderer& renderer, const FdtLibrary& library, const Cro
     std::vector<std::vector<float>> people;
     if (spec.identities > 0) {
         if (!identities || identities->empty())
-            throw_usage("--identities: this head has no identity basis (import ict --identities)");
+            throw_usage("identities asked of a head without an identity basis (import one with "
+                        "'quadface import ict --identities')");
         people = draw_people(*identities, spec.identities, spec.identity_seed);
     }
     std::vector<glm::vec3> tints;
