@@ -10,9 +10,7 @@ namespace quadface::testing {
 
 inline nlohmann::json fixture_fdps_json() {
     nlohmann::json points = nlohmann::json::object();
-    auto add = [&](const std::string& id, double x, double y, double z) {
-        points[id] = {x, y, z};
-    };
+    auto add = [&](const std::string& id, double x, double y, double z) { points[id] = {x, y, z}; };
     auto pair = [&](const std::string& left, const std::string& right, double x, double y,
                     double z) {
         add(left, x, y, z);

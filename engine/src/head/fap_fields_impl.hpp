@@ -45,7 +45,9 @@ struct Helper {
     }
     glm::dvec3 pos(std::size_t v) const { return glm::dvec3(c.head.mesh.positions[v]); }
     glm::dvec3 face(std::size_t v) const { return c.head.frame.to_face(pos(v)); }
-    double fdp_distance(FdpId a, FdpId b) const { return glm::distance(pos(vertex(a)), pos(vertex(b))); }
+    double fdp_distance(FdpId a, FdpId b) const {
+        return glm::distance(pos(vertex(a)), pos(vertex(b)));
+    }
 
     Line trace(std::span<const FdpId> knots, std::vector<std::uint8_t> allowed) const {
         Line line;

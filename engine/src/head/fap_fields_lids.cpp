@@ -74,8 +74,10 @@ void lids(const Helper& h, const FeatureSides& sides, Accumulator& acc,
         const std::array<std::vector<double>, 2> margin_d{
             line_field(h, margin[0].line, skin, 0.5 * c.es0).d,
             line_field(h, margin[1].line, skin, 0.5 * c.es0).d};
-        const double upper_fold = h.fdp_distance(left ? id(3, 1) : id(3, 2), left ? id(3, 13) : id(3, 14));
-        const double lower_fold = h.fdp_distance(left ? id(3, 3) : id(3, 4), left ? id(3, 9) : id(3, 10));
+        const double upper_fold =
+            h.fdp_distance(left ? id(3, 1) : id(3, 2), left ? id(3, 13) : id(3, 14));
+        const double lower_fold =
+            h.fdp_distance(left ? id(3, 3) : id(3, 4), left ? id(3, 9) : id(3, 10));
         for (int m = 0; m < 2; ++m) {
             const Margin& own = margin[m];
             const Margin& other = margin[1 - m];

@@ -2,7 +2,8 @@
 // The single-image setup every rendering command shares (issue 17): the head and the FDT library
 // with the command's expressions checked, then a Renderer. The front end makes the Renderer (on
 // the device it was asked for, naming its own flag in the device's errors alone) after
-// load_render_setup, so that a bad file or an unknown expression fails before the device opens. Timed from the start of loading for the summary line.
+// load_render_setup, so that a bad file or an unknown expression fails before the device opens.
+// Timed from the start of loading for the summary line.
 #include "quadface/fdt.hpp"
 #include "quadface/head.hpp"
 #include "quadface/renderer.hpp"
