@@ -21,8 +21,16 @@ namespace quadface {
 
 namespace {
 
-constexpr std::size_t lanes = 16; // heads per block: one AVX-512 register of floats
-using Vec = float __attribute__((vector_size(lanes * sizeof(float))));
+// Heads per block: one register of floats of the instruction set the kernel runs on (16 for
+// AVX-512, 8 for AVX2, 4 for baseline SSE). A block wider than the registers is emulated: on an
+// AVX2-only machine the 16-lane kernel built every broadcast through the stack and ran at a
+// third of the 8-lane one (issue 16).
+// (Specialisations, not an alias template: GCC drops vector_size from a dependent alias.)
+template <std::size_t L> struct VecType;
+template <> struct VecType<4> { typedef float type __attribute__((vector_size(16))); };
+template <> struct VecType<8> { typedef float type __attribute__((vector_size(32))); };
+template <> struct VecType<16> { typedef float type __attribute__((vector_size(64))); };
+template <std::size_t L> using VecOf = typename VecType<L>::type;
 
 constexpr std::size_t fdt_vecs = region_count * 12;
 constexpr std::size_t fap_vecs = fap_count * 3;
@@ -32,7 +40,9 @@ constexpr std::size_t rigid_vecs = 48;
 // the last head repeat it (their results are never stored), so the "used" flags stay exact.
 // Aligned explicitly: in a TU built for baseline x86-64 GCC gives the 64-byte vector type only
 // 16-byte alignment, while the AVX clones load it with aligned 32/64-byte moves.
-struct alignas(64) Block {
+template <std::size_t L> struct alignas(64) Block {
+    static constexpr std::size_t lanes = L;
+    using Vec = VecOf<L>;
     Vec fdt[fdt_vecs];     // region r, coefficient c (deform.hpp order) at r * 12 + c
     Vec fap[fap_vecs];     // FAP i, model-space xyz at i * 3 + c
     Vec rigid[rigid_vecs]; // jaw, left eye, right eye, head: 3 rows of 4 each
@@ -43,7 +53,9 @@ struct alignas(64) Block {
     bool rigid_used[4]{};             // some lane's matrix is not the identity
 };
 
-void fill_block(std::span<const float> params, std::size_t first, std::size_t count, Block& b) {
+template <std::size_t L>
+void fill_block(std::span<const float> params, std::size_t first, std::size_t count, Block<L>& b) {
+    constexpr std::size_t lanes = L;
     b.first = first;
     b.count = count;
     for (std::size_t l = 0; l < lanes; ++l) {
@@ -62,7 +74,8 @@ void fill_block(std::span<const float> params, std::size_t first, std::size_t co
                 b.fap_used[f] = b.fap_used[f] || value != 0.0f;
             }
         }
-        for (std::size_t i = 0; i < 4; ++i) b.lid_turn[i][l] = p[(param_fap_texel + 18 + i) * 4 + 3];
+        for (std::size_t i = 0; i < 4; ++i)
+            b.lid_turn[i][l] = p[(param_fap_texel + 18 + i) * 4 + 3];
         for (std::size_t m = 0; m < 4; ++m) {
             for (std::size_t i = 0; i < 12; ++i) {
                 const float value = p[param_rigid_texel * 4 + m * 12 + i];
@@ -75,6 +88,7 @@ void fill_block(std::span<const float> params, std::size_t first, std::size_t co
 }
 
 // q = M p for a block of 3×4 row-major matrices.
+template <typename Vec>
 [[gnu::always_inline]] inline void apply_rows(const Vec* m, const Vec& x, const Vec& y,
                                               const Vec& z, Vec& qx, Vec& qy, Vec& qz) {
     qx = m[0] * x + m[1] * y + m[2] * z + m[3];
@@ -82,51 +96,108 @@ void fill_block(std::span<const float> params, std::size_t first, std::size_t co
     qz = m[8] * x + m[9] * y + m[10] * z + m[11];
 }
 
-// Writes lane l's (x, y, z, 1) to out[((first + l)·N + v)·4]: a 4×4 transpose per group of four
-// lanes, then one 16-byte store per head.
-[[gnu::always_inline]] inline void store_lanes(const Vec& x, const Vec& y, const Vec& z,
-                                               std::size_t first, std::size_t count,
-                                               std::size_t n, std::size_t v, float* out) {
-    const Vec one = Vec{} + 1.0f;
-    // __builtin_shufflevector (GCC 12+ and clang): per 128-bit group, unpacklo/hi then pairs.
-#define QF_LO(a, b) __builtin_shufflevector(a, b, 0, 16, 1, 17, 4, 20, 5, 21, 8, 24, 9, 25, 12, \
-                                            28, 13, 29)
-#define QF_HI(a, b) __builtin_shufflevector(a, b, 2, 18, 3, 19, 6, 22, 7, 23, 10, 26, 11, 27, \
-                                            14, 30, 15, 31)
-#define QF_PAIR0(a, b) __builtin_shufflevector(a, b, 0, 1, 16, 17, 4, 5, 20, 21, 8, 9, 24, 25, \
-                                               12, 13, 28, 29)
-#define QF_PAIR1(a, b) __builtin_shufflevector(a, b, 2, 3, 18, 19, 6, 7, 22, 23, 10, 11, 26, \
-                                               27, 14, 15, 30, 31)
-    const Vec xy_lo = QF_LO(x, y), xy_hi = QF_HI(x, y);
-    const Vec z1_lo = QF_LO(z, one), z1_hi = QF_HI(z, one);
-    // rows[k] holds, in its 4-float group g, the output of lane 4g + k.
-    const Vec rows[4] = {QF_PAIR0(xy_lo, z1_lo), QF_PAIR1(xy_lo, z1_lo), QF_PAIR0(xy_hi, z1_hi),
-                         QF_PAIR1(xy_hi, z1_hi)};
-#undef QF_LO
-#undef QF_HI
-#undef QF_PAIR0
-#undef QF_PAIR1
-    for (std::size_t g = 0; g < lanes / 4; ++g) {
-        for (std::size_t k = 0; k < 4; ++k) {
-            const std::size_t lane = 4 * g + k;
-            if (lane >= count) return;
-            float v4[4] = {rows[k][4 * g], rows[k][4 * g + 1], rows[k][4 * g + 2],
-                           rows[k][4 * g + 3]};
-            std::memcpy(out + ((first + lane) * n + v) * 4, v4, sizeof v4);
+using Vec4 = float __attribute__((vector_size(4 * sizeof(float))));
+
+// The 128-bit group g of a block vector (a constant after unrolling: one extract per group).
+template <std::size_t L>
+[[gnu::always_inline]] inline Vec4 group4(const VecOf<L>& v, std::size_t g) {
+    if constexpr (L == 4) {
+        return v;
+    } else if constexpr (L == 8) {
+        if (g == 0)
+            return __builtin_shufflevector(v, v, 0, 1, 2, 3);
+        return __builtin_shufflevector(v, v, 4, 5, 6, 7);
+    } else {
+        switch (g) {
+        case 0:
+            return __builtin_shufflevector(v, v, 0, 1, 2, 3);
+        case 1:
+            return __builtin_shufflevector(v, v, 4, 5, 6, 7);
+        case 2:
+            return __builtin_shufflevector(v, v, 8, 9, 10, 11);
+        default:
+            return __builtin_shufflevector(v, v, 12, 13, 14, 15);
         }
     }
 }
 
-struct Job {
+// Writes lane l's (x, y, z, 1) to out[((first + l)·N + v)·4]: a 4×4 transpose per group of four
+// lanes, then one 16-byte store per head.
+template <std::size_t L>
+[[gnu::always_inline]] inline void
+store_lanes(const VecOf<L>& x, const VecOf<L>& y, const VecOf<L>& z, std::size_t first,
+            std::size_t count, std::size_t n, std::size_t v, float* out) {
+    using Vec = VecOf<L>;
+    const Vec one = Vec{} + 1.0f;
+    // __builtin_shufflevector (GCC 12+ and clang): per 128-bit group, unpacklo/hi then pairs.
+    Vec xy_lo, xy_hi, z1_lo, z1_hi, rows[4];
+    if constexpr (L == 4) {
+#define QF_LO(a, b) __builtin_shufflevector(a, b, 0, 4, 1, 5)
+#define QF_HI(a, b) __builtin_shufflevector(a, b, 2, 6, 3, 7)
+#define QF_PAIR0(a, b) __builtin_shufflevector(a, b, 0, 1, 4, 5)
+#define QF_PAIR1(a, b) __builtin_shufflevector(a, b, 2, 3, 6, 7)
+        xy_lo = QF_LO(x, y), xy_hi = QF_HI(x, y), z1_lo = QF_LO(z, one), z1_hi = QF_HI(z, one);
+        rows[0] = QF_PAIR0(xy_lo, z1_lo), rows[1] = QF_PAIR1(xy_lo, z1_lo);
+        rows[2] = QF_PAIR0(xy_hi, z1_hi), rows[3] = QF_PAIR1(xy_hi, z1_hi);
+#undef QF_LO
+#undef QF_HI
+#undef QF_PAIR0
+#undef QF_PAIR1
+    } else if constexpr (L == 8) {
+#define QF_LO(a, b) __builtin_shufflevector(a, b, 0, 8, 1, 9, 4, 12, 5, 13)
+#define QF_HI(a, b) __builtin_shufflevector(a, b, 2, 10, 3, 11, 6, 14, 7, 15)
+#define QF_PAIR0(a, b) __builtin_shufflevector(a, b, 0, 1, 8, 9, 4, 5, 12, 13)
+#define QF_PAIR1(a, b) __builtin_shufflevector(a, b, 2, 3, 10, 11, 6, 7, 14, 15)
+        xy_lo = QF_LO(x, y), xy_hi = QF_HI(x, y), z1_lo = QF_LO(z, one), z1_hi = QF_HI(z, one);
+        rows[0] = QF_PAIR0(xy_lo, z1_lo), rows[1] = QF_PAIR1(xy_lo, z1_lo);
+        rows[2] = QF_PAIR0(xy_hi, z1_hi), rows[3] = QF_PAIR1(xy_hi, z1_hi);
+#undef QF_LO
+#undef QF_HI
+#undef QF_PAIR0
+#undef QF_PAIR1
+    } else {
+        static_assert(L == 16);
+#define QF_LO(a, b)                                                                                \
+    __builtin_shufflevector(a, b, 0, 16, 1, 17, 4, 20, 5, 21, 8, 24, 9, 25, 12, 28, 13, 29)
+#define QF_HI(a, b)                                                                                \
+    __builtin_shufflevector(a, b, 2, 18, 3, 19, 6, 22, 7, 23, 10, 26, 11, 27, 14, 30, 15, 31)
+#define QF_PAIR0(a, b)                                                                             \
+    __builtin_shufflevector(a, b, 0, 1, 16, 17, 4, 5, 20, 21, 8, 9, 24, 25, 12, 13, 28, 29)
+#define QF_PAIR1(a, b)                                                                             \
+    __builtin_shufflevector(a, b, 2, 3, 18, 19, 6, 7, 22, 23, 10, 11, 26, 27, 14, 15, 30, 31)
+        xy_lo = QF_LO(x, y), xy_hi = QF_HI(x, y), z1_lo = QF_LO(z, one), z1_hi = QF_HI(z, one);
+        rows[0] = QF_PAIR0(xy_lo, z1_lo), rows[1] = QF_PAIR1(xy_lo, z1_lo);
+        rows[2] = QF_PAIR0(xy_hi, z1_hi), rows[3] = QF_PAIR1(xy_hi, z1_hi);
+#undef QF_LO
+#undef QF_HI
+#undef QF_PAIR0
+#undef QF_PAIR1
+    }
+    // rows[k] holds, in its 4-float group g, the output of lane 4g + k. Each group leaves as one
+    // vector (an extract, not four scalar moves through the stack).
+    for (std::size_t g = 0; g < L / 4; ++g) {
+        for (std::size_t k = 0; k < 4; ++k) {
+            const std::size_t lane = 4 * g + k;
+            if (lane >= count)
+                return;
+            const Vec4 v4 = group4<L>(rows[k], g);
+            std::memcpy(out + ((first + lane) * n + v) * 4, &v4, sizeof v4);
+        }
+    }
+}
+
+template <std::size_t L> struct Job {
     const DeformMesh* mesh;
-    const Block* blocks;
+    const Block<L>* blocks;
     std::size_t block_count;
     float* out;
 };
 
 // Every block over vertices [begin, end). Inlined into one function per instruction set below.
-[[gnu::always_inline]] inline void deform_range(const Job& job, std::size_t begin,
+template <std::size_t L>
+[[gnu::always_inline]] inline void deform_range(const Job<L>& job, std::size_t begin,
                                                 std::size_t end) {
+    using Vec = VecOf<L>;
     const DeformMesh& mesh = *job.mesh;
     const std::size_t n = mesh.vertex_count;
     const float* fr = mesh.frame.data();
@@ -137,7 +208,7 @@ struct Job {
     constexpr auto eye_left = static_cast<std::uint32_t>(Part::EyeLeft);
     constexpr auto eye_right = static_cast<std::uint32_t>(Part::EyeRight);
     for (std::size_t bi = 0; bi < job.block_count; ++bi) {
-        const Block& b = job.blocks[bi];
+        const Block<L>& b = job.blocks[bi];
         for (std::size_t v = begin; v < end; ++v) {
             const float* p0 = &mesh.positions[v * 4];
             const float* w = &mesh.weights[v * 16];
@@ -153,7 +224,8 @@ struct Job {
             bool moved = false;
             for (unsigned j = 0; j < 4; ++j) {
                 const std::uint32_t r = (id[0] >> (8 * j)) & 0xffu;
-                if (r == 0xffu || w[j] == 0.0f || !b.region_used[r]) continue;
+                if (r == 0xffu || w[j] == 0.0f || !b.region_used[r])
+                    continue;
                 const float m[6] = {w[j] * fx * fx, w[j] * fx * fy, w[j] * fy * fy,
                                     w[j] * fx,      w[j] * fy,      w[j]};
                 const Vec* c = &b.fdt[r * 12];
@@ -174,7 +246,8 @@ struct Job {
             for (unsigned k = 0; k < 8; ++k) {
                 const std::uint32_t f = (id[1 + k / 4] >> (8 * (k % 4))) & 0xffu;
                 const float wk = w[4 + k];
-                if (f == 0xffu || wk == 0.0f || !b.fap_used[f]) continue;
+                if (f == 0xffu || wk == 0.0f || !b.fap_used[f])
+                    continue;
                 const Vec* d = &b.fap[f * 3];
                 if (k == 7 && is_lid_fap(static_cast<int>(f) + 1)) {
                     for (std::size_t l = 0; l < b.count; ++l) {
@@ -213,7 +286,7 @@ struct Job {
                 y += w[13] * (qy - y);
                 z += w[13] * (qz - z);
             }
-            store_lanes(x, y, z, b.first, b.count, n, v, job.out);
+            store_lanes<L>(x, y, z, b.first, b.count, n, v, job.out);
         }
     }
 }
@@ -222,16 +295,34 @@ struct Job {
 #if defined(__x86_64__) || defined(__i386__)
 #define QUADFACE_X86 1
 [[gnu::target("avx512f,avx512vl,avx512dq,avx2,fma")]] void
-deform_range_avx512(const Job& job, std::size_t begin, std::size_t end) {
-    deform_range(job, begin, end);
+deform_range_avx512(const Job<16>& job, std::size_t begin, std::size_t end) {
+    deform_range<16>(job, begin, end);
 }
-[[gnu::target("avx2,fma")]] void deform_range_avx2(const Job& job, std::size_t begin,
+[[gnu::target("avx2,fma")]] void deform_range_avx2(const Job<8>& job, std::size_t begin,
                                                    std::size_t end) {
-    deform_range(job, begin, end);
+    deform_range<8>(job, begin, end);
 }
 #endif
-void deform_range_portable(const Job& job, std::size_t begin, std::size_t end) {
-    deform_range(job, begin, end);
+void deform_range_portable(const Job<4>& job, std::size_t begin, std::size_t end) {
+    deform_range<4>(job, begin, end);
+}
+
+// Every head of `params` in blocks of L lanes, over the pool.
+template <std::size_t L>
+void run_blocks(const DeformMesh& mesh, std::span<const float> params, std::span<float> out,
+                std::size_t heads, unsigned threads,
+                void (*range)(const Job<L>&, std::size_t, std::size_t)) {
+    const std::size_t block_count = (heads + L - 1) / L;
+    std::vector<Block<L>> blocks(block_count);
+    for (std::size_t i = 0; i < block_count; ++i)
+        fill_block<L>(params, i * L, std::min(L, heads - i * L), blocks[i]);
+    const Job<L> job{&mesh, blocks.data(), block_count, out.data()};
+    // A range per ~16k vertex-heads at least: below that, waking a pool worker (5-10 µs) costs
+    // more than it saves.
+    const std::size_t min_vertices = std::max<std::size_t>(1, 16384 / heads);
+    ThreadPool::shared().parallel_for(
+        mesh.vertex_count, threads, min_vertices,
+        [&](std::size_t begin, std::size_t end) { range(job, begin, end); });
 }
 
 bool supported(SimdLevel level) {
@@ -265,10 +356,14 @@ SimdLevel best_simd_level() {
 
 const char* simd_level_name(SimdLevel level) {
     switch (level) {
-    case SimdLevel::Auto: return simd_level_name(best_simd_level());
-    case SimdLevel::Avx512: return "avx512";
-    case SimdLevel::Avx2: return "avx2";
-    case SimdLevel::Portable: return "portable";
+    case SimdLevel::Auto:
+        return simd_level_name(best_simd_level());
+    case SimdLevel::Avx512:
+        return "avx512";
+    case SimdLevel::Avx2:
+        return "avx2";
+    case SimdLevel::Portable:
+        return "portable";
     }
     return "?";
 }
@@ -287,29 +382,23 @@ void deform_cpu_simd(const DeformMesh& mesh, std::span<const float> params, std:
     if (!supported(level))
         throw_usage(std::string("deform_cpu_simd: this CPU cannot run the ") +
                     simd_level_name(level) + " kernel");
-    if (heads == 0 || n == 0) return;
-    if (level == SimdLevel::Auto) level = best_simd_level();
+    if (heads == 0 || n == 0)
+        return;
+    if (level == SimdLevel::Auto)
+        level = best_simd_level();
     // Issue 19: people (the identity stage) run on the scalar twin; the vectorised kernel's
     // lanes share one neutral per vertex.
     for (std::size_t h = 0; h < heads; ++h)
         if (deform_detail::uses_identity(mesh, &params[h * head_param_floats]))
             return deform_cpu(mesh, params, out, threads);
 
-    const std::size_t block_count = (heads + lanes - 1) / lanes;
-    std::vector<Block> blocks(block_count);
-    for (std::size_t i = 0; i < block_count; ++i)
-        fill_block(params, i * lanes, std::min(lanes, heads - i * lanes), blocks[i]);
-    const Job job{&mesh, blocks.data(), block_count, out.data()};
-    void (*range)(const Job&, std::size_t, std::size_t) = deform_range_portable;
 #ifdef QUADFACE_X86
-    if (level == SimdLevel::Avx512) range = deform_range_avx512;
-    if (level == SimdLevel::Avx2) range = deform_range_avx2;
+    if (level == SimdLevel::Avx512)
+        return run_blocks<16>(mesh, params, out, heads, threads, deform_range_avx512);
+    if (level == SimdLevel::Avx2)
+        return run_blocks<8>(mesh, params, out, heads, threads, deform_range_avx2);
 #endif
-    // A range per ~16k vertex-heads at least: below that, waking a pool worker (5-10 µs) costs
-    // more than it saves.
-    const std::size_t min_vertices = std::max<std::size_t>(1, 16384 / heads);
-    ThreadPool::shared().parallel_for(
-        n, threads, min_vertices, [&](std::size_t begin, std::size_t end) { range(job, begin, end); });
+    run_blocks<4>(mesh, params, out, heads, threads, deform_range_portable);
 }
 
 } // namespace quadface
