@@ -44,6 +44,11 @@ layout(constant_id = 6) const uint FDT_SLOTS = 4;
 // Issue 19: texels of the identity basis per vertex (a multiple of 4); 0 compiles the identity
 // stage out, which is what every batch without an identity gets.
 layout(constant_id = 7) const uint IDENTITY_SLOTS = 0;
+// The dispatch's vertices all have exactly FAP_SLOTS non-zero displacement FAP slots, first among
+// slots 0-6, and a FAP in slot 7 exactly when FAP_LAST (render/gpu_mesh.cpp orders them so at
+// load): only those slots are read. 7 and true are the whole FAP stage, as for ungrouped vertices.
+layout(constant_id = 8) const uint FAP_SLOTS = 7;
+layout(constant_id = 9) const bool FAP_LAST = true;
 
 const uint FDT_TEXEL = QF_PARAM_FDT_TEXEL;
 const uint FAP_TEXEL = QF_PARAM_FAP_TEXEL;
@@ -115,6 +120,21 @@ vec3 fap_stage(uint fb0, vec3 p, vec4 fw0, vec4 fw1, uvec4 fa, uvec4 fb) {
 }
 // ---- end of the FAP stage -------------------------------------------------------------------
 
+// The FAP stage of a slot group (FAP_SLOTS, FAP_LAST; issue 16): the same terms as fap_stage,
+// without the empty slots' fetches.
+vec3 fap_group(uint fb0, vec3 p, vec4 fw0, vec4 fw1, uvec4 fa, uvec4 fb) {
+    if (FAP_SLOTS == 7u && FAP_LAST) return fap_stage(fb0, p, fw0, fw1, fa, fb);
+    float w[7] = float[7](fw0.x, fw0.y, fw0.z, fw0.w, fw1.x, fw1.y, fw1.z);
+    uint id[7] = uint[7](fa.x, fa.y, fa.z, fa.w, fb.x, fb.y, fb.z);
+    vec3 d = vec3(0.0);
+    for (uint j = 0u; j < FAP_SLOTS; ++j) d += w[j] * fap(fb0, id[j]);
+    p += d;
+    if (!FAP_LAST) return p;
+    vec4 last = head_texel(fb0 + fb.w);
+    if (fb.w >= 18u && fb.w <= 21u) return lid_turn(p, last, fw1.w);
+    return p + fw1.w * last.xyz;
+}
+
 // ---- identity stage (issue 19; the CPU twin is identity_offset in deform/identity_stage.hpp) --
 // The person's neutral: the generic neutral plus the basis mean (weight c0, 1 for a person) and
 // Σ c_k · component_k. A head whose c0 is 0 is the generic neutral and skips the stage; the
@@ -178,8 +198,8 @@ void main() {
             for (uint j = 0u; j < FDT_SLOTS; ++j) d += rw[j] * region(base, r[j], hm2, hm1);
             p += d.x * sx + d.y * sy;
         }
-        if (USE_FAP && has_fap) {
-            p = fap_stage(base + FAP_TEXEL, p, fw0, fw1, fa, fb);
+        if (USE_FAP && (FAP_SLOTS > 0u || FAP_LAST) && has_fap) {
+            p = fap_group(base + FAP_TEXEL, p, fw0, fw1, fa, fb);
         }
         if (USE_RIGID) {
             uint rigid = base + RIGID_TEXEL;

@@ -72,4 +72,70 @@ TEST(SlotOrder, GroupsByNonZeroSlotsAndDeformsBitIdentically) {
     EXPECT_TRUE(moved);
 }
 
+// Issue 16, FAP grouping: FAP slots 0-6 are compacted too (slot 7, where a lid turns, stays), and
+// the finer groups split each region group by FAP slots; the FAP path deforms bit-identically.
+TEST(SlotOrder, FapSlotsAreCompactedIntoGroupsAndTheFapPathDeformsBitIdentically) {
+    auto head = qf::testing::make_synthetic_head({.rings = 20, .segments = 24, .seed = 4});
+    std::mt19937 rng(9);
+    for (auto& f : head.influences)
+        for (std::size_t k = 0; k < qf::max_faps_per_vertex; ++k)
+            if (rng() % 3 == 0)
+                f.weight[k] = 0.0f;
+    const qf::DeformMesh original = qf::make_deform_mesh(head);
+    qf::DeformMesh compacted = original;
+    const auto slots = qf::render::order_by_region_slots(compacted);
+    const qf::DeformMesh device = qf::render::permuted(compacted, slots.order);
+    const std::size_t n = original.vertex_count;
+
+    ASSERT_FALSE(slots.groups.empty());
+    EXPECT_EQ(slots.groups.front().begin, 0u);
+    EXPECT_EQ(slots.groups.back().end, n);
+    std::size_t partial = 0;
+    for (std::size_t g = 0; g < slots.groups.size(); ++g) {
+        const auto& group = slots.groups[g];
+        if (g > 0) {
+            EXPECT_EQ(group.begin, slots.groups[g - 1].end);
+        }
+        EXPECT_GE(group.begin, slots.group_begin[group.region_slots]);
+        EXPECT_LE(group.end, slots.group_begin[group.region_slots + 1]);
+        for (std::uint32_t i = group.begin; i < group.end; ++i) {
+            const float* w = &device.weights[i * 16 + 4];
+            std::uint32_t used = 0;
+            for (std::uint32_t k = 0; k < 7; ++k) {
+                const std::uint32_t id =
+                    (device.indices[i * 4 + 1 + k / 4] >> (8 * (k % 4))) & 0xffu;
+                if (w[k] != 0.0f) {
+                    EXPECT_EQ(k, used) << "vertex " << i << ": a FAP slot after an empty one";
+                    EXPECT_NE(id, 0xffu);
+                    ++used;
+                } else {
+                    EXPECT_EQ(id, 0xffu) << "vertex " << i << ": an empty slot keeps its FAP";
+                }
+            }
+            EXPECT_LE(used, group.fap_slots) << "vertex " << i;
+            EXPECT_EQ(w[7] != 0.0f, group.fap_last) << "vertex " << i;
+            partial += used > 0 && used < 7;
+        }
+    }
+    EXPECT_GT(partial, 10u);
+
+    std::vector<float> params(2 * qf::head_param_floats);
+    const auto axes = qf::testing::synthetic_fap_axes(0.01);
+    for (std::size_t h = 0; h < 2; ++h) {
+        qf::FapFrame faps;
+        for (int f = 3; f <= static_cast<int>(qf::fap_count); ++f)
+            faps.set(f, static_cast<double>(rng() % 200) - 100.0);
+        qf::pack_head_params(
+            original, qf::Fdt::neutral(), faps, axes,
+            std::span(params).subspan(h * qf::head_param_floats, qf::head_param_floats));
+    }
+    std::vector<float> a(2 * n * 4), b(a.size());
+    qf::deform_cpu(original, params, a, 1);
+    qf::deform_cpu(device, params, b, 1);
+    for (std::size_t h = 0; h < 2; ++h)
+        for (std::size_t i = 0; i < n; ++i)
+            EXPECT_EQ(std::memcmp(&a[(h * n + slots.order[i]) * 4], &b[(h * n + i) * 4], 16), 0)
+                << "head " << h << " vertex " << i;
+}
+
 } // namespace

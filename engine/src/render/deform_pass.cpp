@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <cstring>
+#include <unordered_map>
 
 namespace quadface::render {
 namespace shaders {
@@ -22,7 +23,8 @@ constexpr std::uint32_t normals_heads_per_invocation = 1;
 // whose parameters leave a stage exactly zero (or the identity) runs a pipeline without it.
 constexpr std::uint8_t stage_fdt = 1, stage_fap = 2, stage_rigid = 4;
 constexpr std::uint8_t stage_identity = 8; // issue 19: IDENTITY_SLOTS > 0
-constexpr std::uint8_t stage_all = 15;
+constexpr auto all_fap_slots =
+    static_cast<std::uint32_t>(max_faps_per_vertex - 1); // deform.comp's whole FAP stage
 
 std::uint8_t stages_used(std::span<const float> block) {
     std::uint8_t stages = 0;
@@ -63,14 +65,14 @@ public:
         const auto storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
         const auto cs = VK_SHADER_STAGE_COMPUTE_BIT;
         const auto storage_texel = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
-        const std::array deform_b{vk::binding(0, texel, cs), vk::binding(1, texel, cs),
-                                  vk::binding(2, texel, cs), vk::binding(3, storage_texel, cs),
-                                  vk::binding(4, storage, cs),
-                                  vk::binding(5, texel, cs)}; // 5: identity basis (issue 19)
+        const std::array deform_b{
+            vk::binding(0, texel, cs),   vk::binding(1, texel, cs),
+            vk::binding(2, texel, cs),   vk::binding(3, storage_texel, cs),
+            vk::binding(4, storage, cs), vk::binding(5, texel, cs)}; // 5: identity basis (issue 19)
         // 4-6: the compression beside the normals (issue 15, wrinkles; compression.glsl).
-        const std::array normals_b{vk::binding(0, texel, cs), vk::binding(1, texel, cs),
-                                   vk::binding(2, texel, cs), vk::binding(3, storage, cs),
-                                   vk::binding(4, texel, cs), vk::binding(5, texel, cs),
+        const std::array normals_b{vk::binding(0, texel, cs),  vk::binding(1, texel, cs),
+                                   vk::binding(2, texel, cs),  vk::binding(3, storage, cs),
+                                   vk::binding(4, texel, cs),  vk::binding(5, texel, cs),
                                    vk::binding(6, storage, cs)};
         deform_layout_ = ctx.set_layout(deform_b);
         normals_layout_ = ctx.set_layout(normals_b);
@@ -84,9 +86,9 @@ public:
                                                     normals_heads_per_invocation};
             normals_pipe_ = ctx.compute_pipeline(normals_pl_.get(), module, spec);
         }
-        const std::array<VkDescriptorPoolSize, 3> sizes{
-            VkDescriptorPoolSize{texel, 4 * slots + 5}, VkDescriptorPoolSize{storage, slots + 2},
-            VkDescriptorPoolSize{storage_texel, slots}};
+        const std::array<VkDescriptorPoolSize, 3> sizes{VkDescriptorPoolSize{texel, 4 * slots + 5},
+                                                        VkDescriptorPoolSize{storage, slots + 2},
+                                                        VkDescriptorPoolSize{storage_texel, slots}};
         descriptors_ = vk::DescriptorAllocator(ctx, sizes, slots + 1);
         const VkDevice dev = ctx.device();
         for (std::uint32_t i = 0; i < slots; ++i) {
@@ -152,23 +154,52 @@ public:
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, deform_pl_.get(), 0, 1, &s.set,
                                 0, nullptr);
         const std::uint32_t groups_y = (count + heads_per_invocation - 1) / heads_per_invocation;
-        // One dispatch per count of non-zero region slots (gpu_mesh.hpp SlotOrder); without the
-        // FDT stage the counts do not matter and one dispatch covers every vertex.
-        const auto& begin = mesh_.slots.group_begin;
-        const bool fdt = (stages & stage_fdt) != 0;
-        for (std::uint32_t k = 0; k <= max_regions_per_vertex; ++k) {
-            dp.vertex_first = fdt ? begin[k] : 0;
-            dp.vertex_end = fdt ? begin[k + 1] : mesh_.vertex_count;
-            if (dp.vertex_end == dp.vertex_first)
-                continue;
-            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline(stages, fdt ? k : 0));
+        // Consecutive ranges with one pipeline go out as one dispatch.
+        VkPipeline run_pipe = VK_NULL_HANDLE;
+        std::uint32_t run_begin = 0, run_end = 0;
+        auto flush = [&] {
+            if (run_end == run_begin)
+                return;
+            dp.vertex_first = run_begin;
+            dp.vertex_end = run_end;
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, run_pipe);
             vkCmdPushConstants(cmd, deform_pl_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(dp),
                                &dp);
-            const std::uint32_t vertices = dp.vertex_end - dp.vertex_first;
-            vkCmdDispatch(cmd, (vertices + compute_workgroup - 1) / compute_workgroup, groups_y, 1);
-            if (!fdt)
-                break;
+            vkCmdDispatch(cmd, (run_end - run_begin + compute_workgroup - 1) / compute_workgroup,
+                          groups_y, 1);
+        };
+        auto dispatch = [&](std::uint32_t begin, std::uint32_t end, VkPipeline pipe) {
+            if (end == begin)
+                return;
+            if (pipe == run_pipe && begin == run_end) {
+                run_end = end;
+                return;
+            }
+            flush();
+            run_pipe = pipe;
+            run_begin = begin;
+            run_end = end;
+        };
+        // One dispatch per group of vertices with the same non-zero slots (gpu_mesh.hpp
+        // SlotOrder). The FAP path reads only its group's FAP slots; with the FDT stage as well,
+        // a group only skips the FAP stage or runs all of it, which keeps the variants (JIT
+        // compiles) to 2 per region count. Only the FDT stage: by region slots. Neither: one.
+        const bool fdt = (stages & stage_fdt) != 0, fap = (stages & stage_fap) != 0;
+        const auto& begin = mesh_.slots.group_begin;
+        if (fap) {
+            for (const SlotGroup& g : mesh_.slots.groups) {
+                const bool any = g.fap_slots > 0 || g.fap_last;
+                dispatch(g.begin, g.end,
+                         fdt ? pipeline(stages, g.region_slots, any ? all_fap_slots : 0, any)
+                             : pipeline(stages, 0, g.fap_slots, g.fap_last));
+            }
+        } else if (fdt) {
+            for (std::uint32_t k = 0; k <= max_regions_per_vertex; ++k)
+                dispatch(begin[k], begin[k + 1], pipeline(stages, k, all_fap_slots, true));
+        } else {
+            dispatch(0, mesh_.vertex_count, pipeline(stages, 0, all_fap_slots, true));
         }
+        flush();
         vk::memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                            VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT |
                                VK_PIPELINE_STAGE_VERTEX_SHADER_BIT |
@@ -204,20 +235,28 @@ private:
     }
 
     // The deform pipeline without the stages `stages` leaves out, for vertices with `slots`
-    // non-zero region slots (lavapipe JIT-compiles each variant on its first dispatch, ~50 ms: a
-    // benchmark warms up first).
-    VkPipeline pipeline(std::uint8_t stages, std::uint32_t slots) {
-        vk::Pipeline& p = deform_pipes_[stages * (max_regions_per_vertex + 1) + slots];
+    // non-zero region slots and `fap_slots` (+ slot 7 when `fap_last`) FAP slots (lavapipe
+    // JIT-compiles each variant on its first dispatch, ~50 ms: a benchmark warms up first).
+    VkPipeline pipeline(std::uint8_t stages, std::uint32_t slots, std::uint32_t fap_slots,
+                        bool fap_last) {
+        constexpr auto region_counts = static_cast<std::uint32_t>(max_regions_per_vertex + 1);
+        constexpr auto fap_counts = static_cast<std::uint32_t>(max_faps_per_vertex);
+        const std::uint32_t key =
+            ((std::uint32_t{stages} * region_counts + slots) * fap_counts + fap_slots) * 2 +
+            (fap_last ? 1u : 0u);
+        vk::Pipeline& p = deform_pipes_[key];
         if (!p) {
             const bool identity = (stages & stage_identity) && !mesh_.mesh.identity.empty();
-            const std::array<std::uint32_t, 8> spec{compute_workgroup,
-                                                    std::uint32_t{head_param_texels},
-                                                    heads_per_invocation,
-                                                    (stages & stage_fdt) ? 1u : 0u,
-                                                    (stages & stage_fap) ? 1u : 0u,
-                                                    (stages & stage_rigid) ? 1u : 0u,
-                                                    slots,
-                                                    identity ? std::uint32_t{identity_slots} : 0u};
+            const std::array<std::uint32_t, 10> spec{compute_workgroup,
+                                                     std::uint32_t{head_param_texels},
+                                                     heads_per_invocation,
+                                                     (stages & stage_fdt) ? 1u : 0u,
+                                                     (stages & stage_fap) ? 1u : 0u,
+                                                     (stages & stage_rigid) ? 1u : 0u,
+                                                     slots,
+                                                     identity ? std::uint32_t{identity_slots} : 0u,
+                                                     fap_slots,
+                                                     fap_last ? 1u : 0u};
             p = ctx_.compute_pipeline(deform_pl_.get(), deform_module_, spec);
         }
         return p.get();
@@ -228,8 +267,8 @@ private:
     vk::DescriptorSetLayout deform_layout_, normals_layout_;
     vk::PipelineLayout deform_pl_, normals_pl_;
     vk::ShaderModule deform_module_;
-    // By stage mask and slot count, created on first use.
-    std::array<vk::Pipeline, (stage_all + 1) * (max_regions_per_vertex + 1)> deform_pipes_;
+    // By stage mask and slot counts, created on first use.
+    std::unordered_map<std::uint32_t, vk::Pipeline> deform_pipes_;
     vk::Pipeline normals_pipe_;
     vk::DescriptorAllocator descriptors_;
     VkDescriptorSet normals_set_ = VK_NULL_HANDLE;

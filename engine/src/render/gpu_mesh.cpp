@@ -20,34 +20,79 @@ vk::Buffer make_static(const vk::Context& ctx, std::span<const T> data, VkBuffer
 
 } // namespace
 
+namespace {
+
+// Moves vertex v's non-zero region slots first; returns their count.
+std::uint32_t compact_regions(DeformMesh& mesh, std::size_t v) {
+    float* w = &mesh.weights[v * 16];
+    std::uint32_t& ids = mesh.indices[v * 4];
+    std::array<float, max_regions_per_vertex> kept_w{};
+    std::uint32_t kept_ids = 0xffffffffu, k = 0;
+    for (std::uint32_t j = 0; j < max_regions_per_vertex; ++j) {
+        const std::uint32_t r = (ids >> (8 * j)) & 0xffu;
+        if (w[j] == 0.0f || r == 0xffu)
+            continue;
+        kept_w[k] = w[j];
+        kept_ids = (kept_ids & ~(0xffu << (8 * k))) | (r << (8 * k));
+        ++k;
+    }
+    // Empty slots: weight 0 and no region (0xff), as make_deform_mesh packs absent ones.
+    for (std::uint32_t j = 0; j < max_regions_per_vertex; ++j)
+        w[j] = kept_w[j];
+    ids = kept_ids;
+    return k;
+}
+
+// The same for FAP slots 0-6 (weights 4-10, ids in indices 1 and the low 3 bytes of 2); slot 7
+// stays put, since the kernels turn a lid there only. Returns the count of non-zero slots 0-6.
+std::uint32_t compact_faps(DeformMesh& mesh, std::size_t v) {
+    constexpr auto displacement_slots = static_cast<std::uint32_t>(max_faps_per_vertex - 1);
+    float* w = &mesh.weights[v * 16 + 4];
+    std::uint32_t* ids = &mesh.indices[v * 4 + 1];
+    auto id_at = [&](std::uint32_t k) { return (ids[k / 4] >> (8 * (k % 4))) & 0xffu; };
+    std::array<float, displacement_slots> kept_w{};
+    std::array<std::uint32_t, displacement_slots> kept_id{};
+    std::uint32_t m = 0;
+    for (std::uint32_t k = 0; k < displacement_slots; ++k) {
+        if (w[k] == 0.0f || id_at(k) == 0xffu)
+            continue;
+        kept_w[m] = w[k];
+        kept_id[m] = id_at(k);
+        ++m;
+    }
+    for (std::uint32_t k = 0; k < displacement_slots; ++k) {
+        w[k] = k < m ? kept_w[k] : 0.0f;
+        const std::uint32_t id = k < m ? kept_id[k] : 0xffu;
+        ids[k / 4] = (ids[k / 4] & ~(0xffu << (8 * (k % 4)))) | (id << (8 * (k % 4)));
+    }
+    return m;
+}
+
+// The FAP slots a group's dispatch reads: the count rounded up to 2, 4 or 7, so a head needs at
+// most 4 × 2 FAP variants (each one a JIT compile on lavapipe) for ~10 % more reads.
+std::uint32_t fap_bucket(std::uint32_t m) {
+    return m == 0 ? 0 : m <= 2 ? 2 : m <= 4 ? 4 : 7;
+}
+
+} // namespace
+
 SlotOrder order_by_region_slots(DeformMesh& mesh) {
+    constexpr auto fap_counts = static_cast<std::uint32_t>(max_faps_per_vertex); // 0-7 in slots 0-6
     const std::size_t n = mesh.vertex_count;
-    std::vector<std::uint32_t> count(n, 0);
+    std::vector<std::uint32_t> count(n, 0), key(n, 0);
     for (std::size_t v = 0; v < n; ++v) {
-        float* w = &mesh.weights[v * 16];
-        std::uint32_t& ids = mesh.indices[v * 4];
-        std::array<float, max_regions_per_vertex> kept_w{};
-        std::uint32_t kept_ids = 0xffffffffu, k = 0;
-        for (std::uint32_t j = 0; j < max_regions_per_vertex; ++j) {
-            const std::uint32_t r = (ids >> (8 * j)) & 0xffu;
-            if (w[j] == 0.0f || r == 0xffu)
-                continue;
-            kept_w[k] = w[j];
-            kept_ids = (kept_ids & ~(0xffu << (8 * k))) | (r << (8 * k));
-            ++k;
-        }
-        // Empty slots: weight 0 and no region (0xff), as make_deform_mesh packs absent ones.
-        for (std::uint32_t j = 0; j < max_regions_per_vertex; ++j)
-            w[j] = kept_w[j];
-        ids = kept_ids;
-        count[v] = k;
+        count[v] = compact_regions(mesh, v);
+        const std::uint32_t faps = fap_bucket(compact_faps(mesh, v));
+        const bool last =
+            mesh.weights[v * 16 + 11] != 0.0f && (mesh.indices[v * 4 + 2] >> 24) != 0xffu;
+        key[v] = (count[v] * fap_counts + faps) * 2 + (last ? 1u : 0u);
     }
     SlotOrder out;
     out.order.resize(n);
     for (std::uint32_t i = 0; i < n; ++i)
         out.order[i] = i;
     std::stable_sort(out.order.begin(), out.order.end(),
-                     [&](std::uint32_t a, std::uint32_t b) { return count[a] < count[b]; });
+                     [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
     out.rank.resize(n);
     for (std::uint32_t i = 0; i < n; ++i)
         out.rank[out.order[i]] = i;
@@ -56,6 +101,18 @@ SlotOrder order_by_region_slots(DeformMesh& mesh) {
         ++sizes[c];
     for (std::size_t k = 0; k <= max_regions_per_vertex; ++k)
         out.group_begin[k + 1] = out.group_begin[k] + sizes[k];
+    for (std::uint32_t i = 0; i < n; ++i) {
+        const std::uint32_t k = key[out.order[i]];
+        if (i == 0 || key[out.order[i - 1]] != k) {
+            SlotGroup g;
+            g.begin = i;
+            g.fap_last = (k & 1u) != 0;
+            g.fap_slots = (k / 2) % fap_counts;
+            g.region_slots = k / 2 / fap_counts;
+            out.groups.push_back(g);
+        }
+        out.groups.back().end = i + 1;
+    }
     return out;
 }
 

@@ -9,16 +9,31 @@
 
 namespace quadface::render {
 
+/// Device vertices [begin, end) that all have `region_slots` non-zero region slots, at most
+/// `fap_slots` (0, 2, 4 or 7) non-zero displacement FAP slots, first among slots 0-6, and, when
+/// `fap_last`, a FAP in slot 7 (the one a lid turn may use): a deform dispatch each when the FAP
+/// stage runs.
+struct SlotGroup {
+    std::uint32_t begin = 0, end = 0;
+    std::uint32_t region_slots = 0, fap_slots = 0;
+    bool fap_last = false;
+};
+
 /// The device's vertex order: vertices sorted by their count of non-zero region weights (the
-/// deform pass runs one dispatch per count), each vertex's non-zero region slots first.
+/// deform pass runs one dispatch per count), then by their FAP slots, each vertex's non-zero
+/// region slots and FAP slots 0-6 first.
 struct SlotOrder {
     std::vector<std::uint32_t> order; ///< device vertex i is the head's vertex order[i]
     std::vector<std::uint32_t> rank;  ///< the inverse: head vertex v is device vertex rank[v]
     /// Device vertices with k non-zero region slots: [group_begin[k], group_begin[k + 1]).
     std::array<std::uint32_t, max_regions_per_vertex + 2> group_begin{};
+    /// The finer groups (region and FAP slots), in device order, covering every vertex; each
+    /// lies inside one region group.
+    std::vector<SlotGroup> groups;
 };
-/// Compacts every vertex's region slots (non-zero weights first, in their order, so a sum over
-/// them is the same sum) and returns the order; `mesh` itself is not reordered.
+/// Compacts every vertex's region slots and FAP slots 0-6 (non-zero weights first, in their
+/// order, so a sum over them is the same sum; slot 7 stays where the kernels turn a lid) and
+/// returns the order; `mesh` itself is not reordered.
 SlotOrder order_by_region_slots(DeformMesh& mesh);
 /// `mesh` with its per-vertex arrays in `order`.
 DeformMesh permuted(const DeformMesh& mesh, std::span<const std::uint32_t> order);
