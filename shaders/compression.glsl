@@ -6,8 +6,9 @@
 //   out_compression SSBO vec4, heads × N      (d, c): most compressed direction and 1 − stretch
 const float COMPRESSION_DEAD_ZONE = 0.005; // quadface::compression_dead_zone
 
-layout(set = 0, binding = 4) uniform samplerBuffer u_comp_entry;
-layout(set = 0, binding = 5) uniform samplerBuffer u_comp_tangent;
+// Storage texel buffers read with imageLoad (issue 16: cheaper than texelFetch on lavapipe).
+layout(set = 0, binding = 4, rgba32f) uniform readonly imageBuffer u_comp_entry;
+layout(set = 0, binding = 5, rgba32f) uniform readonly imageBuffer u_comp_tangent;
 layout(set = 0, binding = 6) writeonly buffer Compression { vec4 out_compression[]; };
 
 // One fan entry's term of the strain: q is the deformed edge from the vertex to the neighbour.
@@ -25,8 +26,8 @@ vec4 compression_from_strain(vec3 strain, uint v) {
     vec2 a = vec2(e1, lambda - e0), b = vec2(lambda - e2, e1);
     vec2 w = dot(b, b) > dot(a, a) ? b : a;
     if (!(dot(w, w) > 1e-30)) w = vec2(1.0, 0.0);
-    vec3 t1 = texelFetch(u_comp_tangent, int(2u * v)).xyz;
-    vec3 t2 = texelFetch(u_comp_tangent, int(2u * v + 1u)).xyz;
+    vec3 t1 = imageLoad(u_comp_tangent, int(2u * v)).xyz;
+    vec3 t2 = imageLoad(u_comp_tangent, int(2u * v + 1u)).xyz;
     vec3 d = w.x * t1 + w.y * t2;
     return vec4(d * (1.0 / sqrt(dot(d, d))), c);
 }

@@ -6,19 +6,20 @@
 //   u_offsets  R32UI, N+1 texels     fan entries of v: offsets[v] .. offsets[v+1]-1
 //   u_fans     R32UI, 1 per entry    neighbour index; bit 31 starts a fan: u0 u1 … uk stands
 //                                    for the triangles (v, u0, u1) … (v, uk-1, uk)
-//   u_deformed RGBA32F, heads × N    the output of deform.comp (a texel view of its buffer); on
-//                                    lavapipe each read at a per-lane address is a long gather,
-//                                    which is why the fans read each neighbour once
+//   u_deformed RGBA32F, heads × N    the output of deform.comp (a texel view of its buffer)
+// Every input is a storage texel buffer read with imageLoad: on lavapipe a texelFetch at a
+// per-lane address is a ~46-instruction gather call, an imageLoad far less (issue 16, as for
+// deform.comp's head blocks); the fans still read each neighbour once.
 //   out_normal SSBO vec4, heads × N  unit normal, w = 0
-// One invocation handles one vertex for HEADS_PER_INVOCATION heads (the renderer uses 1: 8 heads
-// per invocation, the adjacency read once for all, measured no faster on lavapipe).
+// One invocation handles one vertex for HEADS_PER_INVOCATION heads (the renderer uses 4: the
+// adjacency read once for all four; within the noise of 1 at load 9, docs/performance.md).
 layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const uint HEADS_PER_INVOCATION = 8;
 const uint FAN_START = 0x80000000u;
 
-layout(set = 0, binding = 0) uniform usamplerBuffer u_offsets;
-layout(set = 0, binding = 1) uniform usamplerBuffer u_fans;
-layout(set = 0, binding = 2) uniform samplerBuffer u_deformed;
+layout(set = 0, binding = 0, r32ui) uniform readonly uimageBuffer u_offsets;
+layout(set = 0, binding = 1, r32ui) uniform readonly uimageBuffer u_fans;
+layout(set = 0, binding = 2, rgba32f) uniform readonly imageBuffer u_deformed;
 layout(set = 0, binding = 3) writeonly buffer Normals { vec4 out_normal[]; };
 #include "compression.glsl" // issue 15 (wrinkles): bindings 4-6, the compression beside the normal
 
@@ -32,27 +33,27 @@ void main() {
     if (v >= pc.vertex_count) return;
     uint first = gl_WorkGroupID.y * HEADS_PER_INVOCATION;
     uint heads = min(HEADS_PER_INVOCATION, pc.head_count - first);
-    uint begin = texelFetch(u_offsets, int(v)).x;
-    uint end = texelFetch(u_offsets, int(v) + 1).x;
+    uint begin = imageLoad(u_offsets, int(v)).x;
+    uint end = imageLoad(u_offsets, int(v) + 1).x;
     vec3 pv[HEADS_PER_INVOCATION];
     vec3 prev[HEADS_PER_INVOCATION];
     vec3 sum[HEADS_PER_INVOCATION];
     vec3 strain[HEADS_PER_INVOCATION]; // wrinkles (compression.glsl)
     for (uint i = 0u; i < HEADS_PER_INVOCATION; ++i) {
-        pv[i] = i < heads ? texelFetch(u_deformed, int((first + i) * pc.vertex_count + v)).xyz
+        pv[i] = i < heads ? imageLoad(u_deformed, int((first + i) * pc.vertex_count + v)).xyz
                           : vec3(0.0);
         prev[i] = vec3(0.0);
         sum[i] = vec3(0.0);
         strain[i] = vec3(0.0); // wrinkles
     }
     for (uint e = begin; e < end; ++e) {
-        uint word = texelFetch(u_fans, int(e)).x;
+        uint word = imageLoad(u_fans, int(e)).x;
         bool starts = (word & FAN_START) != 0u;
         int u = int(word & ~FAN_START);
-        vec4 comp_entry = texelFetch(u_comp_entry, int(e)); // wrinkles
+        vec4 comp_entry = imageLoad(u_comp_entry, int(e)); // wrinkles
         for (uint i = 0u; i < HEADS_PER_INVOCATION; ++i) {
             if (i >= heads) break;
-            vec3 q = texelFetch(u_deformed, int((first + i) * pc.vertex_count) + u).xyz - pv[i];
+            vec3 q = imageLoad(u_deformed, int((first + i) * pc.vertex_count) + u).xyz - pv[i];
             vec3 a = prev[i];
             if (!starts)
                 sum[i] += vec3(a.y * q.z - a.z * q.y, a.z * q.x - a.x * q.z, a.x * q.y - a.y * q.x);

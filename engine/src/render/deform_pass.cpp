@@ -17,7 +17,7 @@ namespace {
 
 constexpr std::uint32_t compute_workgroup = 128;  // reference/lavapipe.md §3a: 64-512 are all fine
 constexpr std::uint32_t heads_per_invocation = 8; // per-vertex fetches amortised over 8 heads
-constexpr std::uint32_t normals_heads_per_invocation = 1;
+constexpr std::uint32_t normals_heads_per_invocation = 4; // adjacency read once per 4 heads
 
 // deform.comp's optional stages (its USE_FDT, USE_FAP, USE_RIGID specialisation constants): a batch
 // whose parameters leave a stage exactly zero (or the identity) runs a pipeline without it.
@@ -70,10 +70,12 @@ public:
             vk::binding(2, texel, cs),   vk::binding(3, storage_texel, cs),
             vk::binding(4, storage, cs), vk::binding(5, texel, cs)}; // 5: identity basis (issue 19)
         // 4-6: the compression beside the normals (issue 15, wrinkles; compression.glsl).
-        const std::array normals_b{vk::binding(0, texel, cs),  vk::binding(1, texel, cs),
-                                   vk::binding(2, texel, cs),  vk::binding(3, storage, cs),
-                                   vk::binding(4, texel, cs),  vk::binding(5, texel, cs),
-                                   vk::binding(6, storage, cs)};
+        // Every input a storage texel buffer (normals.comp reads them with imageLoad).
+        const std::array normals_b{
+            vk::binding(0, storage_texel, cs), vk::binding(1, storage_texel, cs),
+            vk::binding(2, storage_texel, cs), vk::binding(3, storage, cs),
+            vk::binding(4, storage_texel, cs), vk::binding(5, storage_texel, cs),
+            vk::binding(6, storage, cs)};
         deform_layout_ = ctx.set_layout(deform_b);
         normals_layout_ = ctx.set_layout(normals_b);
         const VkDescriptorSetLayout dl = deform_layout_.get(), nl = normals_layout_.get();
@@ -100,10 +102,11 @@ public:
             vk::write_texel(dev, s.set, 5, mesh.identity_view.get()); // issue 19
         }
         normals_set_ = descriptors_.allocate(normals_layout_.get());
-        vk::write_texel(dev, normals_set_, 0, mesh.offsets_view.get());
-        vk::write_texel(dev, normals_set_, 1, mesh.others_view.get());
-        vk::write_texel(dev, normals_set_, 4, mesh.comp_entry_view.get());   // wrinkles
-        vk::write_texel(dev, normals_set_, 5, mesh.comp_tangent_view.get()); // wrinkles
+        const auto st = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
+        vk::write_texel(dev, normals_set_, 0, mesh.offsets_view.get(), st);
+        vk::write_texel(dev, normals_set_, 1, mesh.others_view.get(), st);
+        vk::write_texel(dev, normals_set_, 4, mesh.comp_entry_view.get(), st);   // wrinkles
+        vk::write_texel(dev, normals_set_, 5, mesh.comp_tangent_view.get(), st); // wrinkles
     }
 
     DeformBackend backend() const override { return DeformBackend::Gpu; }
@@ -133,7 +136,8 @@ public:
         const VkDevice dev = ctx_.device();
         for (auto& s : slots_)
             vk::write_buffer(dev, s.set, 4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, t.positions.get());
-        vk::write_texel(dev, normals_set_, 2, t.positions_view.get());
+        vk::write_texel(dev, normals_set_, 2, t.positions_view.get(),
+                        VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER);
         vk::write_buffer(dev, normals_set_, 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, t.normals.get());
         vk::write_buffer(dev, normals_set_, 6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                          t.compression.get()); // wrinkles

@@ -146,7 +146,9 @@ GpuMesh upload_mesh(const vk::Context& ctx, const HeadAsset& head,
         triangles[i] = g.slots.rank[head.mesh.indices[i]];
     g.adjacency = build_adjacency(triangles, g.mesh.vertex_count);
     g.has_albedo = head.mesh.albedo.size() == g.mesh.vertex_count;
-    const auto texel = VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+    // Uniform texel buffers for deform.comp, storage texel ones for normals.comp's imageLoad.
+    const auto texel =
+        VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT;
     const auto vertex = texel | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT; // the mesh pass's inputs too
     g.pos = make_static(ctx, std::span<const float>(g.mesh.positions), vertex);
     g.weights = make_static(ctx, std::span<const float>(g.mesh.weights), texel);
@@ -227,10 +229,10 @@ bool grow_targets(const vk::Context& ctx, DeformTargets& t, std::uint32_t heads,
     if (heads <= t.heads)
         return false;
     const VkDeviceSize bytes = VkDeviceSize{heads} * vertex_count * 16;
-    const auto usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
-                       VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
-                       VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
-                       VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    const auto usage =
+        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
+        VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
+        VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
     t.positions_view.reset();
     t.normals_view.reset();
     t.compression_view.reset();
