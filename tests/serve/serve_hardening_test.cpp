@@ -322,7 +322,13 @@ TEST_F(Hardening, AFullServerAnswers503AtOnceNeverSilence) {
         ASSERT_TRUE(slow.back().send_all("GET / HTTP/1.1\r\n"));
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    // Probe only once the server holds them all: a fixed sleep raced a loaded machine, where
+    // the probe was still queued behind connections the server had not taken yet.
+    const auto taking = Clock::now();
+    while (http->connections_with_workers() < slow.size() && ms_since(taking) < 10000.0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ASSERT_EQ(http->connections_with_workers(), slow.size()) << "after 10 s";
     const auto probe = Clock::now();
     const std::string busy = get_text(port, "/");
     EXPECT_EQ(status_of(busy), 503) << busy.substr(0, 200);

@@ -244,6 +244,7 @@ void ConnectionPool::to_worker(std::unique_ptr<Connection> c) {
         std::lock_guard lock(ready_mutex_);
         if (ready_.size() < limits_.max_queued) {
             ready_.push_back(std::move(c));
+            ++with_workers_;
             ready_cv_.notify_one();
             return;
         }
@@ -327,6 +328,7 @@ void ConnectionPool::work() {
             keep = serve_(stream, last, closed) && !closed && !last && !stopping_.load();
             ++c->requests;
         } while (keep && c->buffered() > 0); // pipelined: the next request is already here
+        --with_workers_;
         if (keep) {
             back_to_room(std::move(c));
         } else {

@@ -82,6 +82,9 @@ public:
     void admit(int fd);
     void stop();
     std::size_t open_connections() const { return open_.load(); }
+    /// Connections a worker is answering or that wait in the queue for one: once this reaches
+    /// workers + max_queued, every new connection with bytes to say gets a 503.
+    std::size_t with_workers() const { return with_workers_.load(); }
 
 private:
     void waiting_room();
@@ -96,6 +99,7 @@ private:
     Serve serve_;
     std::atomic<bool> stopping_{false};
     std::atomic<std::size_t> open_{0};
+    std::atomic<std::size_t> with_workers_{0};
     int wake_pipe_[2] = {-1, -1};
 
     std::mutex room_mutex_;

@@ -335,6 +335,10 @@ const std::string& HttpServer::token() const {
     return impl_->options.token;
 }
 
+std::size_t HttpServer::connections_with_workers() const {
+    return impl_->pool ? impl_->pool->with_workers() : 0;
+}
+
 bool HttpServer::needs_token() const {
     return impl_->needs_token;
 }

@@ -247,6 +247,8 @@ public:
     /// Whether requests need the token (a non-loopback bind), and the token.
     bool needs_token() const;
     const std::string& token() const;
+    /// Connections being answered or queued for a worker (0 before the server is configured).
+    std::size_t connections_with_workers() const;
 
 private:
     struct Impl;
