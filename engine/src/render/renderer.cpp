@@ -92,8 +92,12 @@ struct DeviceLevel {
 
 // Coarser levels keep 1/2, 1/4, ... of the triangles; the coarsest is 1/2^max_lod_halvings.
 constexpr int max_lod_halvings = 4;
-// Per deformed-vertex buffer of one batch on a CPU device (choose_batch_limit).
-constexpr std::uint64_t cpu_device_batch_bytes = 32ull << 20;
+// Per deformed-vertex buffer of one batch on a CPU device (choose_batch_limit). lavapipe holds
+// a batch's binned triangles until the frame is read back, and the ring keeps two frames in
+// flight, so peak memory follows the batch: `crowd --tile 64` peaked at 755 / 1,228 MB for 256 /
+// 1024 heads with 32 MiB (370 MakeHuman heads), 491 / 495 / 614 MB for 256 / 1024 / 2048 with
+// 8 MiB (92 heads), and ran faster (issue 16).
+constexpr std::uint64_t cpu_device_batch_bytes = 8ull << 20;
 
 struct Renderer::Impl {
     RendererOptions options;
