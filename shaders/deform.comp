@@ -44,9 +44,10 @@ layout(constant_id = 6) const uint FDT_SLOTS = 4;
 // Issue 19: texels of the identity basis per vertex (a multiple of 4); 0 compiles the identity
 // stage out, which is what every batch without an identity gets.
 layout(constant_id = 7) const uint IDENTITY_SLOTS = 0;
-// The dispatch's vertices all have exactly FAP_SLOTS non-zero displacement FAP slots, first among
-// slots 0-6, and a FAP in slot 7 exactly when FAP_LAST (render/gpu_mesh.cpp orders them so at
-// load): only those slots are read. 7 and true are the whole FAP stage, as for ungrouped vertices.
+// The dispatch's vertices all have at most FAP_SLOTS (0, 2, 4 or 7) non-zero displacement FAP
+// slots, first among slots 0-6, and a FAP in slot 7 exactly when FAP_LAST (render/gpu_mesh.cpp
+// orders them so at load): only those slots are read (an empty one has weight 0). 7 and true
+// are the whole FAP stage, as for ungrouped vertices.
 layout(constant_id = 8) const uint FAP_SLOTS = 7;
 layout(constant_id = 9) const bool FAP_LAST = true;
 

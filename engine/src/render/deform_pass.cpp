@@ -88,9 +88,11 @@ public:
                                                     normals_heads_per_invocation};
             normals_pipe_ = ctx.compute_pipeline(normals_pl_.get(), module, spec);
         }
-        const std::array<VkDescriptorPoolSize, 3> sizes{VkDescriptorPoolSize{texel, 4 * slots + 5},
-                                                        VkDescriptorPoolSize{storage, slots + 2},
-                                                        VkDescriptorPoolSize{storage_texel, slots}};
+        // Per slot's deform set: 4 uniform texel, 1 storage, 1 storage texel (the head blocks);
+        // the normals set: 5 storage texel, 2 storage.
+        const std::array<VkDescriptorPoolSize, 3> sizes{
+            VkDescriptorPoolSize{texel, 4 * slots}, VkDescriptorPoolSize{storage, slots + 2},
+            VkDescriptorPoolSize{storage_texel, slots + 5}};
         descriptors_ = vk::DescriptorAllocator(ctx, sizes, slots + 1);
         const VkDevice dev = ctx.device();
         for (std::uint32_t i = 0; i < slots; ++i) {
