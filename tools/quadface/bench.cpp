@@ -369,12 +369,15 @@ int run_bench(const Args& args) {
     const NeutralFace neutral = make_neutral_face(head);
     const std::size_t vertices = head.mesh.vertex_count();
     // The deformation section measures deform.comp and normals.comp themselves, so its renderer
-    // uses the GPU backend whatever --backend says (the frame sections follow --backend).
+    // uses the GPU backend whatever --backend says (the frame sections follow --backend), and
+    // deforms each head count as one batch (up to 1 GiB per buffer; a CPU device's default is
+    // 8 MiB, which would split H = 256 into three dispatches of 92 heads).
     auto gpu_renderer = [&](const HeadAsset& h) {
         RendererOptions options;
         options.device = args.get_or("device", "");
         options.fap_axes = standard_fap_axes(h.fapu);
         options.backend = DeformBackend::Gpu;
+        options.max_batch_bytes = 1ull << 30;
         return std::make_unique<Renderer>(h, options);
     };
     auto renderer = gpu_renderer(head);

@@ -88,8 +88,9 @@ struct RendererOptions {
     /// FAP directions and units (68 entries) for the FAP path; empty = the standard table
     /// (standard_fap_axes with the head's FAPU).
     std::vector<FapAxis> fap_axes;
-    /// Upper bound on one batch's deformed-vertex buffer in bytes (0 = the device's limits).
-    /// Heads beyond it go to further batches of the same frame.
+    /// Upper bound on one batch's deformed-vertex buffer in bytes (0 = the device's limits, and
+    /// on a CPU device 8 MiB). Heads beyond it go to further batches of the same frame. Set, it
+    /// replaces the CPU device's default (the bench's deform section uses that for one batch).
     std::uint64_t max_batch_bytes = 0;
     unsigned cpu_threads = 0;
     Look look = Look::Painted;

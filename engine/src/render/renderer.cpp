@@ -186,7 +186,7 @@ struct Renderer::Impl {
         // On a CPU device (lavapipe) "device memory" is this process's own: a batch is kept to
         // what a few hundred heads need, so a crowd streamed in batches (render_in_bands) stays
         // flat in resident memory however many heads it has.
-        if (ctx.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU)
+        if (ctx.info().type == VK_PHYSICAL_DEVICE_TYPE_CPU && options.max_batch_bytes == 0)
             bytes = std::min<std::uint64_t>(bytes, cpu_device_batch_bytes);
         if (options.max_batch_bytes > 0)
             bytes = std::min(bytes, options.max_batch_bytes);
