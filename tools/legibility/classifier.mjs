@@ -67,8 +67,8 @@ export async function loadClassifier(modules) {
   const tf = human.tf;
 
   // One PNG -> { face: bool, confidence, scores: {class: p}, top }.
-  async function classify(file) {
-    const png = PNG.sync.read(fs.readFileSync(file));
+  // One decoded PNG ({ width, height, data: RGBA }) -> verdict; classify(file) reads it first.
+  async function classifyPixels(png) {
     const rgb = new Uint8Array(png.width * png.height * 3);
     for (let i = 0, j = 0; i < png.data.length; i += 4, j += 3) {
       rgb[j] = png.data[i]; rgb[j + 1] = png.data[i + 1]; rgb[j + 2] = png.data[i + 2];
@@ -87,5 +87,6 @@ export async function loadClassifier(modules) {
     const top = CLASSES.reduce((a, b) => (scores[b] > scores[a] ? b : a), CLASSES[0]);
     return { face: true, confidence: face.score, scores, top };
   }
-  return { classify, version: human.version, backend: () => tf.getBackend() };
+  const classify = (file) => classifyPixels(PNG.sync.read(fs.readFileSync(file)));
+  return { classify, classifyPixels, readPng: (file) => PNG.sync.read(fs.readFileSync(file)), version: human.version, backend: () => tf.getBackend() };
 }

@@ -8,6 +8,8 @@
 //        [--batch]   (one `quadface sheet` per head and pose, cut into the cases: the same
 //                     renderer and camera, one process per pose instead of one per case)
 //   node legibility.mjs classify --modules DIR [--expect CLASS] IMAGE.png ...
+//   node legibility.mjs stability --modules DIR [--copies N] [--amplitude A] [--seed S] IMAGE.png ...
+//        (how often the verdict survives noise of +-A/255 per channel, invisible at A = 2)
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -209,12 +211,51 @@ async function classifyFiles(o) {
   return wrong === 0 ? 0 : 1;
 }
 
+// The judge's stability: each image is classified as it is and as N copies with independent
+// uniform noise of at most A/255 per channel (a fixed-seed xorshift, so runs repeat). A verdict
+// that such noise flips says more about the classifier than about the face.
+async function stability(o) {
+  if (!o.modules) fail('stability needs --modules DIR');
+  if (o.positional.length === 0) fail('stability needs IMAGE.png ...');
+  const copies = Number(o.copies ?? 10);
+  const amplitude = Number(o.amplitude ?? 2);
+  if (!(Number.isInteger(copies) && copies >= 1 && copies <= 1000)) fail(`--copies ${o.copies}: expected 1..1000`);
+  if (!(Number.isInteger(amplitude) && amplitude >= 1 && amplitude <= 64)) fail(`--amplitude ${o.amplitude}: expected 1..64`);
+  for (const f of o.positional) if (!fs.existsSync(f)) fail(`${f}: no such file`);
+  const classifier = await loadClassifier(o.modules);
+  let state = (Number(o.seed ?? 1) >>> 0) || 1;
+  const next = () => { state ^= state << 13; state >>>= 0; state ^= state >>> 17; state ^= state << 5; state >>>= 0; return state; };
+  for (const f of o.positional) {
+    const png = classifier.readPng(f);
+    const base = await classifier.classify(f);
+    const tops = {};
+    let kept = 0, lo = 1, hi = 0;
+    for (let k = 0; k < copies; ++k) {
+      const data = Buffer.from(png.data);
+      for (let i = 0; i < data.length; ++i) {
+        if (i % 4 === 3) continue;
+        const d = (next() % (2 * amplitude + 1)) - amplitude;
+        data[i] = Math.min(255, Math.max(0, data[i] + d));
+      }
+      const v = await classifier.classifyPixels({ width: png.width, height: png.height, data });
+      tops[v.top] = (tops[v.top] ?? 0) + 1;
+      if (v.top === base.top) ++kept;
+      const s = v.scores[base.top] ?? 0;
+      lo = Math.min(lo, s); hi = Math.max(hi, s);
+    }
+    process.stdout.write(JSON.stringify({ image: f, top: base.top, score: base.scores[base.top] ?? 0,
+      kept, copies, amplitude, score_range: [lo, hi], tops }) + '\n');
+  }
+  return 0;
+}
+
 const [command, ...rest] = process.argv.slice(2);
 const options = parseArgs(rest);
 try {
   if (command === 'run') await runCases(options);
   else if (command === 'classify') process.exitCode = await classifyFiles(options);
-  else fail('usage: legibility.mjs run|classify ... (see the header of this file)');
+  else if (command === 'stability') process.exitCode = await stability(options);
+  else fail('usage: legibility.mjs run|classify|stability ... (see the header of this file)');
 } catch (e) {
   fail(e.message, 1);
 }

@@ -3,12 +3,13 @@
 # legibility.mjs with the rest of the arguments.
 #   usage: run.sh WORK_DIR run --quadface BIN --out DIR --head NAME=HEADDIR ... [--set full]
 #          run.sh WORK_DIR classify [--expect CLASS] IMAGE.png ...
+#          run.sh WORK_DIR stability [--copies N] [--amplitude A] IMAGE.png ...
 # node_modules lives under WORK_DIR (a build tree), never in the source tree. Nothing else is
 # downloaded: the classifier's weights ship inside @vladmandic/human's npm package.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 if [[ $# -lt 2 ]]; then
-  echo "usage: run.sh WORK_DIR run|classify ..." >&2
+  echo "usage: run.sh WORK_DIR run|classify|stability ..." >&2
   exit 2
 fi
 work=$1/npm
