@@ -230,6 +230,7 @@ async function stability(o) {
     const base = await classifier.classify(f);
     const tops = {};
     let kept = 0, lo = 1, hi = 0;
+    const mean = Object.fromEntries(CLASSES.map((c) => [c, 0]));
     for (let k = 0; k < copies; ++k) {
       const data = Buffer.from(png.data);
       for (let i = 0; i < data.length; ++i) {
@@ -240,11 +241,13 @@ async function stability(o) {
       const v = await classifier.classifyPixels({ width: png.width, height: png.height, data });
       tops[v.top] = (tops[v.top] ?? 0) + 1;
       if (v.top === base.top) ++kept;
+      for (const c of CLASSES) mean[c] += (v.scores[c] ?? 0) / copies;
       const s = v.scores[base.top] ?? 0;
       lo = Math.min(lo, s); hi = Math.max(hi, s);
     }
     process.stdout.write(JSON.stringify({ image: f, top: base.top, score: base.scores[base.top] ?? 0,
-      kept, copies, amplitude, score_range: [lo, hi], tops }) + '\n');
+      kept, copies, amplitude, score_range: [lo, hi], tops,
+      mean: Object.fromEntries(CLASSES.map((c) => [c, Math.round(1000 * mean[c]) / 1000])) }) + '\n');
   }
   return 0;
 }
