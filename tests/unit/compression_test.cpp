@@ -170,3 +170,23 @@ TEST(Compression, MismatchedSizesAreUsageErrors) {
     std::vector<float> short_rest(g.rest.begin(), g.rest.end() - 4);
     EXPECT_THROW(qf::build_compression_rest(g.fans.offsets, g.fans.entries, short_rest), qf::Error);
 }
+
+// A ring whose directions nearly coincide (a fan of sliver triangles at 0°, 12°, 168° and 180°)
+// cannot fix a 2-D strain: when one neighbour moves the least-squares fit overshoots (before the
+// conditioning limit was raised it reported a large squeeze where no edge shortened by more than
+// 0.5 %, and ICT's glabella drew smudges from such vertices). It reports none instead.
+TEST(Compression, AnIllConditionedRingReportsNoOvershoot) {
+    std::vector<float> rest{0.0f, 0.0f, 0.0f, 1.0f};
+    for (double deg : {0.0, 12.0, 168.0, 180.0}) {
+        const double a = deg * std::numbers::pi / 180.0;
+        rest.insert(rest.end(), {float(std::cos(a)), float(std::sin(a)), 0.0f, 1.0f});
+    }
+    const std::vector<std::uint32_t> tri{0, 1, 2, 0, 2, 3, 0, 3, 4};
+    const auto fans = qf::render::build_fans(qf::build_adjacency(tri, 5), 5);
+    const auto data = qf::build_compression_rest(fans.offsets, fans.entries, rest);
+    std::vector<float> moved = rest;
+    moved[2 * 4 + 1] -= 0.02f; // the 12° neighbour down: its edge 0.41 % shorter, the rest unchanged
+    std::vector<float> out(moved.size(), -1.0f);
+    qf::compute_compression_cpu(fans.offsets, fans.entries, data, 1, moved, out);
+    EXPECT_LE(out[3], 0.0041f);
+}

@@ -29,13 +29,17 @@ std::pair<glm::dvec3, glm::dvec3> compression_tangents(glm::dvec3 n) {
 }
 
 // Inverse of the symmetric 3×3 normal matrix; false when the ring's directions do not determine
-// a 2-D strain (fewer than three distinct directions, or nearly so).
+// a 2-D strain (fewer than three distinct directions, or nearly so). det / trace³ is 1/32 for
+// directions spread evenly round the ring and 0.023 for a triangulated grid; below 3e-3 (a tenth
+// of even) the fit overshoots: on ICT's glabella in the smile such rings reported 0.38-1.0
+// (1.0 is a full collapse) where no edge shortened by more than 21 %, and each drew a wrinkle
+// smudge among neighbours at 0.1-0.2. Such a vertex reports no compression (was: below 1e-6).
 bool invert_normal_matrix(const std::array<double, 9>& m, std::array<double, 9>& inv) {
     const double c00 = m[4] * m[8] - m[5] * m[7], c01 = m[5] * m[6] - m[3] * m[8],
                  c02 = m[3] * m[7] - m[4] * m[6];
     const double det = m[0] * c00 + m[1] * c01 + m[2] * c02;
     const double trace = m[0] + m[4] + m[8];
-    if (!(std::abs(det) > 1e-6 * trace * trace * trace))
+    if (!(std::abs(det) > 3e-3 * trace * trace * trace))
         return false;
     const double s = 1.0 / det;
     inv = {c00 * s, (m[2] * m[7] - m[1] * m[8]) * s, (m[1] * m[5] - m[2] * m[4]) * s,
