@@ -54,6 +54,23 @@ double profile(const Line& line, std::span<const double> coef, double s) {
     return coef.back();
 }
 
+// The same blend over a coordinate (face-frame x) instead of arc length: `at` holds each knot's
+// coordinate, in order along the line (rising or falling).
+double profile_at(std::span<const double> at, std::span<const double> coef, double x) {
+    const double dir = at.back() >= at.front() ? 1.0 : -1.0;
+    if (dir * (x - at.front()) <= 0.0) {
+        return coef.front();
+    }
+    for (std::size_t i = 0; i + 1 < at.size(); ++i) {
+        if (dir * (x - at[i + 1]) <= 0.0) {
+            const double span = at[i + 1] - at[i];
+            const double h = span != 0.0 ? smooth((x - at[i]) / span) : 1.0;
+            return coef[i] * (1.0 - h) + coef[i + 1] * h;
+        }
+    }
+    return coef.back();
+}
+
 LineField line_field(const Helper& h, const Line& line, std::span<const std::uint8_t> allowed,
                      double reach) {
     auto f = geodesic_field(h.c.graph, line.vertices, allowed, reach);
@@ -125,7 +142,9 @@ void brows(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
                                         {38, {1, 0.6, 0.2}}};
         const auto allowed = brow_allowed(c, sides, side);
         const Line line = h.trace(knots, allowed);
-        const double above = 0.7 * c.es0;
+        // Sized to the brows' range (500 ENS moves 0.4 ES0): over 0.7 ES0 a raised brow crushed
+        // the forehead above it.
+        const double above = 1.1 * c.es0;
         const FdpId lid = left ? id(3, 1) : id(3, 2);
         const double below =
             0.9 * (h.face(h.vertex(knots[1])).y - h.face(h.vertex(lid)).y) * c.head.frame.scale;
@@ -136,7 +155,14 @@ void brows(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
             }
             const std::uint32_t at = line.vertices[f.nearest[v]];
             const double dy = h.face(v).y - h.face(at).y;
-            const double off = fall(f.d[v] / (dy > 0.0 ? above : below));
+            // Below the brow the skin runs back into the orbit, nearly along the brow's motion:
+            // a fade in geodesic distance dropped 0.2 of its weight over 0.02 ES0 of height there
+            // and folded ICT's inner brow at 31 = -250. Below, the fade goes by height (within
+            // the wide geodesic fade, which ends the field beside the brow's ends).
+            double off = fall(f.d[v] / above);
+            if (dy < 0.0) {
+                off *= fall(-dy * c.head.frame.scale / below);
+            }
             const double share = left ? left_share(h.face(v).x) : 1.0 - left_share(h.face(v).x);
             const double s = line.arc[f.nearest[v]];
             for (const LineFap& lf : faps) {
@@ -182,15 +208,34 @@ void lips(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
         // Upper: stop short of the nose base; lower: the chin has FAP 18 of its own.
         // Beyond the corners (the cheek) both lips reach as far, so the skin beside the mouth
         // moves alike above and below the split.
-        const double r_mid = upper ? std::min(0.30 * c.es0, 0.85 * h.fdp_distance(id(8, 1), id(9, 15)))
-                                   : 0.35 * c.es0;
-        const double r_corner = 0.35 * c.es0;
+        // The fades are sized to the range streams use (issue 14: ±500 MNS / MW, 0.13-0.38 ES0 of
+        // motion): a raised cosine over r moved by m crushes its steepest edge to 1 - m·π/(2r).
+        // Over 0.30-0.35 ES0 lowering the lower lip (5 = -500) crushed the chin to 0.30 and
+        // raising the upper one (4 = -500) crushed the skin below the nose to 0.26; a corner
+        // stretched by 500 MW tore the cheek (3.8x) over 0.35. The upper lip's fade reaches into
+        // the nose base, which a raised upper lip lifts (levator labii).
+        const double r_mid = upper ? std::max(0.30 * c.es0, 1.2 * h.fdp_distance(id(8, 1), id(9, 15)))
+                                   : 0.55 * c.es0;
+        const double r_corner = 0.6 * c.es0;
         auto r_out_at = [&](double s) {
             const double e = std::abs(2.0 * s / outer.arc.back() - 1.0);
             return r_mid + (r_corner - r_mid) * smooth((e - 0.4) / 0.6);
         };
-        const double r_in = 0.25 * c.es0;
-        const double reach = 0.8 * c.es0;
+        // The profiles go by face-frame x, with each knot's x blended between the inner and the
+        // outer FDP's by where a vertex lies across the red, so the rows of a thin lip move
+        // alike where their knots do, and every FDP stays exact. Profiles by arc length along
+        // each contour moved the one or two rows of a thin lip by different amounts (MakeHuman's
+        // inner lower contour runs round the commissure, the outer one does not): 5 or 52 = 500
+        // alone stretched an edge between them 5x.
+        std::array<double, 5> inner_x{}, outer_x{};
+        for (std::size_t k = 0; k < inner_x.size(); ++k) {
+            inner_x[k] = h.face(h.vertex(inner_knots[k])).x;
+            outer_x[k] = h.face(h.vertex(outer_knots[k])).x;
+        }
+        // Into the mouth the lining behind the red moves with the lip: on ICT it runs back almost
+        // parallel to the lip's motion, and a fade over 0.25 ES0 there folded it at 250 MNS.
+        const double r_in = 0.6 * c.es0;
+        const double reach = 1.0 * c.es0;
         const LineField fi = line_field(h, inner, allowed, reach);
         const LineField fo = line_field(h, outer, allowed, reach);
         // The lip's height at each inner-contour vertex: its distance to the outer contour.
@@ -220,18 +265,22 @@ void lips(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
                 t = 0.0;
             }
             const double b = smooth(t);
+            const double x = h.face(v).x;
+            std::array<double, 5> knot_x{};
+            for (std::size_t k = 0; k < knot_x.size(); ++k) {
+                knot_x[k] = inner_x[k] + b * (outer_x[k] - inner_x[k]);
+            }
             if (has_i && b < 1.0) {
                 const double off = t <= 0.0 ? fall(fi.d[v] / r_in) : 1.0;
-                const double s = inner.arc[fi.nearest[v]];
                 for (const LineFap& lf : inner_faps) {
-                    acc.add(v, lf.fap, share * (1.0 - b) * off * profile(inner, lf.coef, s));
+                    acc.add(v, lf.fap, share * (1.0 - b) * off * profile_at(knot_x, lf.coef, x));
                 }
             }
             if (has_o && b > 0.0) {
                 const double s = outer.arc[fo.nearest[v]];
                 const double off = t >= 1.0 ? fall(fo.d[v] / r_out_at(s)) : 1.0;
                 for (const LineFap& lf : outer_faps) {
-                    acc.add(v, lf.fap, share * b * off * profile(outer, lf.coef, s));
+                    acc.add(v, lf.fap, share * b * off * profile_at(knot_x, lf.coef, x));
                 }
             }
         }
