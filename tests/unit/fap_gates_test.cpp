@@ -14,8 +14,10 @@
 #include "quadface/fdt_to_fap.hpp"
 #include "unit/head_fixture.hpp"
 
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -93,25 +95,65 @@ TEST(FapGates, TheFapsThatHoldAloneOverTheirWholeRange) {
     }
 }
 
-// 251 of its cases fail (session 7; the FAPs of the gate above pass), for these causes, found by
-// printing the worst edge of each case with the FAP's weights at its two ends:
-// - lips 4-13 / 51-60 (most cases): a FAP alone moves its twin contour as far (the Xface rule),
-//   but the inner (2.x) and outer (8.x) knots sit at different x and the red of the lip is one
-//   or two edges tall, so the two rows move by different amounts: on MakeHuman's lower lip a
-//   vertex with only 52 (0.79) neighbours one with only 11 (0.79), and 5 or 52 = 500 stretches
-//   that edge 5x. The corner FAPs move 0.38 ES0 at 500 MW, more than their fade allows (crush
-//   0.22 in the cheek).
-// - brows 31-38 at -500 / 500 ENS (0.40 ES0 of motion): crushed or flipped skin above and below
-//   the brow, where the raised cosine fades over 0.7 ES0 (ICT, and MakeHuman's outer brow).
-// - jaw 3 at 1080 (2.62 / 2.80 x) and 15 at any value: the jaw weight's lip-split band (0.2 ES0)
-//   at the mouth corners; 15 at 1080 MW shifts the chin 0.8 ES0 sideways.
+// The lower lip's FAPs (5, 10, 11 and their outer twins 52, 57, 58) alone over ±500 MNS on both
+// heads. While each contour's FAPs had their profile along that contour's own arc, a FAP alone
+// (its twin played at the same value) moved the one or two rows of MakeHuman's thin lower lip by
+// different amounts: a vertex with only 52 (0.79) beside one with only 11 (0.79), and 5 or 52 =
+// 500 stretched that edge 5x; every one of these 24 cases failed on MakeHuman. Now the profiles go
+// by x with knots blended across the red, and the lower lip's fades are sized to the range.
+TEST(FapGates, TheLowerLipFapsHoldAloneOverTheirWholeRange) {
+    for (const HeadAsset* h : test::both_heads()) {
+        SCOPED_TRACE(h->name);
+        for (int fap : {5, 10, 11, 52, 57, 58}) {
+            sweep_alone(*h, fap);
+        }
+    }
+}
+
+// Anger and sadness at t = 1 through the FAP path (FDT -> FAP) fold no skin at the brows on
+// either head. Their squeezes (37 = 38 = 92 ES for anger) pull the inner brows together; while
+// the midline band gave each side's squeeze a share of one half there, the two cancelled on the
+// midline and the skin beside it moved in full: ICT folded 43 (anger) and 32 (sad) triangles
+// next to 4.1/4.2.
+TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
+    const FdtLibrary library = load_fdt_library(test::source_dir() + "/scenes/fdt");
+    for (const HeadAsset* h : test::both_heads()) {
+        SCOPED_TRACE(h->name);
+        const NeutralFace neutral = make_neutral_face(*h);
+        for (const char* name : {"anger", "sad"}) {
+            const FapFrame frame = fdt_to_fap(interpolate(library.at(name), 1.0), neutral);
+            const FapFrameQuality q = probe(*h).measure(frame);
+            for (const auto& [fdp, count] : q.flipped_near) {
+                EXPECT_NE(static_cast<int>(fdp.group), 4)
+                    << name << ": " << count << " flipped near " << fdp.to_string();
+            }
+        }
+    }
+}
+
+// 164 of its cases fail (session 8: MakeHuman 79, ICT 85; 251 in session 7, before the lip
+// profiles by x, the fades sized to the range, the wider jaw split band and lower-lid fade). Causes, found by printing the flipped
+// triangles and the worst edges with their vertices' weights (session 7 and 8):
+// - the corner FAPs 6/7/53/54 move a corner 0.35-0.38 ES0 at 500 MW: at -500 both corners meet
+//   half way to the midline (the lips between must fold), at 500 the cheek beyond tears (3.8x
+//   over a 0.35 ES0 fade; 0.6 now); 12/13/59/60 on ICT at ±500. The upper lip at 4/51 = -500 (up
+//   0.135 ES0) crushes the skin under the nose; ICT's 8/9/55/56 at 500.
+// - brows 31-38 at -500 / 500 ENS (0.40 ES0 of motion: the brow passes the lid margin at -500):
+//   crushed or flipped skin below the brow, into the orbit. The squeezes 37/38 at ±250 ES move
+//   each inner brow 0.24 ES0: past the midline inwards, a 3x stretch of the glabella outwards.
+// - jaw 3 at 1080 on ICT (the commissure inside the mouth; MakeHuman passes since the lip-split
+//   band of the jaw weight is 0.3 ES0 instead of 0.2), 14 at 600 and 15 at any value: 15 at 1080
+//   MW shifts the chin 0.8 ES0 sideways.
 // - lids: 19/20 at -1024 (the upper lid turned up by 90°), 19/20 at 1024 flip 3 (MakeHuman) and
-//   8 (ICT) triangles at the corners; the lower lids 21/22 fold the skin below them at any value.
+//   8 (ICT) triangles at the inner corners, where each lid's share of the canthus skin falls to 0
+//   over 0.1 ES0 (wider leaves the lids apart); the lower lids 21/22 at ±1024 (past their
+//   standard range of ±600), and at 512 on MakeHuman.
 // - cheeks 39/40 and 41/42 at 900, nose 61-64: single-point raised cosines of 0.3-0.55 ES0 moving
-//   0.25-0.4 ES0.
-// Smoothing every field (30 Jacobi rounds) cut the count to 147 only by lowering the weight at
-// the FDP itself (MakeHuman's FAP 5 at 2.3 fell to 0); holding that weight at 1 gave 278. The
-// fades are too narrow for these ranges, not noisy.
+//   0.25-0.9 ES0. Sizing their radius to 2.5x the motion (up to 1 ES0) was tried in session 8
+//   and reverted: the wide fields filled the lip vertices' 8 FAP slots, so lip FAPs lost their
+//   weight at the corners (8 = 500 folded), and 41 = 450 folded the skin under the lids again.
+// (Session 7: smoothing every field, 30 Jacobi rounds, cut the count only by lowering the weight
+// at the FDP itself; the fades were too narrow for these ranges, not noisy.)
 TEST(FapGates, DISABLED_EveryFapAloneKeepsTheMeshWhole) {
     for (const HeadAsset* h : test::both_heads()) {
         SCOPED_TRACE(h->name);
@@ -247,9 +289,64 @@ TEST(FapGates, AHalfCheekLiftKeepsTheSkinUnderTheLidsWhole) {
     }
 }
 
-// 22 of its 24 cases fail (session 7): the lip causes of the single-FAP sweep above, added up
-// (stretch 3-6 x on the red of the lips and at the corners, where 6, 7, 53 and 54 pull 0.15-0.38
-// ES0), and the jaw's corner band at 1080.
+// The tongue FAPs on a head with a tongue (ICT; issue 14, Deliver 3): raise_tongue_tip (44) lifts
+// the tip by its value in MNS and leaves the root, thrust_tongue_tip (45) pushes the tip forward
+// by its value in MW, raise_tongue (46) lifts the body more than the tip. Before, ICT's tongue
+// carried no FAP influence and stayed where it was.
+TEST(FapGates, TheTongueFollowsItsFapsOnAHeadWithATongue) {
+    const HeadAsset* h = test::ict_head();
+    ASSERT_NE(h, nullptr) << "the ICT head (../shared/heads) is needed";
+    const auto& p = probe(*h);
+    std::size_t tip = 0, root = 0;
+    double front = -1e30, back = 1e30;
+    for (std::size_t v = 0; v < h->mesh.vertex_count(); ++v) {
+        if (h->mesh.parts[v] != Part::Tongue) {
+            continue;
+        }
+        const double z = h->frame.to_face(glm::dvec3(h->mesh.positions[v])).z;
+        if (z > front) {
+            front = z;
+            tip = v;
+        }
+        if (z < back) {
+            back = z;
+            root = v;
+        }
+    }
+    ASSERT_GT(front, back) << "ICT has a tongue";
+    auto moved = [&](const FapFrame& frame, std::size_t v) {
+        const auto d = p.deform(frame);
+        const glm::dvec3 at(d[v * 4], d[v * 4 + 1], d[v * 4 + 2]);
+        return h->frame.to_face(at) - h->frame.to_face(glm::dvec3(h->mesh.positions[v]));
+    };
+    const double mns = h->fapu.unit(FapUnit::MNS) / h->frame.scale;
+    const double mw = h->fapu.unit(FapUnit::MW) / h->frame.scale;
+    FapFrame raise;
+    raise.set(44, 500);
+    EXPECT_NEAR(moved(raise, tip).y, 500 * mns, 0.01 * 500 * mns);
+    EXPECT_NEAR(glm::length(moved(raise, root)), 0.0, 1e-6);
+    FapFrame thrust;
+    thrust.set(45, 300);
+    EXPECT_NEAR(moved(thrust, tip).z, 300 * mw, 0.01 * 300 * mw);
+    FapFrame body;
+    body.set(46, 500);
+    double most = 0.0;
+    const auto d = p.deform(body);
+    for (std::size_t v = 0; v < h->mesh.vertex_count(); ++v) {
+        if (h->mesh.parts[v] == Part::Tongue) {
+            const glm::dvec3 at(d[v * 4], d[v * 4 + 1], d[v * 4 + 2]);
+            most = std::max(most, (h->frame.to_face(at) -
+                                   h->frame.to_face(glm::dvec3(h->mesh.positions[v]))).y);
+        }
+    }
+    EXPECT_GT(most, 0.95 * 500 * mns);
+    EXPECT_LT(moved(body, tip).y, 0.5 * most);
+}
+
+// 19 of its 24 cases fail (session 8: MakeHuman 7, ICT 12; 22 in session 7): shape 3 pulls the
+// corners in by 500 MW (0.38 ES0 each, the mouth's half width: 156-720 flipped triangles at the
+// corners), the others stretch the mouth corners' skin 2.5-3.5x where the jaw's lip-split band
+// (0.2 ES0) and the corner FAPs' fields meet, and shape 2 crushes the skin under the nose.
 TEST(FapGates, DISABLED_SpeechFramesOfJawAndLips) {
     for (const HeadAsset* h : test::both_heads()) {
         SCOPED_TRACE(h->name);
@@ -279,9 +376,10 @@ TEST(FapGates, DISABLED_SpeechFramesOfJawAndLips) {
     }
 }
 
-// 22 of its 36 cases fail (session 7), mostly at t = 1.5 and on ICT: the brow FAPs of anger and
-// sadness (flips at 4.1/4.2), the upper-lip raise of disgust and the corner pull of smile (flips
-// at 8.1, 8.9, 8.10 and 5.1/5.2): the same narrow fades as the single-FAP sweep.
+// 21 of its 36 cases fail (session 8: MakeHuman 11, ICT 10; 22 in session 7), mostly at t = 1.5:
+// disgust's upper-lip raise (flips under the nose, 9.15), smile's corner pull with the cheek
+// (5.1/5.2), surprise's jaw at the corners (2.4/2.5), anger at 1.5 (4.1/4.2 and the lids), and
+// stretches of 2.5-3.4x. Anger and sad at t = 1 no longer fold the brows (the gate above).
 TEST(FapGates, DISABLED_TheSixExpressionsThroughFaps) {
     const FdtLibrary library = load_fdt_library(test::source_dir() + "/scenes/fdt");
     for (const HeadAsset* h : test::both_heads()) {
@@ -298,7 +396,7 @@ TEST(FapGates, DISABLED_TheSixExpressionsThroughFaps) {
     }
 }
 
-// All 12 fail (session 7: 58-72 %, in docs/fdt.md).
+// All 12 fail (session 8: 53-72 %, in docs/fdt.md; what limits it is written there).
 // Deliver 8: the FDT render's mesh and the FDT -> FAP -> FAP-deformation mesh of each of the
 // six at t = 1, per-vertex RMS over face vertices, as a share of the FDT displacement's RMS.
 TEST(FapGates, DISABLED_FdtAndFapPathsAgree) {

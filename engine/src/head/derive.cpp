@@ -294,7 +294,10 @@ void rigid_parts(const Context& c, const head_detail::FeatureSides& sides, Rigid
     const double lip_angle = std::atan2(lip_line.y - pivot.y, lip_line.z - pivot.z);
     constexpr double angle_band = 8.0 * std::numbers::pi / 180.0;
     const double chin_y = c.fdp(2, 1).y;
-    const double split_band = 0.2 * c.es0, mouth_reach = 0.7 * c.es0;
+    // The band is wide for the jaw's range: open_jaw = 1080 MNS moves the chin 0.35 ES0 and the
+    // mouth corners half of that, and over a band of 0.2 ES0 the skin at the commissures tore
+    // (2.62x on MakeHuman, 2.80x and 8 flipped triangles on ICT).
+    const double split_band = 0.3 * c.es0, mouth_reach = 0.7 * c.es0;
     rigid.jaw_weight.assign(n, 0.0f);
     for (std::size_t v = 0; v < n; ++v) {
         const Part part = mesh.parts[v];

@@ -149,6 +149,11 @@ void brows(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
         const double below =
             0.9 * (h.face(h.vertex(knots[1])).y - h.face(h.vertex(lid)).y) * c.head.frame.scale;
         const LineField f = line_field(h, line, allowed, std::max(above, below));
+        // The squeezes (37/38) pull the two brows towards each other, so the skin between them
+        // must go from the inner brow's motion to none at the midline. The midline band's
+        // shares of one half each cancelled there while the skin beside it moved in full:
+        // anger at t = 1 (37 = 38 = 92 ES) folded 43 triangles of ICT's glabella.
+        const double inner_x = std::abs(h.face(h.vertex(knots[0])).x);
         for (std::size_t v = 0; v < h.n(); ++v) {
             if (f.nearest[v] == no_seed) {
                 continue;
@@ -165,8 +170,10 @@ void brows(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
             }
             const double share = left ? left_share(h.face(v).x) : 1.0 - left_share(h.face(v).x);
             const double s = line.arc[f.nearest[v]];
+            const double squeeze = inner_x > 0.0 ? smooth(std::abs(h.face(v).x) / inner_x) : 1.0;
             for (const LineFap& lf : faps) {
-                acc.add(v, lf.fap, profile(line, lf.coef, s) * off * share);
+                const double mid = lf.fap >= 37 ? squeeze : 1.0;
+                acc.add(v, lf.fap, profile(line, lf.coef, s) * off * share * mid);
             }
         }
     }
@@ -214,8 +221,9 @@ void lips(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
         // raising the upper one (4 = -500) crushed the skin below the nose to 0.26; a corner
         // stretched by 500 MW tore the cheek (3.8x) over 0.35. The upper lip's fade reaches into
         // the nose base, which a raised upper lip lifts (levator labii).
-        const double r_mid = upper ? std::max(0.30 * c.es0, 1.2 * h.fdp_distance(id(8, 1), id(9, 15)))
-                                   : 0.55 * c.es0;
+        const double r_mid =
+            upper ? std::max(0.30 * c.es0, 1.2 * h.fdp_distance(id(8, 1), id(9, 15)))
+                  : 0.55 * c.es0;
         const double r_corner = 0.6 * c.es0;
         auto r_out_at = [&](double s) {
             const double e = std::abs(2.0 * s / outer.arc.back() - 1.0);
@@ -388,6 +396,37 @@ void smooth_corner_faps(const Helper& h, Accumulator& acc, int rounds) {
     }
 }
 
+// Tongue FAPs 43-46 on heads with a tongue (ICT): the tongue has no FDPs in the head's files, so
+// its points come from its own shape: the tip (6.1) is its foremost vertex, the body (6.2) lies
+// half way back along it. The tip FAPs (43 shift, 44 raise, 45 thrust) move the front of the
+// tongue and fade to nothing over its back 40%; raise_tongue (46) lifts the middle of the
+// dorsum, the tip and root less. The jaw carries the whole tongue (derive.cpp). tongue_roll (47,
+// an angle) is not modelled.
+void tongue(const Helper& h, Accumulator& acc) {
+    const auto& parts = h.c.head.mesh.parts;
+    double front = -1e30, back = 1e30;
+    for (std::size_t v = 0; v < h.n(); ++v) {
+        if (parts[v] == Part::Tongue) {
+            front = std::max(front, h.face(v).z);
+            back = std::min(back, h.face(v).z);
+        }
+    }
+    if (!(front > back)) {
+        return; // no tongue
+    }
+    for (std::size_t v = 0; v < h.n(); ++v) {
+        if (parts[v] != Part::Tongue) {
+            continue;
+        }
+        const double u = (h.face(v).z - back) / (front - back); // 0 root, 1 tip
+        const double tip = smooth((u - 0.4) / 0.6);
+        for (int fap : {43, 44, 45}) {
+            acc.add(v, fap, tip);
+        }
+        acc.add(v, 46, fall(std::abs(u - 0.55) / 0.55));
+    }
+}
+
 std::vector<FapInfluences> pack(const Accumulator& acc) {
     std::vector<FapInfluences> out(acc.n);
     for (std::size_t v = 0; v < acc.n; ++v) {
@@ -529,6 +568,7 @@ std::vector<FapInfluences> fap_field_influences(const FieldContext& c, const Fea
     lips(h, sides, acc);
     lids(h, sides, acc, lower_lid_field);
     points(h, sides, face_mask, lower_lid_field, acc);
+    tongue(h, acc);
     smooth_corner_faps(h, acc, 6);
     auto out = pack(acc);
     lashes(h, out);

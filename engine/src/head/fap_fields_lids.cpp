@@ -98,7 +98,10 @@ void lids(const Helper& h, const FeatureSides& sides, Accumulator& acc,
             // over 1.4 × the same blink stretches it at most 2.19 / 2.30 (xface_blink.fap) and
             // the lids still meet.
             const double flat = (m == 0 ? 0.45 : 0.3) * (m == 0 ? upper_fold : lower_fold);
-            const double fade = (m == 0 ? 1.4 : 0.9) * (m == 0 ? upper_fold : lower_fold);
+            // The lower lid fades over 1.8 x its fold distance: over 0.9 x a lower lid opened by
+            // 512 (21 = -512) crushed the skin below it to 0.25 and folded 12 triangles on
+            // MakeHuman, and closed by 512 stretched it 2.58x on ICT.
+            const double fade = (m == 0 ? 1.4 : 1.8) * (m == 0 ? upper_fold : lower_fold);
             const LineField f = line_field(h, own.line, allowed[m], flat + fade);
             const int fap = m == 0 ? (left ? 19 : 20) : (left ? 21 : 22);
             if (m == 1) {
