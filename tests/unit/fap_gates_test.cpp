@@ -376,7 +376,7 @@ TEST(FapGates, DISABLED_SpeechFramesOfJawAndLips) {
     }
 }
 
-// 21 of its 36 cases fail (session 8: MakeHuman 11, ICT 10; 22 in session 7), mostly at t = 1.5:
+// 20 of its 36 cases fail (session 8: MakeHuman 10, ICT 10; 22 in session 7), mostly at t = 1.5:
 // disgust's upper-lip raise (flips under the nose, 9.15), smile's corner pull with the cheek
 // (5.1/5.2), surprise's jaw at the corners (2.4/2.5), anger at 1.5 (4.1/4.2 and the lids), and
 // stretches of 2.5-3.4x. Anger and sad at t = 1 no longer fold the brows (the gate above).

@@ -102,7 +102,11 @@ std::vector<std::uint8_t> strict_side(const FieldContext& c, const std::vector<d
 std::vector<std::uint8_t> brow_allowed(const FieldContext& c, const FeatureSides& sides, int side) {
     std::vector<std::uint8_t> allowed(c.skin.begin(), c.skin.end());
     for (std::size_t v = 0; v < allowed.size(); ++v) {
-        if (sides.lower_lid[side][v] < sides.upper_lid[side][v] ||
+        // The lower lid's side only near the eye (3.3/3.9): beyond, at the temple below the
+        // brow's outer end, a hard edge of the field tore the skin when the brows rose (2.55x
+        // on MakeHuman, 3.66x on ICT for surprise).
+        if ((sides.lower_lid[side][v] < sides.upper_lid[side][v] &&
+             sides.lower_lid[side][v] < 0.35 * c.es0) ||
             sides.upper_lip[v] < 0.6 * c.es0 || sides.lower_lip[v] < 0.6 * c.es0) {
             allowed[v] = 0;
         }
