@@ -131,7 +131,7 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
     }
 }
 
-// 164 of its cases fail (session 8: MakeHuman 79, ICT 85; 251 in session 7, before the lip
+// 162 of its cases fail (session 8: MakeHuman 77, ICT 85; 251 in session 7, before the lip
 // profiles by x, the fades sized to the range, the wider jaw split band and lower-lid fade). Causes, found by printing the flipped
 // triangles and the worst edges with their vertices' weights (session 7 and 8):
 // - the corner FAPs 6/7/53/54 move a corner 0.35-0.38 ES0 at 500 MW: at -500 both corners meet
@@ -376,7 +376,7 @@ TEST(FapGates, DISABLED_SpeechFramesOfJawAndLips) {
     }
 }
 
-// 20 of its 36 cases fail (session 8: MakeHuman 10, ICT 10; 22 in session 7), mostly at t = 1.5:
+// 19 of its 36 cases fail (session 8: MakeHuman 9, ICT 10; 22 in session 7), mostly at t = 1.5:
 // disgust's upper-lip raise (flips under the nose, 9.15), smile's corner pull with the cheek
 // (5.1/5.2), surprise's jaw at the corners (2.4/2.5), anger at 1.5 (4.1/4.2 and the lids), and
 // stretches of 2.5-3.4x. Anger and sad at t = 1 no longer fold the brows (the gate above).

@@ -153,6 +153,18 @@ void brows(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
         const double below =
             0.9 * (h.face(h.vertex(knots[1])).y - h.face(h.vertex(lid)).y) * c.head.frame.scale;
         const LineField f = line_field(h, line, allowed, std::max(above, below));
+        // The field ends at the lower lid's skin near the eye (brow_allowed). Where a raised
+        // brow's skin meets it, beside the outer corner, the weight must already be 0 there:
+        // MakeHuman's outer corner kept a fifth of FAP 36 next to skin with none, and the brows
+        // of expression_10fps.fap (240-320 ENS) stretched the edge between 2.58x.
+        std::vector<std::uint32_t> lid_skin;
+        for (std::size_t v = 0; v < h.n(); ++v) {
+            if (c.skin[v] != 0 && allowed[v] == 0 && sides.lower_lid[side][v] < 0.35 * c.es0) {
+                lid_skin.push_back(static_cast<std::uint32_t>(v));
+            }
+        }
+        const double lid_band = 0.15 * c.es0;
+        const auto from_lid = geodesic_distances(c.graph, lid_skin, c.skin, lid_band);
         // The squeezes (37/38) pull the two brows towards each other, so the skin between them
         // must go from the inner brow's motion to none at the midline. The midline band's
         // shares of one half each cancelled there while the skin beside it moved in full:
@@ -171,6 +183,9 @@ void brows(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
             double off = fall(f.d[v] / above);
             if (dy < 0.0) {
                 off *= fall(-dy * c.head.frame.scale / below);
+            }
+            if (from_lid[v] != unreachable) {
+                off *= smooth(from_lid[v] / lid_band);
             }
             const double share = left ? left_share(h.face(v).x) : 1.0 - left_share(h.face(v).x);
             const double s = line.arc[f.nearest[v]];
@@ -216,7 +231,7 @@ void lips(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
             {59, {0, 0, 0, 0, 1}}};
         const Line inner = h.trace(inner_knots, allowed);
         const Line outer = h.trace(outer_knots, allowed);
-        // Upper: stop short of the nose base; lower: the chin has FAP 18 of its own.
+        // Lower: the chin has FAP 18 of its own.
         // Beyond the corners (the cheek) both lips reach as far, so the skin beside the mouth
         // moves alike above and below the split.
         // The fades are sized to the range streams use (issue 14: ±500 MNS / MW, 0.13-0.38 ES0 of
