@@ -1,5 +1,6 @@
 // quadface import: writes a head asset (head.glb + head.json) from a third-party head.
 #include "cli.hpp"
+#include "import_mesh.hpp"
 
 #include "import.hpp"
 #include "quadface/appearance.hpp"
@@ -18,6 +19,9 @@ namespace {
 namespace fs = std::filesystem;
 
 int run_import(const Args& args) {
+    if (!args.positional().empty() && args.positional()[0] == "mesh") {
+        return run_import_mesh(args); // issue 21: any mesh assimp reads
+    }
     if (args.positional().size() != 1) {
         throw_usage("expected one head kind: 'makehuman' or 'ict'");
     }
@@ -99,9 +103,11 @@ int run_import(const Args& args) {
 
 const Registrar import_command{Command{
     "import",
-    "write a head asset (head.glb + head.json) from MakeHuman or ICT-FaceKit",
+    "write a head asset (head.glb + head.json) from MakeHuman, ICT-FaceKit or any mesh",
     "quadface import makehuman|ict -o DIR [--source PATH] [--fdp FILE] [--cache DIR] "
-    "[--skin light|medium|tan|dark] [--iris brown|hazel|blue|grey] [--identities]",
+    "[--skin light|medium|tan|dark] [--iris brown|hazel|blue|grey] [--identities]\n"
+    "       quadface import mesh FILE -o DIR --auto-fdp|--fdp FILE|--no-fdp [--up +y] "
+    "[--front +z] [--cm-per-unit S] [--views DIR]",
     {
         {"output", true, "head directory to write (head.glb, head.json)"},
         {"source", true,
@@ -117,6 +123,19 @@ const Registrar import_command{Command{
         {"identity-source", true,
          "the identity archive (default ../shared/heads/ict-facekit-identities.tar.xz)"},
         {"identity-components", true, "principal components kept (default 31, at most 31)"},
+        // issue 21: import mesh
+        {"auto-fdp", false, "mesh: find the feature points on renders (landmarks + template)"},
+        {"fdp-template", true,
+         "mesh: where the FDPs no landmark gives lie (default scenes/heads/fdp-template.json)"},
+        {"up", true, "mesh: the source axis that points up: +x -x +y -y +z -z (default +y)"},
+        {"front", true, "mesh: the source axis the face looks along (default +z)"},
+        {"cm-per-unit", true, "mesh: centimetres per source unit (default: the file's, or guessed)"},
+        {"neck-cut", true, "mesh: a body is cut this many cm below its top (default 24)"},
+        {"name", true, "mesh: the head's name (default the file's stem)"},
+        {"views", true, "mesh: write the --auto-fdp views with their landmarks here (PNG)"},
+        {"size", true, "mesh: render size of the --auto-fdp views in pixels (default 640)"},
+        {"device", true, "mesh: Vulkan device index or name for the --auto-fdp renders"},
+        {"backend", true, "mesh: deformation backend of the renders: auto, gpu or cpu"},
     },
     run_import}};
 

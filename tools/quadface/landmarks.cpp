@@ -4,6 +4,8 @@
 #include "photo_landmarks.hpp"
 #include "scene.hpp"
 
+#include "mesh.hpp"
+
 #include "quadface/atomic_file.hpp"
 #include "quadface/auto_fdp.hpp"
 #include "quadface/error.hpp"
@@ -139,7 +141,54 @@ int landmarks_of_head(const Args& args) {
     return 0;
 }
 
+// The template import mesh --auto-fdp places the FDPs no landmark gives from: the heads named
+// (hand-annotated), each rendered and detected as auto_fdps does.
+int write_fdp_template(const Args& args, const std::string& out) {
+    std::vector<HeadAsset> heads;
+    std::string list = args.get_or("head", "");
+    for (std::size_t start = 0; start <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', start), list.size());
+        if (comma > start) {
+            heads.push_back(load_head(list.substr(start, comma - start)));
+        }
+        start = comma + 1;
+    }
+    if (heads.empty()) {
+        throw_usage("--fdp-template needs --head DIR[,DIR...] (hand-annotated heads)");
+    }
+    LandmarkDetector detector;
+    AutoFdpOptions options;
+    options.renderer.device = args.get_or("device", "");
+    options.renderer.backend = scene_backend(args);
+    std::vector<AutoFdpResult> results;
+    for (const auto& head : heads) {
+        results.push_back(
+            on_device_flag(args, [&] { return auto_fdps(head, detector, head.name, options); }));
+    }
+    std::vector<const HeadAsset*> hp;
+    std::vector<const AutoFdpResult*> rp;
+    std::string names;
+    for (std::size_t i = 0; i < heads.size(); ++i) {
+        hp.push_back(&heads[i]);
+        rp.push_back(&results[i]);
+        names += (names.empty() ? "" : ", ") + heads[i].name;
+    }
+    write_file_atomically(out, import::make_fdp_template(
+                                   hp, rp, options.tile,
+                                   "the hand-made FDPs (scenes/heads/*/fdp.json) of " + names +
+                                       " against the landmarks on their grey front renders "
+                                       "(quadface landmarks --fdp-template OUT --head DIR,... "
+                                       "on the heads quadface import writes)"));
+    if (!args.has("quiet")) {
+        std::cerr << "FDP template of " << names << " -> " << out << "\n";
+    }
+    return 0;
+}
+
 int run_landmarks(const Args& args) {
+    if (const auto out = args.get("fdp-template")) {
+        return write_fdp_template(args, *out);
+    }
     const auto& inputs = args.positional();
     if (args.has("head")) {
         if (!inputs.empty()) {
@@ -166,7 +215,9 @@ const Registrar landmarks_command{Command{
      {"size", true, "render size of the head's views in pixels (default 640)"},
      {"look", true, "grey (default: clay, nothing painted from the head's own FDPs) or painted"},
      {"device", true, "Vulkan device index or name"},
-     {"backend", true, "deformation: auto (default: the gpu shaders), gpu or cpu"}},
+     {"backend", true, "deformation: auto (default: the gpu shaders), gpu or cpu"},
+     {"fdp-template", true,
+      "write the FDP template of the --head DIR[,DIR...] heads (import mesh --auto-fdp)"}},
     run_landmarks}};
 
 } // namespace

@@ -74,6 +74,17 @@ struct AutoFdpResult {
 /// −side_yaw), left (+side_yaw).
 std::vector<std::pair<std::string, double>> auto_fdp_views(const AutoFdpOptions& options);
 
+/// Where a pixel of a view lies on the head: the first drawn surface its ray meets (or, where
+/// the ray slips through a gap the render shows closed, the skin at the front around it), and
+/// the skin vertex nearest that point. nullopt when the ray meets nothing.
+struct PixelPlacement {
+    glm::dvec3 hit{0.0};
+    Part hit_part = Part::Skin;
+    std::uint32_t vertex = 0;
+};
+std::optional<PixelPlacement> place_pixel(const HeadMesh& mesh, const AutoFdpView& view, int tile,
+                                          glm::dvec2 pixel);
+
 /// Renders `head` (neutral) from every view, detects the landmarks, and places the FDPs
 /// they give: every one from the front view, except the jaw-bone corners 2.13 / 2.14, which come
 /// from the side view that faces them (in the front view they lie on the silhouette). A landmark's

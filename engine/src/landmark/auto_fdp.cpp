@@ -94,6 +94,74 @@ std::vector<std::pair<std::string, double>> auto_fdp_views(const AutoFdpOptions&
     return {{"front", 0.0}, {"right", -options.side_yaw}, {"left", options.side_yaw}};
 }
 
+std::optional<PixelPlacement> place_pixel(const HeadMesh& mesh, const AutoFdpView& view, int tile,
+                                          glm::dvec2 pixel_at) {
+    // Named copies, not a structured binding: clang 14 cannot capture those in the lambda.
+    const auto ray = pixel_ray(view.camera, tile, tile, pixel_at);
+    const glm::dvec3 origin = ray.first, direction = ray.second;
+    const auto hit = cast_ray(mesh, origin, direction, std::nullopt);
+    // Pixel size at depth t: t · 2 / (|fx| · width).
+    const double pixel = 2.0 / (std::abs(static_cast<double>(view.camera.fx)) * tile);
+    const auto near_ray = [&](std::uint32_t v, double& along) {
+        const glm::dvec3 to = glm::dvec3(mesh.positions[v]) - origin;
+        along = glm::dot(to, direction);
+        return glm::length(to - along * direction) / (along * pixel);
+    };
+    const auto is_skin = [&](std::uint32_t v) {
+        return mesh.parts.empty() || mesh.parts[v] == Part::Skin;
+    };
+    // The skin around the ray (within 3 pixels): the nearest of it to the camera is the
+    // surface the landmark was drawn on. A hit far behind it (or none) went through an
+    // opening the render shows closed at this size, e.g. the slit at a lip corner.
+    double front = std::numeric_limits<double>::max();
+    for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v) {
+        double along = 0.0;
+        if (is_skin(v) && near_ray(v, along) < 3.0 && along > 0.0) {
+            front = std::min(front, along);
+        }
+    }
+    if (!hit && front == std::numeric_limits<double>::max()) {
+        return std::nullopt;
+    }
+    PixelPlacement out;
+    constexpr double gap_pixels = 12.0;
+    const bool through_gap = !hit || hit->distance > front * (1.0 + gap_pixels * pixel);
+    if (through_gap) {
+        // The skin vertex nearest the ray among those at the front.
+        double best = std::numeric_limits<double>::max();
+        for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v) {
+            double along = 0.0;
+            if (!is_skin(v)) {
+                continue;
+            }
+            const double off = near_ray(v, along);
+            if (off < 3.0 && along <= front * (1.0 + gap_pixels * pixel) && off < best) {
+                best = off;
+                out.vertex = v;
+            }
+        }
+        out.hit = glm::dvec3(mesh.positions[out.vertex]);
+        out.hit_part = Part::Skin;
+        return out;
+    }
+    out.hit = hit->point;
+    const std::uint32_t first = mesh.indices[3 * hit->triangle];
+    out.hit_part = mesh.parts.empty() ? Part::Skin : mesh.parts[first];
+    double nearest = std::numeric_limits<double>::max();
+    for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v) {
+        if (!is_skin(v)) {
+            continue;
+        }
+        const glm::dvec3 d = glm::dvec3(mesh.positions[v]) - hit->point;
+        const double d2 = glm::dot(d, d);
+        if (d2 < nearest) {
+            nearest = d2;
+            out.vertex = v;
+        }
+    }
+    return out;
+}
+
 AutoFdpResult auto_fdps(const HeadAsset& head, LandmarkDetector& detector, std::string_view source,
                         const AutoFdpOptions& options) {
     RendererOptions renderer_options = options.renderer;
@@ -135,29 +203,8 @@ AutoFdpResult auto_fdps(const HeadAsset& head, LandmarkDetector& detector, std::
             continue;
         }
         const AutoFdpView& view = view_named(view_of_landmark(i));
-        // Named copies, not a structured binding: clang 14 cannot capture those in the lambda.
-        const auto ray = pixel_ray(view.camera, options.tile, options.tile, view.face.points[i]);
-        const glm::dvec3 origin = ray.first, direction = ray.second;
-        const auto hit = cast_ray(head.mesh, origin, direction, std::nullopt);
-        // Pixel size at depth t: t · 2 / (|fx| · width).
-        const double pixel = 2.0 / (std::abs(static_cast<double>(view.camera.fx)) * options.tile);
-        const auto near_ray = [&](std::uint32_t v, double& along) {
-            const glm::dvec3 to = glm::dvec3(head.mesh.positions[v]) - origin;
-            along = glm::dot(to, direction);
-            return glm::length(to - along * direction) / (along * pixel);
-        };
-        // The skin around the ray (within 3 pixels): the nearest of it to the camera is the
-        // surface the landmark was drawn on. A hit far behind it (or none) went through an
-        // opening the render shows closed at this size, e.g. the slit at a lip corner.
-        double front = std::numeric_limits<double>::max();
-        for (std::uint32_t v = 0; v < head.mesh.vertex_count(); ++v) {
-            double along = 0.0;
-            if ((head.mesh.parts.empty() || head.mesh.parts[v] == Part::Skin) &&
-                near_ray(v, along) < 3.0 && along > 0.0) {
-                front = std::min(front, along);
-            }
-        }
-        if (!hit && front == std::numeric_limits<double>::max()) {
+        const auto placed = place_pixel(head.mesh, view, options.tile, view.face.points[i]);
+        if (!placed) {
             throw_input(std::string(source) + ": landmark " + std::to_string(i) + " (" +
                         info.fdp->to_string() + ") of the " + view.name +
                         " view lies on no surface of the head");
@@ -166,42 +213,9 @@ AutoFdpResult auto_fdps(const HeadAsset& head, LandmarkDetector& detector, std::
         point.id = *info.fdp;
         point.landmark = i;
         point.view = view.name;
-        constexpr double gap_pixels = 12.0;
-        const bool through_gap = !hit || hit->distance > front * (1.0 + gap_pixels * pixel);
-        if (through_gap) {
-            // The skin vertex nearest the ray among those at the front.
-            double best = std::numeric_limits<double>::max();
-            for (std::uint32_t v = 0; v < head.mesh.vertex_count(); ++v) {
-                double along = 0.0;
-                if (!head.mesh.parts.empty() && head.mesh.parts[v] != Part::Skin) {
-                    continue;
-                }
-                const double off = near_ray(v, along);
-                if (off < 3.0 && along <= front * (1.0 + gap_pixels * pixel) && off < best) {
-                    best = off;
-                    point.vertex = v;
-                }
-            }
-            point.hit = glm::dvec3(head.mesh.positions[point.vertex]);
-            point.hit_part = Part::Skin;
-            result.points.push_back(point);
-            continue;
-        }
-        point.hit = hit->point;
-        const std::uint32_t first = head.mesh.indices[3 * hit->triangle];
-        point.hit_part = head.mesh.parts.empty() ? Part::Skin : head.mesh.parts[first];
-        double nearest = std::numeric_limits<double>::max();
-        for (std::uint32_t v = 0; v < head.mesh.vertex_count(); ++v) {
-            if (!head.mesh.parts.empty() && head.mesh.parts[v] != Part::Skin) {
-                continue;
-            }
-            const glm::dvec3 d = glm::dvec3(head.mesh.positions[v]) - hit->point;
-            const double d2 = glm::dot(d, d);
-            if (d2 < nearest) {
-                nearest = d2;
-                point.vertex = v;
-            }
-        }
+        point.hit = placed->hit;
+        point.hit_part = placed->hit_part;
+        point.vertex = placed->vertex;
         result.points.push_back(point);
     }
     return result;
