@@ -86,6 +86,15 @@ struct PlacedFdps {
 PlacedFdps place_fdps(const HeadAsset& head, const AutoFdpResult& landmarks,
                       const FdpTemplate& fdp_template, int tile, std::string_view source);
 
+/// import mesh --auto-fdp: the landmark FDPs and the template's on `imported` (auto_fdps, then
+/// place_fdps); with the mouth known, the pieces behind it become teeth (whose FDPs are then
+/// placed on them), and a head with nothing inside its mouth gets add_inner_mouth's. Sets the
+/// head's fdp_vertex and provenance; `views` receives the renders. Throws Error(Input) naming
+/// `source` (and the view that showed no face).
+PlacedFdps annotate_mesh(MeshImport& imported, LandmarkDetector& detector,
+                         const FdpTemplate& fdp_template, const AutoFdpOptions& options,
+                         std::string_view source, AutoFdpResult* views = nullptr);
+
 /// The landmark frame of a detected face (see FdpTemplatePoint): image pixel -> (u, v) and back.
 struct LandmarkFrame {
     glm::dvec2 origin{0.0};

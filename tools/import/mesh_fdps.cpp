@@ -3,6 +3,8 @@
 // cast onto the mesh (or, for the eyes and teeth, found on those parts' geometry).
 #include "mesh.hpp"
 
+#include "import.hpp"
+
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
 #include "quadface/landmarks.hpp"
@@ -131,6 +133,29 @@ std::optional<std::uint32_t> teeth_point(const HeadMesh& mesh, FdpId id, double 
 }
 
 } // namespace
+
+PlacedFdps annotate_mesh(MeshImport& imported, LandmarkDetector& detector,
+                         const FdpTemplate& fdp_template, const AutoFdpOptions& options,
+                         std::string_view source, AutoFdpResult* views) {
+    HeadAsset& head = imported.head;
+    AutoFdpResult result = auto_fdps(head, detector, source, options);
+    PlacedFdps placed = place_fdps(head, result, fdp_template, options.tile, source);
+    head.fdp_vertex = placed.fdp_vertex;
+    if (label_mouth_parts(imported)) {
+        placed = place_fdps(head, result, fdp_template, options.tile, source);
+        head.fdp_vertex = placed.fdp_vertex;
+    }
+    if (!has_mouth_inside(imported)) {
+        add_inner_mouth(head);
+    }
+    head.provenance["fdp"] = "automatic (import mesh --auto-fdp): 33 from the 68 landmarks on "
+                             "renders from the front and at +-30 degrees, the rest from " +
+                             std::filesystem::path(fdp_template.source).filename().string();
+    if (views != nullptr) {
+        *views = std::move(result);
+    }
+    return placed;
+}
 
 glm::dvec2 LandmarkFrame::to_uv(glm::dvec2 pixel) const {
     const glm::dmat2 m(x_axis, y_axis);

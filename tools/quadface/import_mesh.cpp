@@ -22,11 +22,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The landmark FDPs, then the rest from the template; with the mouth known, pieces behind it are
-// the teeth (and their FDPs are placed on them), or the head gets the importer's inner mouth.
 std::map<FdpId, std::string> auto_annotate(import::MeshImport& imported, const Args& args,
                                            const std::string& file) {
-    HeadAsset& head = imported.head;
     LandmarkDetector detector;
     AutoFdpOptions options;
     options.renderer.device = args.get_or("device", "");
@@ -34,17 +31,10 @@ std::map<FdpId, std::string> auto_annotate(import::MeshImport& imported, const A
     options.tile = static_cast<int>(args.get_int("size", options.tile, 256, 2048));
     const auto fdp_template = import::read_fdp_template(
         args.get_or("fdp-template", data_dir() + "/heads/fdp-template.json"));
-    const AutoFdpResult result =
-        on_device_flag(args, [&] { return auto_fdps(head, detector, file, options); });
-    auto placed = import::place_fdps(head, result, fdp_template, options.tile, file);
-    head.fdp_vertex = placed.fdp_vertex;
-    if (import::label_mouth_parts(imported)) {
-        placed = import::place_fdps(head, result, fdp_template, options.tile, file);
-        head.fdp_vertex = placed.fdp_vertex;
-    }
-    if (!import::has_mouth_inside(imported)) {
-        import::add_inner_mouth(head);
-    }
+    AutoFdpResult result;
+    const auto placed = on_device_flag(args, [&] {
+        return import::annotate_mesh(imported, detector, fdp_template, options, file, &result);
+    });
     if (const auto views = args.get("views")) {
         fs::create_directories(*views);
         for (const auto& view : result.views) {
@@ -53,9 +43,6 @@ std::map<FdpId, std::string> auto_annotate(import::MeshImport& imported, const A
             write_image(fs::path(*views) / (view.name + ".png"), marked);
         }
     }
-    head.provenance["fdp"] = "automatic (import mesh --auto-fdp): 33 from the 68 landmarks on "
-                             "renders from the front and at +-30 degrees, the rest from " +
-                             fs::path(fdp_template.source).filename().string();
     return placed.how;
 }
 
