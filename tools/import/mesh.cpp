@@ -397,6 +397,7 @@ MeshImport import_mesh(const fs::path& source, const MeshImportOptions& options)
     }
     const glm::dvec3 size = extent_of(soup.positions, lo, hi);
     const glm::dvec3 centre = 0.5 * (lo + hi);
+    out.centre = centre;
     for (auto& p : soup.positions) {
         p -= centre;
     }

@@ -39,6 +39,8 @@ struct MeshImport {
     double cm_per_unit = 1.0;
     std::string unit_reason; ///< how the unit was chosen (for provenance and --json)
     bool body_cut = false;
+    /// Model space = the source turned into y up / +z front, times cm_per_unit, minus this.
+    glm::dvec3 centre{0.0};
 };
 
 /// Reads the mesh, welds it by position, turns it into model space and labels each connected

@@ -1,0 +1,226 @@
+// Issue 21: quadface import mesh --auto-fdp on the two hand-annotated heads read as plain meshes
+// (ICT-FaceKit's OBJ, MakeHuman's Collada) and on a glTF the project writes itself: the FDPs it
+// places against the hand-made ones, the six expressions on the auto-annotated heads, and the
+// conformity table against the hand-annotated heads'.
+#include "unit/head_fixture.hpp"
+
+#include "mesh.hpp"
+#include "quadface/conformity.hpp"
+#include "quadface/error.hpp"
+#include "quadface/face_landmarks.hpp"
+#include "quadface/landmarks.hpp"
+#include "quadface/renderer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <glm/geometric.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <random>
+
+namespace quadface {
+
+LandmarkDetector& shared_landmark_detector(); // auto_fdp_test.cpp: loaded once per process
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Where the landmark FDPs miss the 0.1 ES0 bar on these heads (docs/photos.md lists every
+// point): the bound is the worse of the two heads' misses with a margin, as auto_fdp_test.cpp's.
+double landmark_bound(FdpId id) {
+    static const std::map<FdpId, double> bounds{
+        {{2, 13}, 0.75}, {{2, 14}, 0.75}, {{2, 1}, 0.25},  {{4, 6}, 0.25}, {{4, 5}, 0.22},
+        {{4, 1}, 0.17},  {{4, 2}, 0.17},  {{9, 1}, 0.2},   {{9, 2}, 0.2},  {{3, 8}, 0.15},
+        {{3, 11}, 0.14}, {{8, 7}, 0.18},  {{8, 8}, 0.18},  {{8, 2}, 0.15},
+    };
+    const auto found = bounds.find(id);
+    return found == bounds.end() ? 0.1 : found->second;
+}
+// The template's points: in-sample on these heads (the template is their mean), at most 0.21
+// ES0 measured (the teeth points); docs/photos.md has the leave-one-out figures.
+constexpr double template_bound = 0.25;
+
+struct Annotated {
+    import::MeshImport imported;
+    import::PlacedFdps placed;
+};
+
+Annotated annotate(const fs::path& file) {
+    Annotated a{import::import_mesh(file, {}), {}};
+    const auto fdp_template =
+        import::read_fdp_template(test::source_dir() + "/scenes/heads/fdp-template.json");
+    a.placed = import::annotate_mesh(a.imported, shared_landmark_detector(), fdp_template, {},
+                                     file.string());
+    derive_head_data(a.imported.head, file.string());
+    return a;
+}
+
+glm::dvec3 eye_mean(const HeadAsset& head) {
+    glm::dvec3 sum(0.0);
+    double n = 0.0;
+    for (std::size_t v = 0; v < head.mesh.vertex_count(); ++v) {
+        if (head.mesh.parts[v] == Part::EyeLeft || head.mesh.parts[v] == Part::EyeRight) {
+            sum += glm::dvec3(head.mesh.positions[v]);
+            n += 1.0;
+        }
+    }
+    return sum / n;
+}
+
+// Every FDP against the hand-made head's; `shift` takes the imported head's model space to the
+// hand-made head's.
+void expect_fdps_near(const Annotated& a, const HeadAsset& given, glm::dvec3 shift,
+                      const char* what) {
+    const HeadAsset& head = a.imported.head;
+    ASSERT_EQ(head.fdp_vertex.size(), required_fdps().size()) << what;
+    const double es0 = given.fapu.es0;
+    std::size_t within = 0;
+    for (const FdpId id : required_fdps()) {
+        const glm::dvec3 found = glm::dvec3(head.mesh.positions.at(head.fdp_vertex.at(id))) + shift;
+        const glm::dvec3 hand(given.mesh.positions.at(given.fdp_vertex.at(id)));
+        const double error = glm::length(found - hand) / es0;
+        const std::string how = a.placed.how.at(id);
+        const bool landmark = how.rfind("landmark", 0) == 0;
+        within += error <= 0.1 ? 1 : 0;
+        EXPECT_LE(error, landmark ? landmark_bound(id) : template_bound)
+            << what << " FDP " << id.to_string() << " (" << how << ")";
+    }
+    std::printf("%s: %zu of %zu FDPs within 0.1 ES0\n", what, within, required_fdps().size());
+    // The units and the face frame: the imported head is the hand-made one's size.
+    EXPECT_NEAR(head.fapu.es0, es0, 0.02 * es0) << what;
+}
+
+// The six expressions of scenes/fdt: the Fig. 3 rules decide as on the hand-annotated head,
+// except rules that head decides by a hair (the feature points differ by up to 0.1-0.2 ES0, and
+// the region weights under them with them): measured, 3 of 57 rules flip on ICT (sad's outer
+// brows at 0.009 ES0, smile's 2.3y at 0.059) and 6 on MakeHuman (at most 0.019 ES0). Each
+// expression renders as a change of the face.
+void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, const char* what) {
+    const NeutralFace auto_face = make_neutral_face(head), hand_face = make_neutral_face(given);
+    std::vector<HeadInstance> instances(1);
+    std::size_t rules = 0, flips = 0, passed_auto = 0, passed_hand = 0;
+    for (const char* name : {"smile", "sad", "fear", "surprise", "anger", "disgust"}) {
+        const Fdt fdt = read_fdt_file(test::source_dir() + "/scenes/fdt/" + name + ".json").at(0);
+        const ConformityReport mine = check_conformity(fdt, auto_face);
+        const ConformityReport theirs = check_conformity(fdt, hand_face);
+        ASSERT_EQ(mine.results.size(), theirs.results.size()) << what << " " << name;
+        for (std::size_t r = 0; r < mine.results.size(); ++r) {
+            const auto& m = mine.results[r];
+            const auto& t = theirs.results[r];
+            ++rules;
+            passed_auto += m.status != RuleStatus::Fail ? 1 : 0;
+            passed_hand += t.status != RuleStatus::Fail ? 1 : 0;
+            if (m.status != t.status) {
+                ++flips;
+                std::printf("%s %s: %s moved %.4f ES0 (hand-made head %.4f)\n", what, name,
+                            m.rule.text().c_str(), m.displacement, t.displacement);
+                EXPECT_LT(std::abs(t.displacement), 0.065)
+                    << what << " " << name << ": " << m.rule.text() << " flipped";
+            }
+        }
+        HeadInstance instance;
+        instance.fdt = fdt;
+        instances.push_back(instance);
+    }
+    std::printf("%s: conformity %zu of %zu rules pass (hand-made head %zu), %zu decide "
+                "differently\n",
+                what, passed_auto, rules, passed_hand, flips);
+    EXPECT_LE(flips, 6u) << what;
+    RendererOptions options;
+    Renderer renderer(head, options);
+    const FrameLayout layout{128, 128, 7};
+    const ImageRGBA8 image = renderer.render(instances, layout);
+    for (std::size_t k = 1; k < instances.size(); ++k) {
+        std::size_t changed = 0, face = 0;
+        for (std::uint32_t y = 0; y < 128; ++y) {
+            for (std::uint32_t x = 0; x < 128; ++x) {
+                const auto at = [&](std::size_t tile, int c) {
+                    return static_cast<int>(
+                        image.pixels[4 * (y * static_cast<std::size_t>(image.width) + tile * 128 + x) + static_cast<std::size_t>(c)]);
+                };
+                int diff = 0;
+                for (int c = 0; c < 3; ++c) {
+                    diff = std::max(diff, std::abs(at(k, c) - at(0, c)));
+                }
+                changed += diff > 24 ? 1 : 0;
+                face += 1;
+            }
+        }
+        // At least 1% of the tile (the face is about a third of it) visibly moved.
+        EXPECT_GT(changed, face / 100) << what << " expression " << k << " looks neutral";
+    }
+}
+
+fs::path scratch(const std::string& what) {
+    std::random_device rd;
+    const fs::path dir = fs::temp_directory_path() / ("quadface-import-mesh-" + what + "-" +
+                                                      std::to_string(rd()));
+    fs::create_directories(dir);
+    return dir;
+}
+
+TEST(ImportMesh, IctObjAutoFdpsLandOnTheHandMadeOnes) {
+    const HeadAsset* ict = test::ict_head();
+    ASSERT_NE(ict, nullptr) << "../shared/heads/ict-facekit-light.tar.xz is missing";
+    const fs::path cache = scratch("ict");
+    const auto model =
+        import::locate_ict_model(test::shared_dir() / "heads" / "ict-facekit-light.tar.xz", cache);
+    Annotated a = annotate(model.dir / "generic_neutral_mesh.obj");
+    fs::remove_all(cache);
+    const auto& parts = a.imported.head.mesh.parts;
+    for (const Part p : {Part::EyeLeft, Part::EyeRight, Part::Teeth, Part::TeethLower,
+                         Part::MouthSocket, Part::Eyelashes, Part::Hidden}) {
+        EXPECT_NE(std::find(parts.begin(), parts.end(), p), parts.end())
+            << "no " << part_name(p) << " found by connectivity";
+    }
+    // ICT is in centimetres with y up and +z front already: only the centring moved it.
+    expect_fdps_near(a, *ict, a.imported.centre, "ict obj");
+    expect_expressions_as_on(a.imported.head, *ict, "ict obj");
+}
+
+TEST(ImportMesh, MakeHumanColladaBodyIsCutAndAnnotated) {
+    const HeadAsset& mh = test::makehuman_head();
+    Annotated a = annotate(import::makehuman_default_source);
+    EXPECT_TRUE(a.imported.body_cut);
+    EXPECT_DOUBLE_EQ(a.imported.cm_per_unit, 100.0); // a 1.66-unit body: metres
+    // The eyeballs are the same mesh in both heads.
+    expect_fdps_near(a, mh, eye_mean(mh) - eye_mean(a.imported.head), "makehuman collada");
+    expect_expressions_as_on(a.imported.head, mh, "makehuman collada");
+}
+
+TEST(ImportMesh, AGltfTheProjectWroteComesBack) {
+    const HeadAsset& mh = test::makehuman_head();
+    const fs::path dir = scratch("gltf");
+    save_head(mh, dir.string());
+    Annotated a = annotate(dir / "head.glb");
+    fs::remove_all(dir);
+    // Its own teeth (add_inner_mouth's, written into the glb) are found as pieces behind the
+    // mouth, so it gets no second set.
+    const auto& parts = a.imported.head.mesh.parts;
+    EXPECT_EQ(std::count(parts.begin(), parts.end(), Part::Teeth),
+              std::count(mh.mesh.parts.begin(), mh.mesh.parts.end(), Part::Teeth));
+    expect_fdps_near(a, mh, a.imported.centre, "project glb");
+}
+
+TEST(ImportMesh, AMeshWithNoFaceNamesTheFileAndTheView) {
+    const std::string box = "/usr/share/assimp/models/OBJ/box.obj";
+    import::MeshImport imported = import::import_mesh(box, {});
+    const auto fdp_template =
+        import::read_fdp_template(test::source_dir() + "/scenes/heads/fdp-template.json");
+    try {
+        import::annotate_mesh(imported, shared_landmark_detector(), fdp_template, {}, box);
+        FAIL() << "a box got feature points";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::Input);
+        const std::string what = e.what();
+        EXPECT_NE(what.find(box), std::string::npos) << what;
+        EXPECT_NE(what.find("front view"), std::string::npos) << what;
+    }
+}
+
+} // namespace
+
+} // namespace quadface
