@@ -608,6 +608,17 @@ std::vector<Case> catalogue() {
          {"pairs"}},
         {"FitPhotosNotAnImage", {{"n.jpg", "x"}, {"e.jpg", "y"}},
          "fit --photos n.jpg e.jpg -o out.json", 2, {"n.jpg", "not an image"}},
+        // -- import mesh (issue 21; tests/landmarks/import_mesh_test.cpp has the heads) --
+        {"ImportMeshNoFile", {}, "import mesh nowhere.obj -o h --auto-fdp", 2,
+         {"nowhere.obj", "no such mesh file"}},
+        {"ImportMeshNotAMesh", {{"m.obj", "this is not a mesh\n"}}, "import mesh m.obj -o h --auto-fdp",
+         2, {"m.obj"}},
+        {"ImportMeshNoWay", {{"m.obj", "v 0 0 0\n"}}, "import mesh m.obj -o h", 2,
+         {"--fdp FILE, --auto-fdp or --no-fdp"}},
+        {"ImportMeshBadAxis", {{"m.obj", "v 0 0 0\n"}}, "import mesh m.obj -o h --no-fdp --up y", 2,
+         {"--up", "+x -x +y -y +z -z"}},
+        {"ImportMeshNoFace", {}, "import mesh /usr/share/assimp/models/OBJ/box.obj -o h --auto-fdp",
+         2, {"box.obj", "no face found in the front view"}},
     };
 }
 
