@@ -75,10 +75,14 @@ glm::dvec3 eye_mean(const HeadAsset& head) {
 void expect_fdps_near(const Annotated& a, const HeadAsset& given, glm::dvec3 shift,
                       const char* what) {
     const HeadAsset& head = a.imported.head;
-    ASSERT_EQ(head.fdp_vertex.size(), required_fdps().size()) << what;
+    // The hand-annotated heads have ears, so the template carries 10.1-10.10 too.
+    ASSERT_TRUE(head.has_ears) << what;
+    std::vector<FdpId> ids(required_fdps().begin(), required_fdps().end());
+    ids.insert(ids.end(), ear_fdps().begin(), ear_fdps().end());
+    ASSERT_EQ(head.fdp_vertex.size(), ids.size()) << what;
     const double es0 = given.fapu.es0;
     std::size_t within = 0;
-    for (const FdpId id : required_fdps()) {
+    for (const FdpId id : ids) {
         const glm::dvec3 found = glm::dvec3(head.mesh.positions.at(head.fdp_vertex.at(id))) + shift;
         const glm::dvec3 hand(given.mesh.positions.at(given.fdp_vertex.at(id)));
         const double error = glm::length(found - hand) / es0;
@@ -88,7 +92,7 @@ void expect_fdps_near(const Annotated& a, const HeadAsset& given, glm::dvec3 shi
         EXPECT_LE(error, landmark ? landmark_bound(id) : template_bound)
             << what << " FDP " << id.to_string() << " (" << how << ")";
     }
-    std::printf("%s: %zu of %zu FDPs within 0.1 ES0\n", what, within, required_fdps().size());
+    std::printf("%s: %zu of %zu FDPs within 0.1 ES0\n", what, within, ids.size());
     // The units and the face frame: the imported head is the hand-made one's size.
     EXPECT_NEAR(head.fapu.es0, es0, 0.02 * es0) << what;
 }

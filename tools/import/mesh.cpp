@@ -360,6 +360,50 @@ void label_parts(std::vector<MeshComponent>& components, double head_height,
     }
 }
 
+// The skin pieces welded to each other where they meet (a face and a back of the head exported as
+// two meshes share a seam; left apart, the region weights and lip splits, found over the skin's
+// edges, differ on the two sides and an expression opens the seam at the temples). Vertices
+// that only duplicated another go; the pieces' vertex lists follow.
+void weld_skin(Soup& soup, std::vector<MeshComponent>& components) {
+    std::vector<bool> skin(soup.positions.size(), false);
+    for (const auto& c : components) {
+        for (auto v : c.vertices) {
+            skin[v] = c.part == Part::Skin;
+        }
+    }
+    std::map<std::tuple<double, double, double>, std::uint32_t> first;
+    std::vector<std::uint32_t> target(soup.positions.size());
+    for (std::uint32_t v = 0; v < soup.positions.size(); ++v) {
+        target[v] = v;
+        if (skin[v]) {
+            const auto& p = soup.positions[v];
+            target[v] = first.emplace(std::make_tuple(p.x, p.y, p.z), v).first->second;
+        }
+    }
+    std::vector<std::uint32_t> index(soup.positions.size(), UINT32_MAX);
+    Soup out;
+    for (std::uint32_t v = 0; v < soup.positions.size(); ++v) {
+        if (target[v] == v) {
+            index[v] = static_cast<std::uint32_t>(out.positions.size());
+            out.positions.push_back(soup.positions[v]);
+            out.uvs.push_back(soup.uvs[v]);
+        }
+    }
+    for (auto v : soup.indices) {
+        out.indices.push_back(index[target[v]]);
+    }
+    for (auto& c : components) {
+        std::vector<std::uint32_t> kept;
+        for (auto v : c.vertices) {
+            if (target[v] == v) {
+                kept.push_back(index[v]);
+            }
+        }
+        c.vertices = std::move(kept);
+    }
+    soup = std::move(out);
+}
+
 } // namespace
 
 MeshImport import_mesh(const fs::path& source, const MeshImportOptions& options) {
@@ -403,6 +447,7 @@ MeshImport import_mesh(const fs::path& source, const MeshImportOptions& options)
     }
     out.components = components_of(soup);
     label_parts(out.components, size.y, soup);
+    weld_skin(soup, out.components);
 
     HeadAsset& head = out.head;
     head.name = source.stem().string();

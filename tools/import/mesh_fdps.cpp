@@ -15,6 +15,7 @@
 #include <glm/matrix.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -35,8 +36,8 @@ FdpTemplatePoint::Kind kind_of(FdpId id) {
     if (id.group == 9 && id.index >= 8 && id.index <= 11) {
         return K::Teeth;
     }
-    if (id.group == 7) {
-        return K::Nearest;
+    if (id.group == 7 || id.group == 10) {
+        return K::Nearest; // inside the head, or the ears: seen edge-on from the front
     }
     return K::FrontSurface;
 }
@@ -148,6 +149,10 @@ PlacedFdps annotate_mesh(MeshImport& imported, LandmarkDetector& detector,
     if (!has_mouth_inside(imported)) {
         add_inner_mouth(head);
     }
+    // The ears bound the cheek and forehead regions at the sides: without them the quadratic
+    // maps reach the temples and bulge them.
+    head.has_ears = std::all_of(ear_fdps().begin(), ear_fdps().end(),
+                                [&](FdpId id) { return head.fdp_vertex.count(id) != 0; });
     head.provenance["fdp"] = "automatic (import mesh --auto-fdp): 33 from the 68 landmarks on "
                              "renders from the front and at +-30 degrees, the rest from " +
                              std::filesystem::path(fdp_template.source).filename().string();
@@ -311,7 +316,11 @@ std::string make_fdp_template(const std::vector<const HeadAsset*>& heads,
         for (const auto& p : results[h]->points) {
             given.insert(p.id);
         }
-        for (const FdpId id : required_fdps()) {
+        std::vector<FdpId> ids(required_fdps().begin(), required_fdps().end());
+        if (head.has_ears) {
+            ids.insert(ids.end(), ear_fdps().begin(), ear_fdps().end());
+        }
+        for (const FdpId id : ids) {
             if (given.count(id) != 0) {
                 continue;
             }
