@@ -32,9 +32,9 @@ namespace fs = std::filesystem;
 // point): the bound is the worse of the two heads' misses with a margin, as auto_fdp_test.cpp's.
 double landmark_bound(FdpId id) {
     static const std::map<FdpId, double> bounds{
-        {{2, 13}, 0.75}, {{2, 14}, 0.75}, {{2, 1}, 0.25},  {{4, 6}, 0.25}, {{4, 5}, 0.22},
-        {{4, 1}, 0.17},  {{4, 2}, 0.17},  {{9, 1}, 0.2},   {{9, 2}, 0.2},  {{3, 8}, 0.15},
-        {{3, 11}, 0.14}, {{8, 7}, 0.18},  {{8, 8}, 0.18},  {{8, 2}, 0.15},
+        {{2, 13}, 0.75}, {{2, 14}, 0.75}, {{2, 1}, 0.25}, {{4, 6}, 0.25}, {{4, 5}, 0.22},
+        {{4, 1}, 0.17},  {{4, 2}, 0.17},  {{9, 1}, 0.2},  {{9, 2}, 0.2},  {{3, 8}, 0.15},
+        {{3, 11}, 0.14}, {{8, 7}, 0.18},  {{8, 8}, 0.18}, {{8, 2}, 0.15},
     };
     const auto found = bounds.find(id);
     return found == bounds.end() ? 0.1 : found->second;
@@ -143,7 +143,9 @@ void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, con
             for (std::uint32_t x = 0; x < 128; ++x) {
                 const auto at = [&](std::size_t tile, int c) {
                     return static_cast<int>(
-                        image.pixels[4 * (y * static_cast<std::size_t>(image.width) + tile * 128 + x) + static_cast<std::size_t>(c)]);
+                        image.pixels[4 * (y * static_cast<std::size_t>(image.width) + tile * 128 +
+                                          x) +
+                                     static_cast<std::size_t>(c)]);
                 };
                 int diff = 0;
                 for (int c = 0; c < 3; ++c) {
@@ -160,8 +162,8 @@ void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, con
 
 fs::path scratch(const std::string& what) {
     std::random_device rd;
-    const fs::path dir = fs::temp_directory_path() / ("quadface-import-mesh-" + what + "-" +
-                                                      std::to_string(rd()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("quadface-import-mesh-" + what + "-" + std::to_string(rd()));
     fs::create_directories(dir);
     return dir;
 }
@@ -179,6 +181,13 @@ TEST(ImportMesh, IctObjAutoFdpsLandOnTheHandMadeOnes) {
                          Part::MouthSocket, Part::Eyelashes, Part::Hidden}) {
         EXPECT_NE(std::find(parts.begin(), parts.end(), p), parts.end())
             << "no " << part_name(p) << " found by connectivity";
+    }
+    // Its 32 single teeth are found as ICT-FaceKit's README ranges have them (upper 2208
+    // vertices, lower 2204), none taken for a tongue.
+    for (const Part p : {Part::Teeth, Part::TeethLower}) {
+        EXPECT_EQ(std::count(parts.begin(), parts.end(), p),
+                  std::count(ict->mesh.parts.begin(), ict->mesh.parts.end(), p))
+            << part_name(p);
     }
     // ICT is in centimetres with y up and +z front already: only the centring moved it.
     expect_fdps_near(a, *ict, a.imported.centre, "ict obj");

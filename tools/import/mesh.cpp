@@ -33,10 +33,14 @@ glm::dvec3 parse_axis(const std::string& text, const char* flag) {
     if (text.size() == 2 && (text[0] == '+' || text[0] == '-')) {
         const double s = text[0] == '+' ? 1.0 : -1.0;
         switch (text[1]) {
-        case 'x': return {s, 0.0, 0.0};
-        case 'y': return {0.0, s, 0.0};
-        case 'z': return {0.0, 0.0, s};
-        default: break;
+        case 'x':
+            return {s, 0.0, 0.0};
+        case 'y':
+            return {0.0, s, 0.0};
+        case 'z':
+            return {0.0, 0.0, s};
+        default:
+            break;
         }
     }
     throw_usage(std::string("--") + flag + ": '" + text + "' is not one of +x -x +y -y +z -z");
@@ -57,9 +61,9 @@ Soup read_soup(const fs::path& source, double& file_cm_per_unit) {
         throw_input(source.string() + ": no such mesh file");
     }
     Assimp::Importer importer;
-    const aiScene* scene = importer.ReadFile(
-        source.string(), aiProcess_Triangulate | aiProcess_PreTransformVertices |
-                             aiProcess_SortByPType | aiProcess_FindInvalidData);
+    const aiScene* scene =
+        importer.ReadFile(source.string(), aiProcess_Triangulate | aiProcess_PreTransformVertices |
+                                               aiProcess_SortByPType | aiProcess_FindInvalidData);
     if (scene == nullptr) {
         throw_input(source.string() + ": cannot read the mesh (" +
                     std::string(importer.GetErrorString()) + ")");
@@ -89,7 +93,8 @@ Soup read_soup(const fs::path& source, double& file_cm_per_unit) {
             if (inserted) {
                 soup.positions.emplace_back(p.x, p.y, p.z);
                 soup.uvs.emplace_back(mesh.HasTextureCoords(0) ? mesh.mTextureCoords[0][i].x : 0.0f,
-                                      mesh.HasTextureCoords(0) ? mesh.mTextureCoords[0][i].y : 0.0f);
+                                      mesh.HasTextureCoords(0) ? mesh.mTextureCoords[0][i].y
+                                                               : 0.0f);
             }
             remap[i] = it->second;
         }
@@ -146,7 +151,8 @@ double guess_cm_per_unit(glm::dvec3 extent, std::string& reason) {
 void cut_below(Soup& soup, double cut) {
     std::vector<std::uint32_t> kept;
     for (std::size_t t = 0; t + 2 < soup.indices.size(); t += 3) {
-        if (soup.positions[soup.indices[t]].y >= cut && soup.positions[soup.indices[t + 1]].y >= cut &&
+        if (soup.positions[soup.indices[t]].y >= cut &&
+            soup.positions[soup.indices[t + 1]].y >= cut &&
             soup.positions[soup.indices[t + 2]].y >= cut) {
             kept.insert(kept.end(), soup.indices.begin() + static_cast<std::ptrdiff_t>(t),
                         soup.indices.begin() + static_cast<std::ptrdiff_t>(t + 3));
@@ -248,8 +254,7 @@ bool eye_like(const MeshComponent& c, double head_height) {
     return c.sphericity <= eye_sphericity_max && r >= eye_radius_min && r <= eye_radius_max;
 }
 
-void label_parts(std::vector<MeshComponent>& components, double head_height,
-                 const Soup& soup) {
+void label_parts(std::vector<MeshComponent>& components, double head_height, const Soup& soup) {
     // The largest piece is the skin.
     components.front().part = Part::Skin;
     // Eyeballs: the best mirrored pair of near-spheres of an eyeball's size; an eyeball may come
@@ -475,8 +480,8 @@ MeshImport import_mesh(const fs::path& source, const MeshImportOptions& options)
     compute_normals(mesh);
     head.provenance["source"] = source.string();
     head.provenance["source_sha256"] = sha256_file(source);
-    head.provenance["units"] = "cm: " + std::to_string(out.cm_per_unit) + " per source unit, " +
-                               out.unit_reason;
+    head.provenance["units"] =
+        "cm: " + std::to_string(out.cm_per_unit) + " per source unit, " + out.unit_reason;
     head.provenance["axes"] = "source up " + options.up + ", front " + options.front;
     if (out.body_cut) {
         head.provenance["neck_cut"] =
@@ -491,8 +496,8 @@ MeshImport import_mesh(const fs::path& source, const MeshImportOptions& options)
 bool label_mouth_parts(MeshImport& imported) {
     HeadAsset& head = imported.head;
     auto pos = [&](int g, int i) {
-        return glm::dvec3(head.mesh.positions.at(head.fdp_vertex.at(
-            FdpId{static_cast<std::uint8_t>(g), static_cast<std::uint8_t>(i)})));
+        return glm::dvec3(head.mesh.positions.at(
+            head.fdp_vertex.at(FdpId{static_cast<std::uint8_t>(g), static_cast<std::uint8_t>(i)})));
     };
     const double es0 = glm::distance(pos(3, 5), pos(3, 6));
     const glm::dvec3 mouth = 0.5 * (pos(2, 2) + pos(2, 3));
@@ -511,11 +516,11 @@ bool label_mouth_parts(MeshImport& imported) {
             hi = glm::max(hi, glm::dvec3(head.mesh.positions[v]));
         }
         const glm::dvec3 size = hi - lo;
-        // Teeth are single teeth (under 0.4 ES0 across; ICT-FaceKit's are) or a row, an arch
-        // across the mouth lower than 0.3 ES0 (a tooth's height, about 1.2 cm on a 6.3 cm ES0),
-        // above the lip line for the upper row; the tongue lies on the midline below it,
+        // Teeth are single teeth (under 0.5 ES0 across; ICT-FaceKit's molars are 0.48) or a
+        // row, an arch across the mouth lower than 0.3 ES0 (a tooth's height, about 1.2 cm on a 6.3
+        // cm ES0), above the lip line for the upper row; the tongue lies on the midline below it,
         // narrower than the mouth and longer than it is wide.
-        const bool tooth = c.extent < 0.4 * es0;
+        const bool tooth = c.extent < 0.5 * es0;
         const bool row = size.x > 0.4 * es0 && size.y < 0.3 * es0 && size.z < 1.2 * size.x;
         if ((tooth || row) && c.vertices.size() >= 8) {
             c.part = d.y > 0.0 ? Part::Teeth : Part::TeethLower;

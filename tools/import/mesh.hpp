@@ -28,8 +28,8 @@ struct MeshComponent {
     glm::dvec3 centre{0.0};
     glm::dvec3 sphere_centre{0.0}; ///< the least-squares sphere through its vertices
     double radius = 0.0;           ///< that sphere's radius
-    double sphericity = 0.0; ///< RMS distance of the vertices from the sphere over its radius
-    double extent = 0.0;     ///< the diagonal of its bounding box
+    double sphericity = 0.0;       ///< RMS distance of the vertices from the sphere over its radius
+    double extent = 0.0;           ///< the diagonal of its bounding box
     Part part = Part::Skin;
 };
 

@@ -44,10 +44,14 @@ FdpTemplatePoint::Kind kind_of(FdpId id) {
 
 const char* kind_name(FdpTemplatePoint::Kind kind) {
     switch (kind) {
-    case FdpTemplatePoint::Kind::FrontSurface: return "front surface";
-    case FdpTemplatePoint::Kind::Nearest: return "nearest skin";
-    case FdpTemplatePoint::Kind::Pupil: return "eyeball front";
-    case FdpTemplatePoint::Kind::Teeth: return "teeth";
+    case FdpTemplatePoint::Kind::FrontSurface:
+        return "front surface";
+    case FdpTemplatePoint::Kind::Nearest:
+        return "nearest skin";
+    case FdpTemplatePoint::Kind::Pupil:
+        return "eyeball front";
+    case FdpTemplatePoint::Kind::Teeth:
+        return "teeth";
     }
     return "?";
 }
@@ -110,8 +114,7 @@ std::optional<std::uint32_t> front_of_part(const HeadMesh& mesh, Part part) {
 
 // 9.8 top / 9.10 bottom of the upper teeth, 9.11 top / 9.9 bottom of the lower: the highest or
 // lowest vertex of the row's front middle (within 0.15 ES0 of the midline and of its front).
-std::optional<std::uint32_t> teeth_point(const HeadMesh& mesh, FdpId id, double mid_x,
-                                         double es0) {
+std::optional<std::uint32_t> teeth_point(const HeadMesh& mesh, FdpId id, double mid_x, double es0) {
     const Part part = id.index == 8 || id.index == 10 ? Part::Teeth : Part::TeethLower;
     const bool top = id.index == 8 || id.index == 11;
     double front = -1e300;
@@ -123,7 +126,8 @@ std::optional<std::uint32_t> teeth_point(const HeadMesh& mesh, FdpId id, double 
     std::optional<std::uint32_t> best;
     for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v) {
         const auto& p = mesh.positions[v];
-        if (mesh.parts[v] != part || std::abs(p.x - mid_x) >= 0.15 * es0 || p.z < front - 0.15 * es0) {
+        if (mesh.parts[v] != part || std::abs(p.x - mid_x) >= 0.15 * es0 ||
+            p.z < front - 0.15 * es0) {
             continue;
         }
         if (!best || (top ? p.y > mesh.positions[*best].y : p.y < mesh.positions[*best].y)) {

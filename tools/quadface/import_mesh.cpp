@@ -57,8 +57,8 @@ int run_import_mesh(const Args& args) {
     if (!output) {
         throw_usage("-o DIR is required (the head directory to write)");
     }
-    const int ways = (args.has("fdp") ? 1 : 0) + (args.has("auto-fdp") ? 1 : 0) +
-                     (args.has("no-fdp") ? 1 : 0);
+    const int ways =
+        (args.has("fdp") ? 1 : 0) + (args.has("auto-fdp") ? 1 : 0) + (args.has("no-fdp") ? 1 : 0);
     if (ways != 1) {
         throw_usage("import mesh: give one of --fdp FILE, --auto-fdp or --no-fdp");
     }
@@ -94,8 +94,8 @@ int run_import_mesh(const Args& args) {
         look.skin = args.get_or("skin", look.skin);
         look.iris = args.get_or("iris", look.iris);
         paint_albedo(head, look, file);
-        head.provenance["albedo"] = "painted from the FDPs (skin " + look.skin + ", iris " +
-                                    look.iris + ")";
+        head.provenance["albedo"] =
+            "painted from the FDPs (skin " + look.skin + ", iris " + look.iris + ")";
     }
     save_head(head, *output);
     std::map<std::string, std::size_t> parts;
@@ -110,14 +110,14 @@ int run_import_mesh(const Args& args) {
         }
         nlohmann::json pieces = nlohmann::json::array();
         for (const auto& c : imported.components) {
-            pieces.push_back({{"vertices", c.vertices.size()},
-                              {"part", std::string(part_name(c.part))},
-                              {"centre", {c.centre.x, c.centre.y, c.centre.z}},
-                              {"sphere_centre", {c.sphere_centre.x, c.sphere_centre.y,
-                                                 c.sphere_centre.z}},
-                              {"radius", c.radius},
-                              {"extent", c.extent},
-                              {"sphericity", c.sphericity}});
+            pieces.push_back(
+                {{"vertices", c.vertices.size()},
+                 {"part", std::string(part_name(c.part))},
+                 {"centre", {c.centre.x, c.centre.y, c.centre.z}},
+                 {"sphere_centre", {c.sphere_centre.x, c.sphere_centre.y, c.sphere_centre.z}},
+                 {"radius", c.radius},
+                 {"extent", c.extent},
+                 {"sphericity", c.sphericity}});
         }
         std::cout << nlohmann::json{{"head", head.name},
                                     {"source", file},
