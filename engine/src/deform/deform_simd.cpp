@@ -15,6 +15,7 @@
 
 #include <cstring>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace quadface {
@@ -121,58 +122,46 @@ template <std::size_t L>
     }
 }
 
+// One 4-lane shuffle pattern (indices 0-3 pick from a, 4-7 from b) applied in every 128-bit
+// group of a block vector, so the 4×4 transpose below is written once for every block width
+// (__builtin_shufflevector: GCC 12+ and clang).
+template <std::size_t L> constexpr int group_lane(int pattern, std::size_t group) {
+    return pattern < 4 ? static_cast<int>(4 * group) + pattern
+                       : static_cast<int>(L + 4 * group) + pattern - 4;
+}
+// Results leave through a reference: returning a 32/64-byte vector from a function in this
+// baseline-x86-64 TU is an ABI warning (-Wpsabi), even always inlined.
+template <std::size_t L, int P0, int P1, int P2, int P3, std::size_t... I>
+[[gnu::always_inline]] inline void shuffle_groups(const VecOf<L>& a, const VecOf<L>& b,
+                                                  VecOf<L>& out, std::index_sequence<I...>) {
+    constexpr int pattern[4] = {P0, P1, P2, P3};
+    out = __builtin_shufflevector(a, b, group_lane<L>(pattern[I % 4], I / 4)...);
+}
+template <std::size_t L, int P0, int P1, int P2, int P3>
+[[gnu::always_inline]] inline void shuffle_groups(const VecOf<L>& a, const VecOf<L>& b,
+                                                  VecOf<L>& out) {
+    shuffle_groups<L, P0, P1, P2, P3>(a, b, out, std::make_index_sequence<L>{});
+}
+
 // Writes lane l's (x, y, z, 1) to out[((first + l)·N + v)·4]: a 4×4 transpose per group of four
 // lanes, then one 16-byte store per head.
 template <std::size_t L>
 [[gnu::always_inline]] inline void
 store_lanes(const VecOf<L>& x, const VecOf<L>& y, const VecOf<L>& z, std::size_t first,
             std::size_t count, std::size_t n, std::size_t v, float* out) {
+    static_assert(L == 4 || L == 8 || L == 16);
     using Vec = VecOf<L>;
     const Vec one = Vec{} + 1.0f;
-    // __builtin_shufflevector (GCC 12+ and clang): per 128-bit group, unpacklo/hi then pairs.
+    // unpacklo/hi of (x, y) and (z, 1), then the pairs of those: rows[k] = lanes 4g + k.
     Vec xy_lo, xy_hi, z1_lo, z1_hi, rows[4];
-    if constexpr (L == 4) {
-#define QF_LO(a, b) __builtin_shufflevector(a, b, 0, 4, 1, 5)
-#define QF_HI(a, b) __builtin_shufflevector(a, b, 2, 6, 3, 7)
-#define QF_PAIR0(a, b) __builtin_shufflevector(a, b, 0, 1, 4, 5)
-#define QF_PAIR1(a, b) __builtin_shufflevector(a, b, 2, 3, 6, 7)
-        xy_lo = QF_LO(x, y), xy_hi = QF_HI(x, y), z1_lo = QF_LO(z, one), z1_hi = QF_HI(z, one);
-        rows[0] = QF_PAIR0(xy_lo, z1_lo), rows[1] = QF_PAIR1(xy_lo, z1_lo);
-        rows[2] = QF_PAIR0(xy_hi, z1_hi), rows[3] = QF_PAIR1(xy_hi, z1_hi);
-#undef QF_LO
-#undef QF_HI
-#undef QF_PAIR0
-#undef QF_PAIR1
-    } else if constexpr (L == 8) {
-#define QF_LO(a, b) __builtin_shufflevector(a, b, 0, 8, 1, 9, 4, 12, 5, 13)
-#define QF_HI(a, b) __builtin_shufflevector(a, b, 2, 10, 3, 11, 6, 14, 7, 15)
-#define QF_PAIR0(a, b) __builtin_shufflevector(a, b, 0, 1, 8, 9, 4, 5, 12, 13)
-#define QF_PAIR1(a, b) __builtin_shufflevector(a, b, 2, 3, 10, 11, 6, 7, 14, 15)
-        xy_lo = QF_LO(x, y), xy_hi = QF_HI(x, y), z1_lo = QF_LO(z, one), z1_hi = QF_HI(z, one);
-        rows[0] = QF_PAIR0(xy_lo, z1_lo), rows[1] = QF_PAIR1(xy_lo, z1_lo);
-        rows[2] = QF_PAIR0(xy_hi, z1_hi), rows[3] = QF_PAIR1(xy_hi, z1_hi);
-#undef QF_LO
-#undef QF_HI
-#undef QF_PAIR0
-#undef QF_PAIR1
-    } else {
-        static_assert(L == 16);
-#define QF_LO(a, b)                                                                                \
-    __builtin_shufflevector(a, b, 0, 16, 1, 17, 4, 20, 5, 21, 8, 24, 9, 25, 12, 28, 13, 29)
-#define QF_HI(a, b)                                                                                \
-    __builtin_shufflevector(a, b, 2, 18, 3, 19, 6, 22, 7, 23, 10, 26, 11, 27, 14, 30, 15, 31)
-#define QF_PAIR0(a, b)                                                                             \
-    __builtin_shufflevector(a, b, 0, 1, 16, 17, 4, 5, 20, 21, 8, 9, 24, 25, 12, 13, 28, 29)
-#define QF_PAIR1(a, b)                                                                             \
-    __builtin_shufflevector(a, b, 2, 3, 18, 19, 6, 7, 22, 23, 10, 11, 26, 27, 14, 15, 30, 31)
-        xy_lo = QF_LO(x, y), xy_hi = QF_HI(x, y), z1_lo = QF_LO(z, one), z1_hi = QF_HI(z, one);
-        rows[0] = QF_PAIR0(xy_lo, z1_lo), rows[1] = QF_PAIR1(xy_lo, z1_lo);
-        rows[2] = QF_PAIR0(xy_hi, z1_hi), rows[3] = QF_PAIR1(xy_hi, z1_hi);
-#undef QF_LO
-#undef QF_HI
-#undef QF_PAIR0
-#undef QF_PAIR1
-    }
+    shuffle_groups<L, 0, 4, 1, 5>(x, y, xy_lo);
+    shuffle_groups<L, 2, 6, 3, 7>(x, y, xy_hi);
+    shuffle_groups<L, 0, 4, 1, 5>(z, one, z1_lo);
+    shuffle_groups<L, 2, 6, 3, 7>(z, one, z1_hi);
+    shuffle_groups<L, 0, 1, 4, 5>(xy_lo, z1_lo, rows[0]);
+    shuffle_groups<L, 2, 3, 6, 7>(xy_lo, z1_lo, rows[1]);
+    shuffle_groups<L, 0, 1, 4, 5>(xy_hi, z1_hi, rows[2]);
+    shuffle_groups<L, 2, 3, 6, 7>(xy_hi, z1_hi, rows[3]);
     // rows[k] holds, in its 4-float group g, the output of lane 4g + k. Each group leaves as one
     // vector (an extract, not four scalar moves through the stack).
     for (std::size_t g = 0; g < L / 4; ++g) {
