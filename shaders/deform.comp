@@ -111,13 +111,18 @@ vec3 lid_turn(vec3 p, vec4 lid, float weight) {
     return p + (qy * c - qz * s) * pc.frame_y.xyz + (qy * s + qz * c) * pc.frame_z.xyz;
 }
 
+// Slot 7, the only one where a lid FAP (19-22) may sit: a lid turns about the eyeball, any other
+// FAP there is a displacement like slots 0-6.
+vec3 fap_last_slot(uint fb0, vec3 p, float weight, uint f) {
+    vec4 last = head_texel(fb0 + f);
+    if (f >= 18u && f <= 21u) return lid_turn(p, last, weight);
+    return p + weight * last.xyz;
+}
 vec3 fap_stage(uint fb0, vec3 p, vec4 fw0, vec4 fw1, uvec4 fa, uvec4 fb) {
     p += fw0.x * fap(fb0, fa.x) + fw0.y * fap(fb0, fa.y) + fw0.z * fap(fb0, fa.z) +
          fw0.w * fap(fb0, fa.w) + fw1.x * fap(fb0, fb.x) + fw1.y * fap(fb0, fb.y) +
          fw1.z * fap(fb0, fb.z);
-    vec4 last = head_texel(fb0 + fb.w);
-    if (fb.w >= 18u && fb.w <= 21u) return lid_turn(p, last, fw1.w);
-    return p + fw1.w * last.xyz;
+    return fap_last_slot(fb0, p, fw1.w, fb.w);
 }
 // ---- end of the FAP stage -------------------------------------------------------------------
 
@@ -131,9 +136,7 @@ vec3 fap_group(uint fb0, vec3 p, vec4 fw0, vec4 fw1, uvec4 fa, uvec4 fb) {
     for (uint j = 0u; j < FAP_SLOTS; ++j) d += w[j] * fap(fb0, id[j]);
     p += d;
     if (!FAP_LAST) return p;
-    vec4 last = head_texel(fb0 + fb.w);
-    if (fb.w >= 18u && fb.w <= 21u) return lid_turn(p, last, fw1.w);
-    return p + fw1.w * last.xyz;
+    return fap_last_slot(fb0, p, fw1.w, fb.w);
 }
 
 // ---- identity stage (issue 19; the CPU twin is identity_offset in deform/identity_stage.hpp) --
