@@ -2,8 +2,12 @@
 // fap_fields.hpp). Lengths are in ES0, IRISD0 or distances between the head's own FDPs.
 #include "head/fap_fields_impl.hpp"
 
+#include <glm/geometric.hpp>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 namespace quadface::head_detail::fap_fields_impl {
 
@@ -44,6 +48,120 @@ constexpr double lid_overlap = 0.02;
 // ES0: how far past the corners, off the split line, a lid's share of the canthus skin reaches 1.
 // 0.1 closes the lids to -0.02 IRISD0 on both heads; 0.14 leaves them 0.09-0.17 apart.
 constexpr double canthus_band = 0.1;
+
+// Unfolds one lid FAP's weights (`w`, per vertex, a turn of w × lid_turn_unit at the closing
+// value) where that turn alone folds skin. Beside the corners the margin's closing drop falls
+// from nearly the eye's height to nothing over a few edges, and the canthus skin there is a fold
+// of thin triangles in depth (MakeHuman's medial pocket, ICT's skin between the margins at the
+// inner corner): a margin vertex sinking below its resting neighbour turned 3 (MakeHuman) and 8
+// (ICT) triangles per eye over at every blink. So the closed lid is played here, and each folded
+// triangle's `free` vertices move towards the triangle's mean weight, round after round, until
+// nothing folds: the steep step becomes a ramp. The margin over the middle of the eye is not
+// free (it keeps its turn, so the lids still meet where they are measured), nor is skin on the
+// other lid's side: a vertex carries one lid FAP (deform.hpp), so skin weighted by both lids
+// takes one of them, and neighbours that took different ones folded the corner at any value.
+void unfold_lid(const Helper& h, glm::dvec3 centre, bool upper, std::span<const std::uint8_t> free,
+                std::vector<double>& w) {
+    const auto& c = h.c;
+    const auto& idx = c.head.mesh.indices;
+    std::vector<glm::dvec3> rest(h.n());
+    for (std::size_t v = 0; v < h.n(); ++v) {
+        rest[v] = h.face(v) - centre;
+    }
+    std::vector<std::array<std::uint32_t, 3>> tris;
+    for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
+        const std::array<std::uint32_t, 3> tri{idx[t], idx[t + 1], idx[t + 2]};
+        if (c.skin[tri[0]] != 0 && c.skin[tri[1]] != 0 && c.skin[tri[2]] != 0) {
+            tris.push_back(tri);
+        }
+    }
+    auto normal = [](const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& d) {
+        return glm::cross(b - a, d - a);
+    };
+    std::vector<glm::dvec3> moved(h.n());
+    std::vector<double> pull(h.n()), count(h.n());
+    constexpr int max_rounds = 300;
+    std::vector<double> best = w;
+    std::size_t fewest = std::numeric_limits<std::size_t>::max();
+    double floor = 0.0, ceiling = 0.0;
+    for (int round = 0; round < max_rounds; ++round) {
+        for (std::size_t v = 0; v < h.n(); ++v) {
+            const double a = (upper ? 1.0 : -1.0) * w[v] * lid_turn_unit;
+            const glm::dvec3& q = rest[v];
+            moved[v] = w[v] > 0.0 ? glm::dvec3(q.x, q.y * std::cos(a) - q.z * std::sin(a),
+                                               q.y * std::sin(a) + q.z * std::cos(a))
+                                  : q;
+        }
+        std::fill(pull.begin(), pull.end(), 0.0);
+        std::fill(count.begin(), count.end(), 0.0);
+        std::size_t folded = 0; // folded triangles and edges past the check's limits
+        for (const auto& t : tris) {
+            if (w[t[0]] <= 0.0 && w[t[1]] <= 0.0 && w[t[2]] <= 0.0) {
+                continue;
+            }
+            const glm::dvec3 n0 = normal(rest[t[0]], rest[t[1]], rest[t[2]]);
+            const glm::dvec3 n1 = normal(moved[t[0]], moved[t[1]], moved[t[2]]);
+            if (glm::dot(n0, n1) > 0.0) {
+                continue;
+            }
+            ++folded;
+            const double mean = (w[t[0]] + w[t[1]] + w[t[2]]) / 3.0;
+            for (std::uint32_t v : t) {
+                pull[v] += mean - w[v];
+                count[v] += 1.0;
+            }
+        }
+        // Squeezing a fold flat is no cure: an edge crushed or stretched past the check's limits
+        // counts too, closed and opened (-1024) alike.
+        double shortest = 1.0, longest = 1.0;
+        for (double sign : {1.0, -1.0}) {
+            for (std::size_t v = 0; v < h.n() && sign < 0.0; ++v) {
+                const double a = (upper ? -1.0 : 1.0) * w[v] * lid_turn_unit;
+                const glm::dvec3& q = rest[v];
+                moved[v] = glm::dvec3(q.x, q.y * std::cos(a) - q.z * std::sin(a),
+                                      q.y * std::sin(a) + q.z * std::cos(a));
+            }
+            for (const auto& t : tris) {
+                for (std::size_t e = 0; e < 3; ++e) {
+                    const std::uint32_t a = t[e], b = t[(e + 1) % 3];
+                    const double ratio =
+                        glm::distance(moved[a], moved[b]) / glm::distance(rest[a], rest[b]);
+                    if (w[a] <= 0.0 && w[b] <= 0.0) {
+                        continue;
+                    }
+                    shortest = std::min(shortest, ratio);
+                    longest = std::max(longest, ratio);
+                    if (ratio < 0.3 || ratio > 2.5) {
+                        ++folded;
+                    }
+                }
+            }
+        }
+        // Nor is a round that crushes or stretches the worst edge further than the start did.
+        if (round == 0) {
+            floor = std::min(0.3, shortest);
+            ceiling = std::max(2.5, longest);
+        }
+        if (folded < fewest && shortest >= floor && longest <= ceiling) {
+            fewest = folded;
+            best = w;
+        }
+        if (folded == 0) {
+            break;
+        }
+        // A turn with one weight over a triangle is rigid and folds nothing, so each folded
+        // triangle's free vertices move half way to its mean weight.
+        for (std::size_t v = 0; v < h.n(); ++v) {
+            if (count[v] > 0.0 && free[v] != 0) {
+                w[v] = std::max(0.0, w[v] + 0.5 * pull[v] / count[v]);
+            }
+        }
+    }
+    // Where the rounds do not unfold everything (ICT's inner corner, where the skin between the
+    // margins is squeezed flat whatever the weights), the round that folded least is kept, so
+    // these fields never fold more there than the ones they started from.
+    w.swap(best);
+}
 
 } // namespace
 
@@ -121,13 +239,31 @@ void lids(const Helper& h, const FeatureSides& sides, Accumulator& acc,
             // turned both halves of the sheet past each other and folded the canthus at every
             // blink (MakeHuman 34, ICT 70 triangles at 19 = 20 = 1024).
             const double band = canthus_band * c.es0;
+            std::vector<double> w(h.n(), 0.0);
             for (std::size_t v = 0; v < h.n(); ++v) {
                 if (f.nearest[v] == no_seed) {
                     continue;
                 }
                 const double share = smooth((other_d[v] - own_d[v]) / band);
                 const double off = share * fall((f.d[v] - flat) / fade);
-                acc.add(v, fap, weight[f.nearest[v]] * off);
+                w[v] = weight[f.nearest[v]] * off;
+            }
+            // The middle of the margin, where the lids must meet (the check measures the gap
+            // over the middle 70 % of the eye's width), keeps its turn.
+            std::vector<std::uint8_t> free(h.n(), 0);
+            for (std::size_t v = 0; v < h.n(); ++v) {
+                free[v] = f.nearest[v] != no_seed && other_d[v] > own_d[v] ? 1 : 0;
+            }
+            const double x0 = own.face.front().x, x1 = own.face.back().x;
+            for (std::size_t k = 0; k < own.face.size(); ++k) {
+                const double along = (own.face[k].x - x0) / (x1 - x0);
+                if (along >= 0.12 && along <= 0.88) {
+                    free[own.line.vertices[k]] = 0;
+                }
+            }
+            unfold_lid(h, centre, m == 0, free, w);
+            for (std::size_t v = 0; v < h.n(); ++v) {
+                acc.add(v, fap, w[v]);
             }
         }
     }
