@@ -146,8 +146,9 @@ TEST(Appearance, LashLineOnlyWhereTheMeshHasNoLashes) {
     if (const HeadAsset* h = ict()) {
         for (const FdpId lid : {FdpId{3, 1}, FdpId{3, 2}})
             EXPECT_NEAR(luminance(h->mesh.albedo[h->fdp_vertex.at(lid)]), luminance(skin), 1e-4f);
-        // Upper lash strips (above the pupils) are dark, lower ones lighter than the upper.
-        int upper = 0;
+        // Upper lash strips (above the pupils) are dark. The lower cards, opaque without their
+        // alpha texture, painted a flat band under each eye: the importer hides them.
+        int upper = 0, lower = 0;
         for (std::size_t v = 0; v < h->mesh.vertex_count(); ++v) {
             if (h->mesh.parts[v] != Part::Eyelashes)
                 continue;
@@ -155,11 +156,14 @@ TEST(Appearance, LashLineOnlyWhereTheMeshHasNoLashes) {
             if (p.y > 0.05) {
                 EXPECT_LT(luminance(h->mesh.albedo[v]), 0.05f);
                 ++upper;
-            } else if (p.y < -0.08) {
-                EXPECT_GT(luminance(h->mesh.albedo[v]), 0.1f);
             }
+            // Under the pupil, below the lower lid's midpoint, only a lower card can lie.
+            const glm::dvec3 lower_lid = face(*h, p.x > 0.0 ? FdpId{3, 3} : FdpId{3, 4});
+            if (std::abs(p.x - lower_lid.x) < 0.1 && p.y < lower_lid.y)
+                ++lower;
         }
         EXPECT_GT(upper, 100);
+        EXPECT_EQ(lower, 0);
     }
 }
 

@@ -174,6 +174,64 @@ void split_tongue(const ObjMesh& obj, const fs::path& obj_path, HeadMesh& mesh) 
     }
 }
 
+// ICT's lashes are six cards per eye, three along the upper lid and three along the lower. Without
+// their alpha texture each card draws as an opaque strip: the upper ones read as a lash line, but
+// the lower ones paint a dark band under the eye (a flat "bag" at neutral). Cards whose centre
+// lies below their eyeball's centre are the lower lashes; they are hidden like the other helpers.
+void hide_lower_lashes(const ObjMesh& obj, HeadMesh& mesh) {
+    const std::size_t n = mesh.positions.size();
+    std::vector<std::uint32_t> parent(n);
+    std::iota(parent.begin(), parent.end(), 0u);
+    const auto find = [&](std::uint32_t a) {
+        while (parent[a] != a) {
+            parent[a] = parent[parent[a]];
+            a = parent[a];
+        }
+        return a;
+    };
+    for (std::size_t t = 0; t + 2 < obj.indices.size(); t += 3) {
+        if (mesh.parts[obj.indices[t]] != Part::Eyelashes) {
+            continue;
+        }
+        const std::uint32_t a = find(obj.indices[t]);
+        parent[find(obj.indices[t + 1])] = a;
+        parent[find(obj.indices[t + 2])] = a;
+    }
+    glm::vec3 eye_sum[2] = {glm::vec3(0.0f), glm::vec3(0.0f)};
+    float eye_count[2] = {0.0f, 0.0f};
+    std::map<std::uint32_t, std::pair<glm::vec3, float>> card_sums;
+    for (std::uint32_t v = 0; v < n; ++v) {
+        const Part part = mesh.parts[v];
+        if (part == Part::EyeLeft || part == Part::EyeRight) {
+            const int side = part == Part::EyeLeft ? 0 : 1;
+            eye_sum[side] += mesh.positions[v];
+            eye_count[side] += 1.0f;
+        } else if (part == Part::Eyelashes) {
+            auto& [sum, count] = card_sums[find(v)];
+            sum += mesh.positions[v];
+            count += 1.0f;
+        }
+    }
+    if (eye_count[0] == 0.0f || eye_count[1] == 0.0f) {
+        return;
+    }
+    const glm::vec3 eye_centre[2] = {eye_sum[0] / eye_count[0], eye_sum[1] / eye_count[1]};
+    std::set<std::uint32_t> lower_cards;
+    for (const auto& [root, sum_count] : card_sums) {
+        const glm::vec3 centre = sum_count.first / sum_count.second;
+        // The face's left eye is at +x (reference/heads.md §1: ICT's _L is the subject's left).
+        const glm::vec3& eye = centre.x > 0.0f ? eye_centre[0] : eye_centre[1];
+        if (centre.y < eye.y) {
+            lower_cards.insert(root);
+        }
+    }
+    for (std::uint32_t v = 0; v < n; ++v) {
+        if (mesh.parts[v] == Part::Eyelashes && lower_cards.count(find(v)) != 0) {
+            mesh.parts[v] = Part::Hidden;
+        }
+    }
+}
+
 } // namespace
 
 IctModel locate_ict_model(const fs::path& source, const fs::path& cache_dir) {
@@ -229,6 +287,7 @@ HeadAsset import_ict(const fs::path& source, const fs::path& cache_dir) {
         }
     }
     split_tongue(obj, obj_path, mesh);
+    hide_lower_lashes(obj, mesh);
     // Triangles of hidden helpers are dropped from the index list (vertices stay, so the
     // numbering still matches ICT's blendshapes and landmarks).
     for (std::size_t t = 0; t + 2 < obj.indices.size(); t += 3) {
