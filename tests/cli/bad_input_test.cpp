@@ -453,6 +453,11 @@ std::vector<Case> catalogue() {
          "job j.json", 2, {"j.json:4", "--count", "100000"}},
 
         // -- render: one image --
+        // An empty name would otherwise reach the user as an error about "" that names nothing.
+        {"RenderEmptyFdtValue", {}, "render --head {head} -o o.png --fdt ''", 2,
+         {"--fdt", "empty value"}},
+        {"ImportMeshEmptyFileName", {}, "import mesh '' -o h --no-fdp", 2, {"empty argument"}},
+        {"PlayEmptyStreamName", {}, "play '' -o o_####.png", 2, {"empty argument"}},
         {"RenderSizeZero", {}, "render --head {head} -o o.png --size 0x0", 2,
          {"--size 0x0", "out of range"}},
         {"RenderSizeHuge", {}, "render --head {head} -o o.png --size 100000x100000", 2,

@@ -46,6 +46,9 @@ Args::Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& 
     bool options_done = false;
     for (std::size_t i = 0; i < argv.size(); ++i) {
         const std::string& arg = argv[i];
+        if (arg.empty()) {
+            throw_usage("an empty argument where a file name or value belongs");
+        }
         if (options_done || arg.size() < 2 || arg[0] != '-' || arg == "-") {
             positional_.push_back(arg);
             continue;
@@ -93,6 +96,9 @@ Args::Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& 
             }
         } else if (inline_value) {
             throw_usage("option '--" + name + "' takes no value");
+        }
+        if (option->takes_value && value.empty() && !option->allows_empty) {
+            throw_usage("option '--" + name + "' has an empty value");
         }
         auto& slot = values_[name];
         if (!slot.empty() && !option->repeatable) {

@@ -14,6 +14,9 @@ struct OptionSpec {
     bool takes_value;      ///< --name VALUE (or --name=VALUE) vs a plain flag
     std::string help;
     bool repeatable = false;
+    /// An empty VALUE is refused unless it means something (a title of none): an empty file
+    /// name would reach the user as an error about "" that names nothing.
+    bool allows_empty = false;
 };
 
 /// Parsed arguments of one subcommand. Unknown options, missing values and bad numbers are

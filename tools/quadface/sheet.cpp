@@ -113,7 +113,7 @@ const Registrar sheet_command{Command{
         {"tile", true, "pixels per head (default 256)"},
         {"pad", true, "pixels between tiles (default 16)"},
         {"label-size", true, "label text height in pixels (default 20)"},
-        {"title", true, "a title line above the sheet"},
+        {"title", true, "a title line above the sheet (empty: none)", false, true},
         {"png-level", true, "PNG zlib level 0-9 (default 1)"},
     }),
     run_sheet,
