@@ -54,8 +54,12 @@ double profile(const Line& line, std::span<const double> coef, double s) {
     return coef.back();
 }
 
-// The same blend over a coordinate (face-frame x) instead of arc length: `at` holds each knot's
-// coordinate, in order along the line (rising or falling).
+// The same over a coordinate (face-frame x) instead of arc length: `at` holds each knot's
+// coordinate, in order along the line (rising or falling). The lips blend half linearly, half by
+// the smoothstep: a smoothstep is flat at every knot, so a lip whose FAPs rise towards the
+// corners (smile: 4 = -363, 8 = -418, 12 = 612) rose in steps, a wavy upper lip; the mix keeps
+// half the slope at the knots and a partition of unity (single-FAP sweep 160 -> 156 failing
+// cases, speech frames 19 -> 18).
 double profile_at(std::span<const double> at, std::span<const double> coef, double x) {
     const double dir = at.back() >= at.front() ? 1.0 : -1.0;
     if (dir * (x - at.front()) <= 0.0) {
@@ -64,7 +68,8 @@ double profile_at(std::span<const double> at, std::span<const double> coef, doub
     for (std::size_t i = 0; i + 1 < at.size(); ++i) {
         if (dir * (x - at[i + 1]) <= 0.0) {
             const double span = at[i + 1] - at[i];
-            const double h = span != 0.0 ? smooth((x - at[i]) / span) : 1.0;
+            const double t = span != 0.0 ? std::clamp((x - at[i]) / span, 0.0, 1.0) : 1.0;
+            const double h = 0.5 * t + 0.5 * smooth(t);
             return coef[i] * (1.0 - h) + coef[i + 1] * h;
         }
     }
