@@ -131,7 +131,7 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
     }
 }
 
-// 160 of its cases fail (session 9; 162 in session 8: MakeHuman 77, ICT 85; 251 in session 7, before the lip
+// 154 of its cases fail (session 9; 162 in session 8: MakeHuman 77, ICT 85; 251 in session 7, before the lip
 // profiles by x, the fades sized to the range, the wider jaw split band and lower-lid fade). Causes, found by printing the flipped
 // triangles and the worst edges with their vertices' weights (session 7 and 8):
 // - the corner FAPs 6/7/53/54 move a corner 0.35-0.38 ES0 at 500 MW: at -500 both corners meet
@@ -144,11 +144,11 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
 // - jaw 3 at 1080 on ICT (the commissure inside the mouth; MakeHuman passes since the lip-split
 //   band of the jaw weight is 0.3 ES0 instead of 0.2), 14 at 600 and 15 at any value: 15 at 1080
 //   MW shifts the chin 0.8 ES0 sideways.
-// - lids: 19/20 at -1024 (the upper lid turned up by 90°), 19/20 at 1024 on ICT (8 triangles
-//   per eye at the inner corner, where skin fills the opening between the margins and the closed
-//   lid squeezes it to 0.22; MakeHuman's 3 per eye were unfolded in session 9); the lower lids
-//   21/22 at ±1024 (past their standard range of ±600; MakeHuman's closed lower lid folds 2 per
-//   eye, was 8), and at 512 on MakeHuman.
+// - lids: 19/20 at -1024 (the upper lid turned up by 90°), 19/20 at 1024 on ICT (1 triangle per
+//   eye at the inner corner, where skin fills the opening between the margins and the closed lid
+//   squeezes an edge to 0.22; 8 per eye and MakeHuman's 3 per eye before session 9's unfolding);
+//   the lower lids 21/22 at ±1024 (past their standard range of ±600; MakeHuman's closed lower
+//   lid folds 3 per eye, was 8), and at 512 on MakeHuman.
 // - cheeks 39/40 and 41/42 at 900, nose 61-64: single-point raised cosines of 0.3-0.55 ES0 moving
 //   0.25-0.9 ES0. Sizing their radius to 2.5x the motion (up to 1 ES0) was tried in session 8
 //   and reverted: the wide fields filled the lip vertices' 8 FAP slots, so lip FAPs lost their
@@ -239,13 +239,15 @@ TEST(FapGates, AClosedBlinkStretchesNoLidEdgePastTheLimit) {
     }
 }
 
-// Both upper lids at the closing value fold no face triangle on MakeHuman. The lid's turn fell
-// from nearly the eye's height to nothing over a few edges beside the inner corner, where the
-// canthus skin is a pocket of thin triangles in depth; 19 = 20 = 1024 folded 3 there per eye
-// (900: 2; xface_blink.fap: 5 of 15 frames). At import the closed lid is now played and the corner's
-// weights are eased until nothing folds (fap_fields_lids.cpp, unfold_lid). ICT's inner corner,
-// where skin fills the opening between the margins and a closed lid squeezes it flat, still
-// folds (DISABLED_EveryFapAloneKeepsTheMeshWhole), so this gate holds MakeHuman only.
+// Both upper lids at the closing value fold no face triangle on MakeHuman, and no frame of the
+// Xface blink stream (tests/data/fap/xface_blink.fap, lids with the brows) breaks a limit. The
+// lid's turn fell from nearly the eye's height to nothing over a few edges beside the inner
+// corner, where the canthus skin is a pocket of thin triangles in depth: 19 = 20 = 1024 folded 3
+// there per eye (900: 2), and 5 of the stream's 15 frames failed. At import the closed lid is
+// now played and the corner's weights are eased until nothing folds (fap_fields_lids.cpp,
+// unfold_lid). ICT's inner corner, where skin fills the opening between the margins and a
+// closed lid squeezes it, still folds 1 triangle per eye and crushes an edge to 0.22 (was 8 per
+// eye; DISABLED_EveryFapAloneKeepsTheMeshWhole), so this gate holds MakeHuman only.
 TEST(FapGates, ClosedUpperLidsFoldNoSkinAtTheCornersOnMakeHuman) {
     const auto& p = probe(test::makehuman_head());
     for (double value : {1024.0, 900.0}) {
@@ -254,6 +256,12 @@ TEST(FapGates, ClosedUpperLidsFoldNoSkinAtTheCornersOnMakeHuman) {
         closed.set(20, value);
         const FapFrameQuality q = p.measure(closed);
         EXPECT_EQ(q.flipped_face, 0u) << "19 = 20 = " << value << ": " << describe(q);
+    }
+    const FapStream stream =
+        read_fap_stream(test::source_dir() + "/tests/data/fap/xface_blink.fap");
+    for (std::size_t i = 0; i < stream.frames.size(); ++i) {
+        const FapFrameQuality q = p.measure(stream.frames[i]);
+        EXPECT_TRUE(q.defects.empty()) << "frame " << i + 1 << ": " << describe(q);
     }
 }
 

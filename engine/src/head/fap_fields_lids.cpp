@@ -55,8 +55,10 @@ constexpr double canthus_band = 0.1;
 // of thin triangles in depth (MakeHuman's medial pocket, ICT's skin between the margins at the
 // inner corner): a margin vertex sinking below its resting neighbour turned 3 (MakeHuman) and 8
 // (ICT) triangles per eye over at every blink. So the closed lid is played here, and each folded
-// triangle's `free` vertices move towards the triangle's mean weight, round after round, until
-// nothing folds: the steep step becomes a ramp. The margin over the middle of the eye is not
+// triangle's `free` vertices (and each edge's near the stretch limits) move towards the
+// triangle's (edge's) mean weight, round after round, until nothing folds: the steep step becomes
+// a ramp. The opened lid (-1024) is scored too. MakeHuman's corners unfold in full; ICT's keep
+// 1 folded triangle per eye and an edge crushed to 0.22. The margin over the middle of the eye is not
 // free (it keeps its turn, so the lids still meet where they are measured), nor is skin on the
 // other lid's side: a vertex carries one lid FAP (deform.hpp), so skin weighted by both lids
 // takes one of them, and neighbours that took different ones folded the corner at any value.
@@ -64,36 +66,52 @@ void unfold_lid(const Helper& h, glm::dvec3 centre, bool upper, std::span<const 
                 std::vector<double>& w) {
     const auto& c = h.c;
     const auto& idx = c.head.mesh.indices;
-    std::vector<glm::dvec3> rest(h.n());
-    for (std::size_t v = 0; v < h.n(); ++v) {
-        rest[v] = h.face(v) - centre;
-    }
+    // Only skin triangles the turn can reach: a vertex with a weight, or one free to take one.
     std::vector<std::array<std::uint32_t, 3>> tris;
+    std::vector<std::uint32_t> active;
+    std::vector<std::uint8_t> seen(h.n(), 0);
     for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
         const std::array<std::uint32_t, 3> tri{idx[t], idx[t + 1], idx[t + 2]};
-        if (c.skin[tri[0]] != 0 && c.skin[tri[1]] != 0 && c.skin[tri[2]] != 0) {
-            tris.push_back(tri);
+        bool skin = true, reached = false;
+        for (std::uint32_t v : tri) {
+            skin = skin && c.skin[v] != 0;
+            reached = reached || w[v] > 0.0 || free[v] != 0;
         }
+        if (skin && reached) {
+            tris.push_back(tri);
+            for (std::uint32_t v : tri) {
+                if (seen[v] == 0) {
+                    seen[v] = 1;
+                    active.push_back(v);
+                }
+            }
+        }
+    }
+    std::vector<glm::dvec3> rest(h.n());
+    for (std::uint32_t v : active) {
+        rest[v] = h.face(v) - centre;
     }
     auto normal = [](const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& d) {
         return glm::cross(b - a, d - a);
     };
     std::vector<glm::dvec3> moved(h.n());
     std::vector<double> pull(h.n()), count(h.n());
-    constexpr int max_rounds = 300;
+    constexpr int max_rounds = 800;
     std::vector<double> best = w;
     std::size_t fewest = std::numeric_limits<std::size_t>::max();
     double floor = 0.0, ceiling = 0.0;
     for (int round = 0; round < max_rounds; ++round) {
-        for (std::size_t v = 0; v < h.n(); ++v) {
+        for (std::uint32_t v : active) {
             const double a = (upper ? 1.0 : -1.0) * w[v] * lid_turn_unit;
             const glm::dvec3& q = rest[v];
             moved[v] = w[v] > 0.0 ? glm::dvec3(q.x, q.y * std::cos(a) - q.z * std::sin(a),
                                                q.y * std::sin(a) + q.z * std::cos(a))
                                   : q;
         }
-        std::fill(pull.begin(), pull.end(), 0.0);
-        std::fill(count.begin(), count.end(), 0.0);
+        for (std::uint32_t v : active) {
+            pull[v] = 0.0;
+            count[v] = 0.0;
+        }
         std::size_t folded = 0; // folded triangles and edges past the check's limits
         for (const auto& t : tris) {
             if (w[t[0]] <= 0.0 && w[t[1]] <= 0.0 && w[t[2]] <= 0.0) {
@@ -115,7 +133,8 @@ void unfold_lid(const Helper& h, glm::dvec3 centre, bool upper, std::span<const 
         // counts too, closed and opened (-1024) alike.
         double shortest = 1.0, longest = 1.0;
         for (double sign : {1.0, -1.0}) {
-            for (std::size_t v = 0; v < h.n() && sign < 0.0; ++v) {
+            for (std::size_t i = 0; i < active.size() && sign < 0.0; ++i) {
+                const std::uint32_t v = active[i];
                 const double a = (upper ? -1.0 : 1.0) * w[v] * lid_turn_unit;
                 const glm::dvec3& q = rest[v];
                 moved[v] = glm::dvec3(q.x, q.y * std::cos(a) - q.z * std::sin(a),
@@ -134,6 +153,15 @@ void unfold_lid(const Helper& h, glm::dvec3 centre, bool upper, std::span<const 
                     if (ratio < 0.3 || ratio > 2.5) {
                         ++folded;
                     }
+                    // An edge near the limits, closed, is eased like a fold: both ends move
+                    // towards its mean weight (one weight turns it rigidly).
+                    if (sign > 0.0 && (ratio < 0.4 || ratio > 2.3)) {
+                        const double mean = 0.5 * (w[a] + w[b]);
+                        pull[a] += mean - w[a];
+                        pull[b] += mean - w[b];
+                        count[a] += 1.0;
+                        count[b] += 1.0;
+                    }
                 }
             }
         }
@@ -151,15 +179,15 @@ void unfold_lid(const Helper& h, glm::dvec3 centre, bool upper, std::span<const 
         }
         // A turn with one weight over a triangle is rigid and folds nothing, so each folded
         // triangle's free vertices move half way to its mean weight.
-        for (std::size_t v = 0; v < h.n(); ++v) {
+        for (std::uint32_t v : active) {
             if (count[v] > 0.0 && free[v] != 0) {
                 w[v] = std::max(0.0, w[v] + 0.5 * pull[v] / count[v]);
             }
         }
     }
     // Where the rounds do not unfold everything (ICT's inner corner, where the skin between the
-    // margins is squeezed flat whatever the weights), the round that folded least is kept, so
-    // these fields never fold more there than the ones they started from.
+    // margins is squeezed), the round with the fewest folds and edges past the limits is kept,
+    // and only if no edge is worse than at the start.
     w.swap(best);
 }
 
@@ -257,7 +285,7 @@ void lids(const Helper& h, const FeatureSides& sides, Accumulator& acc,
             const double x0 = own.face.front().x, x1 = own.face.back().x;
             for (std::size_t k = 0; k < own.face.size(); ++k) {
                 const double along = (own.face[k].x - x0) / (x1 - x0);
-                if (along >= 0.12 && along <= 0.88) {
+                if (along >= 0.15 && along <= 0.85) {
                     free[own.line.vertices[k]] = 0;
                 }
             }
