@@ -131,7 +131,8 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
     }
 }
 
-// 154 of its cases fail (session 9; 162 in session 8: MakeHuman 77, ICT 85; 251 in session 7, before the lip
+// 154 of its cases fail (session 9, after the lid unfolding and the lip blend; 162 in session 8:
+// MakeHuman 77, ICT 85; 251 in session 7, before the lip
 // profiles by x, the fades sized to the range, the wider jaw split band and lower-lid fade). Causes, found by printing the flipped
 // triangles and the worst edges with their vertices' weights (session 7 and 8):
 // - the corner FAPs 6/7/53/54 move a corner 0.35-0.38 ES0 at 500 MW: at -500 both corners meet

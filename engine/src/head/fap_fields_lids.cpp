@@ -58,8 +58,8 @@ constexpr double canthus_band = 0.1;
 // triangle's `free` vertices (and each edge's near the stretch limits) move towards the
 // triangle's (edge's) mean weight, round after round, until nothing folds: the steep step becomes
 // a ramp. The opened lid (-1024) is scored too. MakeHuman's corners unfold in full; ICT's keep
-// 1 folded triangle per eye and an edge crushed to 0.22. The margin over the middle of the eye is not
-// free (it keeps its turn, so the lids still meet where they are measured), nor is skin on the
+// 1 folded triangle per eye and an edge crushed to 0.22. The margin over the middle of the eye is
+// not free (it keeps its turn, so the lids still meet where they are measured), nor is skin on the
 // other lid's side: a vertex carries one lid FAP (deform.hpp), so skin weighted by both lids
 // takes one of them, and neighbours that took different ones folded the corner at any value.
 void unfold_lid(const Helper& h, glm::dvec3 centre, bool upper, std::span<const std::uint8_t> free,
