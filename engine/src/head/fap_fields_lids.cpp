@@ -119,8 +119,8 @@ void unfold_lid(const Helper& h, glm::dvec3 centre, bool upper, std::span<const 
             }
             const glm::dvec3 n0 = normal(rest[t[0]], rest[t[1]], rest[t[2]]);
             const glm::dvec3 n1 = normal(moved[t[0]], moved[t[1]], moved[t[2]]);
-            if (glm::dot(n0, n1) > 0.0) {
-                continue;
+            if (glm::dot(n0, n1) > 0.0 || !(glm::dot(n0, n0) > 0.0)) {
+                continue; // not folded, or degenerate at rest
             }
             ++folded;
             const double mean = (w[t[0]] + w[t[1]] + w[t[2]]) / 3.0;
@@ -143,11 +143,11 @@ void unfold_lid(const Helper& h, glm::dvec3 centre, bool upper, std::span<const 
             for (const auto& t : tris) {
                 for (std::size_t e = 0; e < 3; ++e) {
                     const std::uint32_t a = t[e], b = t[(e + 1) % 3];
-                    const double ratio =
-                        glm::distance(moved[a], moved[b]) / glm::distance(rest[a], rest[b]);
-                    if (w[a] <= 0.0 && w[b] <= 0.0) {
-                        continue;
+                    const double length = glm::distance(rest[a], rest[b]);
+                    if ((w[a] <= 0.0 && w[b] <= 0.0) || !(length > 0.0)) {
+                        continue; // unmoved, or a degenerate triangle's edge
                     }
+                    const double ratio = glm::distance(moved[a], moved[b]) / length;
                     shortest = std::min(shortest, ratio);
                     longest = std::max(longest, ratio);
                     if (ratio < 0.3 || ratio > 2.5) {
