@@ -86,8 +86,9 @@ std::optional<PixelPlacement> place_pixel(const HeadMesh& mesh, const AutoFdpVie
                                           glm::dvec2 pixel);
 
 /// Renders `head` (neutral) from every view, detects the landmarks, and places the FDPs
-/// they give: every one from the front view, except the jaw-bone corners 2.13 / 2.14, which come
-/// from the side view that faces them (in the front view they lie on the silhouette). A landmark's
+/// they give: every one from the front view, except the jaw-bone corners 2.13 / 2.14, which the
+/// mesh's shape places (the widest point of the lower face's outline below the mouth corners,
+/// view "geometry"; iBUG's jaw-line points sit level with the mouth). A landmark's
 /// ray stops at the first drawn surface, as the render did: the skin vertex nearest that point is
 /// the FDP's (at an eye corner the ray meets the eyeball, at a lip corner perhaps the teeth; the
 /// skin behind them is not what the detector saw). Throws Error(Input) naming `source` and the

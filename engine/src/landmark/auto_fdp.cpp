@@ -38,11 +38,98 @@ std::optional<double> ray_triangle(glm::dvec3 o, glm::dvec3 d, glm::dvec3 a, glm
     return t > 0.0 ? std::optional<double>(t) : std::nullopt;
 }
 
-// The jaw-bone corners lie on the front view's silhouette, where a ray grazes the skin; the side
-// view that faces each shows it inside the face. Landmark 3 is the subject's right (2.14), seen
-// from the right (yaw < 0); 13 the left (2.13).
+// Landmarks 3 and 13 (2.14, 2.13) lie on the front view's silhouette, where a ray grazes the
+// skin; the side view that faces each shows them inside the face. Landmark 3 is the subject's
+// right, seen from the right (yaw < 0); 13 the left. Their FDPs are then moved by jaw_corner.
 std::string_view view_of_landmark(std::size_t landmark) {
     return landmark == 3 ? "right" : landmark == 13 ? "left" : "front";
+}
+
+// The jaw-bone corner from the mesh's shape (the jaw-angle finder). iBUG's jaw-line points 3 / 13
+// sit about level with the mouth, on the cheek: an FDP there seeds the jaw-side region so high
+// that its map reaches the temple (sad, anger and disgust pulled the temples in and bulged the
+// skin before the ears on mesh-imported heads). MPEG-4 draws 2.13 / 2.14 on the front outline
+// of the lower face, the jaw angle: here, the widest point of the skin's horizontal section at
+// a height 0.29 of the way from the mouth corners down to the chin (where the two hand-annotated
+// heads have it: 0.24 ICT, 0.34 MakeHuman), searched in front of the ramus (less than 1.5 mouth
+// widths behind the mouth corners: the jaw angle bulges there, and further back, under the ear and
+// down the neck, the section is as wide again). The two heads' hand-made corners lie 0.7 ES0 apart
+// in depth (ICT's on the face's side, MakeHuman's behind the outline): the outline's point lies
+// between them (docs/own-head.md).
+constexpr double jaw_height_fraction = 0.29;
+constexpr double jaw_search_depth_mw = 1.5;
+
+std::optional<glm::dvec3> jaw_corner(const HeadMesh& mesh, glm::dvec3 mouth_left,
+                                     glm::dvec3 mouth_right, glm::dvec3 chin, bool left) {
+    const glm::dvec3 mouth = 0.5 * (mouth_left + mouth_right);
+    const double mw = glm::distance(mouth_left, mouth_right);
+    const double y = mouth.y + jaw_height_fraction * (chin.y - mouth.y);
+    const double z_min = mouth.z - jaw_search_depth_mw * mw;
+    const double side = left ? 1.0 : -1.0;
+    std::optional<glm::dvec3> best;
+    const auto skin = [&](std::uint32_t v) {
+        return mesh.parts.empty() || mesh.parts[v] == Part::Skin;
+    };
+    for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+        const std::uint32_t* tri = &mesh.indices[3 * t];
+        if (!skin(tri[0]) || !skin(tri[1]) || !skin(tri[2])) {
+            continue;
+        }
+        for (int e = 0; e < 3; ++e) {
+            const glm::dvec3 a(mesh.positions[tri[e]]), b(mesh.positions[tri[(e + 1) % 3]]);
+            if ((a.y - y) * (b.y - y) >= 0.0) {
+                continue;
+            }
+            const glm::dvec3 p = a + (y - a.y) / (b.y - a.y) * (b - a);
+            if (p.z > z_min && side * (p.x - chin.x) > 0.0 &&
+                (!best || side * p.x > side * best->x)) {
+                best = p;
+            }
+        }
+    }
+    return best;
+}
+
+std::uint32_t nearest_skin(const HeadMesh& mesh, glm::dvec3 p) {
+    std::uint32_t out = 0;
+    double nearest = std::numeric_limits<double>::max();
+    for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v) {
+        if (!mesh.parts.empty() && mesh.parts[v] != Part::Skin) {
+            continue;
+        }
+        const glm::dvec3 d = glm::dvec3(mesh.positions[v]) - p;
+        if (glm::dot(d, d) < nearest) {
+            nearest = glm::dot(d, d);
+            out = v;
+        }
+    }
+    return out;
+}
+
+// 2.13 / 2.14 moved from their landmarks to the jaw corners the mesh's shape gives.
+void place_jaw_corners(const HeadMesh& mesh, AutoFdpResult& result) {
+    const auto at = [&](FdpId id) -> std::optional<glm::dvec3> {
+        for (const auto& p : result.points) {
+            if (p.id == id) {
+                return glm::dvec3(mesh.positions[p.vertex]);
+            }
+        }
+        return std::nullopt;
+    };
+    const auto left = at({8, 3}), right = at({8, 4}), chin = at({2, 1});
+    if (!left || !right || !chin) {
+        return;
+    }
+    for (auto& p : result.points) {
+        if (p.id == FdpId{2, 13} || p.id == FdpId{2, 14}) {
+            if (const auto corner = jaw_corner(mesh, *left, *right, *chin, p.id.index == 13)) {
+                p.view = "geometry";
+                p.hit = *corner;
+                p.hit_part = Part::Skin;
+                p.vertex = nearest_skin(mesh, *corner);
+            }
+        }
+    }
 }
 
 } // namespace
@@ -218,6 +305,7 @@ AutoFdpResult auto_fdps(const HeadAsset& head, LandmarkDetector& detector, std::
         point.vertex = placed->vertex;
         result.points.push_back(point);
     }
+    place_jaw_corners(head.mesh, result);
     return result;
 }
 
