@@ -33,14 +33,16 @@ LandmarkDetector& detector() {
 
 // The bar: every FDP within 0.1 ES0 of the hand-made one. Not all meet it (docs/photos.md
 // lists each point's error on both heads): where the iBUG mark-up and MPEG-4 define the point
-// differently (the "~" rows of ibug_landmark(): jaw line 3 / 13 lie level with the mouth, the
-// jaw-bone corners 2.13 / 2.14 below it; nostril bottoms against the nostrils' outer borders) or
+// differently (the "~" rows of ibug_landmark(): nostril bottoms against the nostrils' outer
+// borders; the jaw-bone corners 2.13 / 2.14 come from the mesh's shape instead of the jaw line
+// 3 / 13, level with the mouth, and miss by 0.31 on both heads, whose own corners lie 0.7 ES0
+// apart in depth) or
 // where the hand-made vertex and the detector disagree on the same feature (chin bottom, brow
 // ends, outer lower lip, inner eye corner), the bound is the miss measured on the grey renders
 // (the worse of the two heads) with a margin, so the test still fails when placement worsens.
 double known_miss(FdpId id) {
     static const std::map<FdpId, double> bounds{
-        {{2, 13}, 0.75}, {{2, 14}, 0.75}, {{2, 1}, 0.2},  {{4, 6}, 0.28}, {{4, 5}, 0.25},
+        {{2, 13}, 0.35}, {{2, 14}, 0.35}, {{2, 1}, 0.2},  {{4, 6}, 0.28}, {{4, 5}, 0.25},
         {{4, 1}, 0.17},  {{4, 2}, 0.17},  {{9, 1}, 0.2},  {{9, 2}, 0.2},  {{3, 8}, 0.15},
         {{8, 7}, 0.18},  {{8, 8}, 0.18},  {{8, 2}, 0.15},
     };
@@ -108,8 +110,7 @@ TEST(AutoFdp, NeutralShapesTellTheTwoHeadsApart) {
     }
     const double same = landmark_shape_difference(mh, moved);
     const double two = landmark_shape_difference(mh, other);
-    std::printf("neutral shape difference: same face %.4f, MakeHuman vs ICT %.4f ES0\n", same,
-                two);
+    std::printf("neutral shape difference: same face %.4f, MakeHuman vs ICT %.4f ES0\n", same, two);
     EXPECT_LT(same, 1e-9);
     EXPECT_GT(two, different_person_shape);
 }

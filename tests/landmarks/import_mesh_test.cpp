@@ -6,6 +6,7 @@
 
 #include "mesh.hpp"
 #include "quadface/conformity.hpp"
+#include "quadface/deform.hpp"
 #include "quadface/error.hpp"
 #include "quadface/face_landmarks.hpp"
 #include "quadface/landmarks.hpp"
@@ -15,6 +16,8 @@
 
 #include <glm/geometric.hpp>
 
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -31,10 +34,12 @@ namespace fs = std::filesystem;
 // Where the landmark FDPs miss the 0.1 ES0 bar on these heads (docs/photos.md lists every
 // point): the bound is the worse of the two heads' misses with a margin, as auto_fdp_test.cpp's.
 double landmark_bound(FdpId id) {
+    // The jaw corners come from the mesh's shape (0.31 on both heads: the two hand-made
+    // corners lie 0.7 ES0 apart in depth); the rest are landmarks moved by the template's
+    // offsets, in-sample here (docs/own-head.md has the leave-one-out figures).
     static const std::map<FdpId, double> bounds{
-        {{2, 13}, 0.75}, {{2, 14}, 0.75}, {{2, 1}, 0.25}, {{4, 6}, 0.25}, {{4, 5}, 0.22},
-        {{4, 1}, 0.17},  {{4, 2}, 0.17},  {{9, 1}, 0.2},  {{9, 2}, 0.2},  {{3, 8}, 0.15},
-        {{3, 11}, 0.14}, {{8, 7}, 0.18},  {{8, 8}, 0.18}, {{8, 2}, 0.15},
+        {{2, 13}, 0.35}, {{2, 14}, 0.35}, {{2, 8}, 0.13}, {{2, 9}, 0.13},
+        {{3, 8}, 0.14},  {{3, 11}, 0.14}, {{8, 7}, 0.17}, {{8, 8}, 0.17},
     };
     const auto found = bounds.find(id);
     return found == bounds.end() ? 0.1 : found->second;
@@ -89,6 +94,7 @@ void expect_fdps_near(const Annotated& a, const HeadAsset& given, glm::dvec3 shi
         const std::string how = a.placed.how.at(id);
         const bool landmark = how.rfind("landmark", 0) == 0;
         within += error <= 0.1 ? 1 : 0;
+        std::printf("%s FDP %s %.3f ES0 (%s)\n", what, id.to_string().c_str(), error, how.c_str());
         EXPECT_LE(error, landmark ? landmark_bound(id) : template_bound)
             << what << " FDP " << id.to_string() << " (" << how << ")";
     }
@@ -99,9 +105,10 @@ void expect_fdps_near(const Annotated& a, const HeadAsset& given, glm::dvec3 shi
 
 // The six expressions of scenes/fdt: the Fig. 3 rules decide as on the hand-annotated head,
 // except rules that head decides by a hair (the feature points differ by up to 0.1-0.2 ES0, and
-// the region weights under them with them): measured, 3 of 57 rules flip on ICT (sad's outer
-// brows at 0.009 ES0, smile's 2.3y at 0.059) and 6 on MakeHuman (at most 0.019 ES0). Each
-// expression renders as a change of the face.
+// the region weights under them with them): measured, none flips on ICT and 2 on MakeHuman
+// (anger's 3.1y / 3.2y, which the hand-made head decides by 0.019 ES0; before the geometric jaw
+// corners and the template's landmark offsets 3 and 6). Each expression renders as a change of
+// the face.
 void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, const char* what) {
     const NeutralFace auto_face = make_neutral_face(head), hand_face = make_neutral_face(given);
     std::vector<HeadInstance> instances(1);
@@ -132,7 +139,7 @@ void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, con
     std::printf("%s: conformity %zu of %zu rules pass (hand-made head %zu), %zu decide "
                 "differently\n",
                 what, passed_auto, rules, passed_hand, flips);
-    EXPECT_LE(flips, 6u) << what;
+    EXPECT_LE(flips, 2u) << what;
     RendererOptions options;
     Renderer renderer(head, options);
     const FrameLayout layout{128, 128, 7};
@@ -157,6 +164,66 @@ void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, con
         }
         // At least 1% of the tile (the face is about a third of it) visibly moved.
         EXPECT_GT(changed, face / 100) << what << " expression " << k << " looks neutral";
+    }
+}
+
+std::vector<glm::dvec3> displacements(const HeadAsset& head, const Fdt& fdt) {
+    const DeformMesh mesh = make_deform_mesh(head);
+    std::vector<float> params(head_param_floats);
+    pack_head_params(mesh, fdt, FapFrame{}, {}, params);
+    std::vector<float> out(head.mesh.vertex_count() * 4);
+    deform_cpu(mesh, params, out, 0);
+    std::vector<glm::dvec3> d(head.mesh.vertex_count());
+    for (std::size_t v = 0; v < d.size(); ++v) {
+        d[v] = glm::dvec3(out[4 * v], out[4 * v + 1], out[4 * v + 2]) -
+               glm::dvec3(head.mesh.positions[v]);
+    }
+    return d;
+}
+
+// The temples and the skin before the ears (face frame |x| > 0.6, -1 < y < 0.6, z < -0.1 ES0)
+// move under sad, anger and disgust as on the hand-annotated head: the RMS of the difference of
+// the two heads' displacements there, vertex by vertex (matched by position). With iBUG's jaw
+// points (level with the mouth) and brow points (their middle, not MPEG-4's upper edge) as
+// FDPs, the jaw-side and brow regions reached the temple, which they pulled in and bulged in
+// front of the ear: 0.034, 0.032 and 0.068 ES0; with the geometric jaw corners and the
+// template's landmark offsets 0.009, 0.007 and 0.018.
+void expect_temples_as_on(const HeadAsset& head, const HeadAsset& given, glm::dvec3 shift,
+                          const char* what) {
+    std::map<std::array<long, 3>, std::uint32_t> by_position;
+    const auto key = [](glm::dvec3 p) {
+        return std::array<long, 3>{std::lround(p.x * 1e3), std::lround(p.y * 1e3),
+                                   std::lround(p.z * 1e3)};
+    };
+    for (std::uint32_t v = 0; v < given.mesh.vertex_count(); ++v) {
+        if (given.mesh.parts[v] == Part::Skin) {
+            by_position.emplace(key(glm::dvec3(given.mesh.positions[v])), v);
+        }
+    }
+    for (const char* name : {"sad", "anger", "disgust"}) {
+        const Fdt fdt = read_fdt_file(test::source_dir() + "/scenes/fdt/" + name + ".json").at(0);
+        const auto mine = displacements(head, fdt), theirs = displacements(given, fdt);
+        double sum = 0.0;
+        std::size_t n = 0;
+        for (std::uint32_t v = 0; v < head.mesh.vertex_count(); ++v) {
+            const auto found = by_position.find(key(glm::dvec3(head.mesh.positions[v]) + shift));
+            if (head.mesh.parts[v] != Part::Skin || found == by_position.end()) {
+                continue;
+            }
+            const glm::dvec3 f =
+                given.frame.to_face(glm::dvec3(given.mesh.positions[found->second]));
+            if (std::abs(f.x) > 0.6 && f.y > -1.0 && f.y < 0.6 && f.z < -0.1) {
+                const glm::dvec3 d = (mine[v] - theirs[found->second]) / given.fapu.es0;
+                sum += glm::dot(d, d);
+                ++n;
+            }
+        }
+        ASSERT_GT(n, 500u) << what << ": the temples' vertices were not matched";
+        const double rms = std::sqrt(sum / static_cast<double>(n));
+        std::printf("%s %s: temples differ by %.4f ES0 RMS over %zu vertices\n", what, name, rms,
+                    n);
+        EXPECT_LT(rms, 0.025) << what << " " << name
+                              << ": the temples move unlike the hand-made head's";
     }
 }
 
@@ -192,6 +259,7 @@ TEST(ImportMesh, IctObjAutoFdpsLandOnTheHandMadeOnes) {
     // ICT is in centimetres with y up and +z front already: only the centring moved it.
     expect_fdps_near(a, *ict, a.imported.centre, "ict obj");
     expect_expressions_as_on(a.imported.head, *ict, "ict obj");
+    expect_temples_as_on(a.imported.head, *ict, a.imported.centre, "ict obj");
 }
 
 TEST(ImportMesh, MakeHumanColladaBodyIsCutAndAnnotated) {

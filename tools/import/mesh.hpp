@@ -69,12 +69,18 @@ struct FdpTemplatePoint {
 struct FdpTemplate {
     std::vector<FdpTemplatePoint> points;
     std::vector<glm::dvec2> landmarks; ///< the 68 template landmarks in the landmark frame
+    /// Per FDP a front-view landmark gives: where the hand-annotated heads put it relative to
+    /// the landmark, in the landmark frame (the two mark-ups' conventions differ: MPEG-4's brow
+    /// points lie on the brow's upper edge, iBUG's on its middle; the heads' alar 9.1/9.2 are
+    /// the nostrils' outer borders, iBUG's 31/35 their bottoms).
+    std::map<FdpId, glm::dvec2> landmark_offsets;
     std::string source;
 };
 FdpTemplate read_fdp_template(const std::string& path);
 /// The template of hand-annotated heads with their landmark results (auto_fdps on each), as
-/// the JSON text of a quadface.fdp_template file: the landmarks' mean, and each FDP no landmark
-/// gives carried from its head's landmarks onto that mean (moving least squares) and averaged.
+/// the JSON text of a quadface.fdp_template file: the landmarks' mean, each FDP no landmark
+/// gives carried from its head's landmarks onto that mean (moving least squares) and averaged,
+/// and the mean offset of each front-view landmark's FDP from its landmark.
 std::string make_fdp_template(const std::vector<const HeadAsset*>& heads,
                               const std::vector<const AutoFdpResult*>& results, int tile,
                               const std::string& provenance);

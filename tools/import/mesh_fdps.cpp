@@ -225,6 +225,21 @@ FdpTemplate read_fdp_template(const std::string& path) {
         if (j.at("landmarks").size() != ibug_landmark_count) {
             throw_input(path + ": 'landmarks' must hold the 68 template landmarks");
         }
+        if (j.contains("landmark_offsets")) {
+            for (const auto& [name, uv] : j.at("landmark_offsets").items()) {
+                const auto id = FdpId::parse(name);
+                if (!id) {
+                    throw_input(path + ": '" + name + "' is not a feature point");
+                }
+                const glm::dvec2 offset(uv.at(0).get<double>(), uv.at(1).get<double>());
+                if (!std::isfinite(offset.x) || !std::isfinite(offset.y) ||
+                    glm::length(offset) > 0.5) {
+                    throw_input(path + ": landmark offset of " + name +
+                                " is not a finite distance under 0.5 eye distances");
+                }
+                out.landmark_offsets[*id] = offset;
+            }
+        }
     } catch (const nlohmann::json::exception& e) {
         throw_input(path + ": " + e.what());
     }
@@ -234,14 +249,25 @@ FdpTemplate read_fdp_template(const std::string& path) {
 PlacedFdps place_fdps(const HeadAsset& head, const AutoFdpResult& landmarks,
                       const FdpTemplate& fdp_template, int tile, std::string_view source) {
     PlacedFdps out;
-    for (const auto& p : landmarks.points) {
-        out.fdp_vertex[p.id] = p.vertex;
-        out.how[p.id] = "landmark " + std::to_string(p.landmark) + " (" + p.view + " view)";
-    }
     const AutoFdpView& front = view_named(landmarks, "front");
     const LandmarkFrame frame = landmark_frame(front.face);
     const std::vector<glm::dvec2> detected = face_uvs(front.face);
     const HeadMesh& mesh = head.mesh;
+    for (const auto& p : landmarks.points) {
+        out.fdp_vertex[p.id] = p.vertex;
+        out.how[p.id] = "landmark " + std::to_string(p.landmark) + " (" + p.view + " view)";
+        const auto offset = fdp_template.landmark_offsets.find(p.id);
+        if (p.view != "front" || offset == fdp_template.landmark_offsets.end()) {
+            continue;
+        }
+        // The landmark moved where the hand-annotated heads put this FDP relative to it.
+        const auto placed =
+            place_pixel(mesh, front, tile, frame.to_pixel(detected[p.landmark] + offset->second));
+        if (placed) {
+            out.fdp_vertex[p.id] = placed->vertex;
+            out.how[p.id] += " + template offset";
+        }
+    }
     const auto on_front = [&](const FdpTemplatePoint& t) {
         const glm::dvec2 uv = mls_affine(fdp_template.landmarks, detected, glm::dvec2(t.at));
         const auto placed = place_pixel(mesh, front, tile, frame.to_pixel(uv));
@@ -310,15 +336,26 @@ std::string make_fdp_template(const std::vector<const HeadAsset*>& heads,
         }
     }
     std::map<FdpId, glm::dvec2> uv_sum;
+    std::map<FdpId, std::vector<glm::dvec2>> offsets; // per head
     std::map<FdpId, glm::dvec3> face_sum;
     for (std::size_t h = 0; h < heads.size(); ++h) {
         const HeadAsset& head = *heads[h];
         const AutoFdpView& front = view_named(*results[h], "front");
         const LandmarkFrame frame = landmark_frame(front.face);
         const auto own = face_uvs(front.face);
+        const auto uv_of = [&](FdpId id) {
+            const glm::dvec3 p(head.mesh.positions.at(head.fdp_vertex.at(id)));
+            const glm::dvec4 v = glm::dmat4(front.camera.view) * glm::dvec4(p, 1.0);
+            const glm::dvec2 pixel{(front.camera.fx * v.x / -v.z * 0.5 + 0.5) * tile,
+                                   (front.camera.fy * v.y / -v.z * 0.5 + 0.5) * tile};
+            return frame.to_uv(pixel);
+        };
         std::set<FdpId> given;
         for (const auto& p : results[h]->points) {
             given.insert(p.id);
+            if (p.view == "front") {
+                offsets[p.id].push_back(uv_of(p.id) - own[p.landmark]);
+            }
         }
         std::vector<FdpId> ids(required_fdps().begin(), required_fdps().end());
         if (head.has_ears) {
@@ -329,11 +366,25 @@ std::string make_fdp_template(const std::vector<const HeadAsset*>& heads,
                 continue;
             }
             const glm::dvec3 p(head.mesh.positions.at(head.fdp_vertex.at(id)));
-            const glm::dvec4 v = glm::dmat4(front.camera.view) * glm::dvec4(p, 1.0);
-            const glm::dvec2 pixel{(front.camera.fx * v.x / -v.z * 0.5 + 0.5) * tile,
-                                   (front.camera.fy * v.y / -v.z * 0.5 + 0.5) * tile};
-            uv_sum[id] += mls_affine(own, mean, frame.to_uv(pixel)) / n;
+            uv_sum[id] += mls_affine(own, mean, uv_of(id)) / n;
             face_sum[id] += head.frame.to_face(p) / n;
+        }
+    }
+    // A landmark's offset is kept where the heads agree on it (each head's offset is nearer the
+    // mean than the mean is to zero): a difference of the two mark-ups' conventions, not the
+    // scatter of one hand's or the detector's placement.
+    std::map<FdpId, glm::dvec2> offset_mean;
+    for (const auto& [id, list] : offsets) {
+        glm::dvec2 mean_offset(0.0);
+        for (const auto& o : list) {
+            mean_offset += o / static_cast<double>(list.size());
+        }
+        double spread = 0.0;
+        for (const auto& o : list) {
+            spread = std::max(spread, glm::distance(o, mean_offset));
+        }
+        if (list.size() == heads.size() && spread < glm::length(mean_offset)) {
+            offset_mean[id] = mean_offset;
         }
     }
     const auto r4 = [](double x) { return std::round(x * 1e4) / 1e4; }; // 1e-4 ES0 is plenty
@@ -362,6 +413,12 @@ std::string make_fdp_template(const std::vector<const HeadAsset*>& heads,
     std::size_t k = 0;
     for (const auto& [name, p] : points.items()) {
         text += "  \"" + name + "\": " + p.dump() + (++k < points.size() ? ",\n" : "\n");
+    }
+    text += " },\n \"landmark_offsets\": {\n";
+    k = 0;
+    for (const auto& [id, uv] : offset_mean) {
+        text += "  \"" + id.to_string() + "\": " + nlohmann::json{r4(uv.x), r4(uv.y)}.dump() +
+                (++k < offset_mean.size() ? ",\n" : "\n");
     }
     return text + " }\n}\n";
 }
