@@ -94,33 +94,45 @@ TEST(PhotoRoundTrip, IctSculptedExpressionsFromPhotosMatchTheMeshFits) {
             one_face(sculpted_renderer.render(std::span(&neutral_instance, 1), layout), name);
         const PhotoPairPoints pair =
             photo_pair_correspondences(neutral.points, expressive.points, "neutral", name);
-        const Fdt photo_fdt = fit_fdt(pair.points, photo_options).fdt;
+        // As fit --photos: the landmarks made dense on the head (a smoothing spline, the
+        // hairline held), then the mesh fit's per-region least squares. The landmarks' own
+        // per-region fit (the paper's, photo_options) was 0.61-1.50.
+        const Fdt photo_fdt =
+            fit_fdt(dense_photo_correspondences(pair.points, *ict, photo_smoothing), fit_options)
+                .fdt;
+        const Fdt sparse_fdt = fit_fdt(pair.points, photo_options).fdt;
 
         const auto base = deform_by(*ict, Fdt::neutral());
         const auto by_mesh = deform_by(*ict, mesh_fdt);
-        const auto by_photo = deform_by(*ict, photo_fdt);
-        double difference = 0.0, displacement = 0.0;
-        std::size_t n = 0;
-        for (std::size_t v = 0; v < base.size(); ++v) {
-            if (!is_face_vertex(ict->regions[v])) {
-                continue;
+        const auto ratio_of = [&](const Fdt& fdt, double& displacement_rms) {
+            const auto by_photo = deform_by(*ict, fdt);
+            double difference = 0.0, displacement = 0.0;
+            std::size_t n = 0;
+            for (std::size_t v = 0; v < base.size(); ++v) {
+                if (!is_face_vertex(ict->regions[v])) {
+                    continue;
+                }
+                const glm::dvec3 d = by_photo[v] - by_mesh[v];
+                const glm::dvec3 m = by_mesh[v] - base[v];
+                difference += glm::dot(d, d);
+                displacement += glm::dot(m, m);
+                ++n;
             }
-            const glm::dvec3 d = by_photo[v] - by_mesh[v];
-            const glm::dvec3 m = by_mesh[v] - base[v];
-            difference += glm::dot(d, d);
-            displacement += glm::dot(m, m);
-            ++n;
-        }
-        ASSERT_GT(n, 1000u);
-        const double ratio = std::sqrt(difference / displacement);
-        std::printf("round trip %-9s difference / displacement RMS = %.3f (stable points %.4f ES0, "
-                    "displacement RMS %.4f ES0)\n",
-                    name, ratio, pair.stable_rms,
-                    std::sqrt(displacement / static_cast<double>(n)) / ict->fapu.es0);
-        // The issue asks for <= 0.30; the photo fits are not there (docs/photos.md): 0.61-1.50 at
-        // this size on the recalibrated recipe (anger the worst). The bound keeps them from
-        // getting worse.
-        EXPECT_LE(ratio, 1.6) << name;
+            EXPECT_GT(n, 1000u);
+            displacement_rms = std::sqrt(displacement / static_cast<double>(n)) / ict->fapu.es0;
+            return std::sqrt(difference / displacement);
+        };
+        double displacement_rms = 0.0;
+        const double ratio = ratio_of(photo_fdt, displacement_rms);
+        const double sparse_ratio = ratio_of(sparse_fdt, displacement_rms);
+        std::printf("round trip %-9s difference / displacement RMS = %.3f (landmarks fitted alone "
+                    "%.3f; stable points %.4f ES0, displacement RMS %.4f ES0)\n",
+                    name, ratio, sparse_ratio, pair.stable_rms, displacement_rms);
+        // The issue asks for <= 0.30; the photo fits are not there (docs/photos.md): 0.51-0.94
+        // at this size (sad and anger the worst; 0.61-1.50 fitting the landmarks alone). The
+        // bound keeps them from getting worse, and the dense fit must beat the landmarks' own.
+        EXPECT_LE(ratio, 1.0) << name;
+        EXPECT_LT(ratio, sparse_ratio) << name;
         ++checked;
     }
     EXPECT_EQ(checked, 6u);

@@ -3,15 +3,16 @@
 #include "fit_photos.hpp"
 
 #include "import.hpp"
+#include "scene.hpp"
 
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
 #include "quadface/facs_prototypes.hpp"
 #include "quadface/fdt.hpp"
 #include "quadface/fdt_recipes.hpp"
+#include "quadface/fit.hpp"
 #include "quadface/greta.hpp"
 #include "quadface/head.hpp"
-#include "quadface/fit.hpp"
 #include "quadface/landmarks.hpp"
 #include "quadface/photo_fit.hpp"
 
@@ -64,8 +65,10 @@ CorrespondenceSet recipe_correspondences(const Args& args, const std::string& re
     std::vector<int> undefined;
     if (recipe == "greta") {
         deformed = deform_with_faps(head, greta_expression_faps(greta, expression, &undefined));
-        set.source = "Greta AU->FAP values of '" + expression + "' (scenes/expressions/greta-*.json) "
-                     "through the FAP path of head '" + head.name + "'";
+        set.source = "Greta AU->FAP values of '" + expression +
+                     "' (scenes/expressions/greta-*.json) "
+                     "through the FAP path of head '" +
+                     head.name + "'";
     } else {
         if (head.name != "ict") {
             throw_usage(*head_dir + ": --ict needs the ICT-FaceKit head (this one is '" +
@@ -131,14 +134,14 @@ int run_fit(const Args& args) {
         check_output_path(*output);
     }
     FitOptions options;
-    options.min_rcond = args.get_double(
-        "min-rcond", args.has("photos") ? photo_min_rcond : options.min_rcond, 1e-12, 0.5);
+    options.min_rcond = args.get_double("min-rcond", options.min_rcond, 1e-12, 0.5);
 
     // Issue 21: photo pairs (fit_photos.cpp).
     PhotoCorrespondences from_photos;
     if (photos) {
-        from_photos = photo_correspondences(
-            inputs, static_cast<unsigned>(args.get_int("upsample", 0, 0, 2)));
+        from_photos =
+            photo_correspondences(inputs, static_cast<unsigned>(args.get_int("upsample", 0, 0, 2)),
+                                  load_scene_head(args));
         for (const auto& warning : from_photos.warnings) {
             std::cerr << "warning: " << warning << "\n";
         }
@@ -146,9 +149,9 @@ int run_fit(const Args& args) {
     const CorrespondenceSet set =
         photos   ? from_photos.set
         : recipe ? recipe_correspondences(args, greta_expression ? "greta" : "ict",
-                                        greta_expression ? *greta_expression : *ict_expression)
-        : pts  ? read_pts_correspondences(inputs[0], inputs[1])
-               : read_correspondence_file(inputs[0]);
+                                          greta_expression ? *greta_expression : *ict_expression)
+        : pts    ? read_pts_correspondences(inputs[0], inputs[1])
+                 : read_correspondence_file(inputs[0]);
     std::string expression = args.get_or("expression", set.expression);
     if (expression.empty() && !recipe) {
         expression = std::filesystem::path(pts || photos ? inputs[1] : inputs[0]).stem().string();
@@ -214,7 +217,9 @@ const Registrar fit_command{Command{
     "       quadface fit --photos NEUTRAL.jpg EXPRESSIVE.jpg [N2 E2 ...] [-o FDT.json]",
     {{"output", true, "write the fitted FDT here (JSON)"},
      {"expression", true, "expression name of the FDT (default: from the file)"},
-     {"head", true, "head asset to deform for a recipe (--greta, --ict)"},
+     {"head", true,
+      "head asset to deform for a recipe (--greta, --ict); for --photos, whose face vertices the "
+      "landmarks are made dense on (default $QUADFACE_HEAD, else the embedded head)"},
      {"greta", true, "recipe: Greta's AU->FAP values of EXPRESSION through the head's FAP path"},
      {"ict", true, "recipe: ICT-FaceKit's sculpted shapes for EXPRESSION's AUs (ICT head)"},
      {"prototypes", true,

@@ -26,7 +26,7 @@ std::string format_fixed(double value) {
 } // namespace
 
 PhotoCorrespondences photo_correspondences(const std::vector<std::string>& photos,
-                                           unsigned upsample) {
+                                           unsigned upsample, const HeadAsset& head) {
     if (photos.empty() || photos.size() % 2 != 0) {
         throw_usage("--photos takes pairs: NEUTRAL.jpg EXPRESSIVE.jpg [NEUTRAL2 EXPRESSIVE2 ...]");
     }
@@ -78,6 +78,13 @@ PhotoCorrespondences photo_correspondences(const std::vector<std::string>& photo
                           " -> " + std::filesystem::path(expressive).filename().string();
         out.set.points.insert(out.set.points.end(), points.points.begin(), points.points.end());
     }
+    const std::size_t landmarks_used = out.set.points.size();
+    out.set.points = dense_photo_correspondences(out.set.points, head, photo_smoothing);
+    out.provenance["photos.dense"] =
+        std::to_string(landmarks_used) + " landmark correspondences made dense on head '" +
+        head.name + "' (" + std::to_string(out.set.points.size()) +
+        " face vertices): a smoothing thin-plate spline (smoothing " +
+        format_fixed(photo_smoothing) + " ES0^2) with the hairline held";
     out.provenance["photos.pairs"] = std::to_string(photos.size() / 2);
     out.provenance["photos.assumption"] =
         "frontal photos taken as orthographic; the FDT acts in the face frame's xy-plane and a "

@@ -3,6 +3,7 @@
 #include "cli.hpp"
 
 #include "quadface/fdt.hpp"
+#include "quadface/head.hpp"
 #include "quadface/landmarks.hpp"
 
 #include <string>
@@ -18,8 +19,9 @@ struct PhotoCorrespondences {
 
 /// `photos` alternate neutral, expressive (one or more pairs, all of one expression). Each
 /// photo must show exactly one face; Error(Input) naming the photo otherwise. The pairs' points
-/// are pooled, so the least-squares fit averages them.
+/// are pooled, then made dense on `head`'s face vertices (dense_photo_correspondences), so the
+/// least-squares fit averages them.
 PhotoCorrespondences photo_correspondences(const std::vector<std::string>& photos,
-                                           unsigned upsample);
+                                           unsigned upsample, const HeadAsset& head);
 
 } // namespace quadface::cli

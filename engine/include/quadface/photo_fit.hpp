@@ -9,6 +9,7 @@
 // the face frame's xy-plane, and a head it is applied to keeps each vertex's depth from its own
 // neutral surface (the deformer moves x and y only), so no depth is read from the photos.
 #include "quadface/fit.hpp"
+#include "quadface/head.hpp"
 
 #include <glm/vec2.hpp>
 
@@ -18,11 +19,11 @@
 
 namespace quadface {
 
-/// The smallest reciprocal condition number a photo fit's region model may have (FitOptions). 68
-/// landmarks leave most regions a handful of points, detected to about a pixel: the default 1e-3
-/// lets a quadratic amplify that noise. On the round trip of ICT's six sculpted expressions
-/// (tests/landmarks/photo_roundtrip_test.cpp, 640 px photos) 0.05 took the deformation error from
-/// 0.86-4.2 to 0.55-1.14 of the displacement RMS.
+/// The smallest reciprocal condition number for fitting a photo's landmarks alone
+/// (FitOptions), as the paper does and fit --photos did before dense_photo_correspondences:
+/// 68 landmarks leave most regions a handful of points, detected to about a pixel, and the
+/// default 1e-3 lets a quadratic amplify that noise (0.86-4.2 of the displacement RMS on the
+/// round trip of tests/landmarks/photo_roundtrip_test.cpp, 0.61-1.50 at 0.05).
 inline constexpr double photo_min_rcond = 0.05;
 
 /// The landmarks the alignment uses (0-based iBUG): eye corners 36, 39, 42, 45, nose bridge
@@ -59,5 +60,21 @@ inline constexpr double different_person_shape = 0.06;
 /// How different two faces' shapes are: RMS over the 68 landmarks (ES0 of `a`) after the best
 /// similarity from `b` to `a`. Two shots of one person's neutral face give a few hundredths.
 double landmark_shape_difference(std::span<const glm::dvec2> a, std::span<const glm::dvec2> b);
+
+/// The photo's few landmarks made dense, as a mesh fit's correspondences are: a smoothing
+/// thin-plate spline of the landmarks' displacement over the face frame's plane (Bookstein 1989;
+/// Wahba 1990 for the smoothing term: the spline's bending energy against its residuals,
+/// weighted by `smoothing`, in ES0²), evaluated at every face vertex of `head`'s neutral and
+/// given that vertex's region weights (correspondences_from_deformation's layout), with the
+/// head's hairline (11.x) held still. Every region gets points, neighbours see one smooth field,
+/// and each region's quadratic is fitted from hundreds of points instead of four to six, so the
+/// default min_rcond suits it. Throws Error(Input) for fewer than 3 points or collinear ones.
+std::vector<Correspondence> dense_photo_correspondences(std::span<const Correspondence> sparse,
+                                                        const HeadAsset& head, double smoothing);
+
+/// The spline's smoothing for photo landmarks: on the round trip
+/// (tests/landmarks/photo_roundtrip_test.cpp) 0.01 and 0.1 gave the same error within 0.04 each
+/// (0.1 a little better on 4 of 6); 0 (interpolation) was worse on 5 of 6.
+inline constexpr double photo_smoothing = 0.1;
 
 } // namespace quadface
