@@ -40,11 +40,14 @@ LandmarkDetector& detector() {
 // where the hand-made vertex and the detector disagree on the same feature (chin bottom, brow
 // ends, outer lower lip, inner eye corner), the bound is the miss measured on the grey renders
 // (the worse of the two heads) with a margin, so the test still fails when placement worsens.
+// ICT's upper brow points 4.3 / 4.4 moved from 0.075 to 0.12 when import ict stopped drawing
+// the lower lash cards (main 166689e): the detector sees the eyes, and so the brows, a little
+// differently.
 double known_miss(FdpId id) {
     static const std::map<FdpId, double> bounds{
-        {{2, 13}, 0.35}, {{2, 14}, 0.35}, {{2, 1}, 0.2},  {{4, 6}, 0.28}, {{4, 5}, 0.25},
-        {{4, 1}, 0.17},  {{4, 2}, 0.17},  {{9, 1}, 0.2},  {{9, 2}, 0.2},  {{3, 8}, 0.15},
-        {{8, 7}, 0.18},  {{8, 8}, 0.18},  {{8, 2}, 0.15},
+        {{2, 13}, 0.35}, {{2, 14}, 0.35}, {{2, 1}, 0.2},  {{4, 4}, 0.15}, {{4, 3}, 0.15},
+        {{4, 6}, 0.28},  {{4, 5}, 0.25},  {{4, 1}, 0.17}, {{4, 2}, 0.17}, {{9, 1}, 0.2},
+        {{9, 2}, 0.2},   {{3, 8}, 0.15},  {{8, 7}, 0.18}, {{8, 8}, 0.18}, {{8, 2}, 0.15},
     };
     const auto found = bounds.find(id);
     return found == bounds.end() ? 0.0 : found->second;
