@@ -6,9 +6,11 @@
 //
 // Data layout (every input is a uniform texel buffer: on lavapipe texelFetch runs ~5x faster than
 // SSBO loads, reference/lavapipe.md §3a):
-//   u_pos      RGBA32F, N texels         neutral position xyz, 1
+//   u_pos      RGBA32F, N texels         neutral position xyz, w: FDT slide depth (issue 15,
+//                                        quadface/fdt_slide.hpp)
 //   u_weights  RGBA32F, 4N texels        [4v+0] region weights, [4v+1..2] FAP weights 0-7,
-//                                        [4v+3] (jaw weight, head weight, 0, 0)
+//                                        [4v+3] (jaw weight, head weight, FDT slide axis xy:
+//                                        quadface/fdt_slide.hpp)
 //   u_ids      RGBA32UI, N texels        x: 4 region ids (u8 each), y, z: FAP ids 0-3, 4-7
 //                                        (u8 each, 0xff = none), w: part (quadface::Part)
 //   u_params   RGBA32F, 128 texels/head  [0, 48) 16 regions × 3: displacement-map coefficients
@@ -162,7 +164,8 @@ void main() {
     if (v >= pc.vertex_end) return;
     uint first = gl_WorkGroupID.y * HEADS_PER_INVOCATION;
 
-    vec3 p0 = texelFetch(u_pos, int(v)).xyz;
+    vec4 pos = texelFetch(u_pos, int(v));
+    vec3 p0 = pos.xyz;
     vec4 rw = texelFetch(u_weights, int(4u * v));
     vec4 fw0 = texelFetch(u_weights, int(4u * v + 1u));
     vec4 fw1 = texelFetch(u_weights, int(4u * v + 2u));
@@ -200,7 +203,10 @@ void main() {
         if (USE_FDT && FDT_SLOTS > 0u) {
             vec2 d = vec2(0.0);
             for (uint j = 0u; j < FDT_SLOTS; ++j) d += rw[j] * region(base, r[j], hm2, hm1);
-            p += d.x * sx + d.y * sy;
+            // Issue 15: oblique forehead skin slides instead of going through the skull.
+            float along = dot(d, rigid_w.zw);
+            d -= along * rigid_w.zw;
+            p += d.x * sx + d.y * sy - along * pos.w * (s * pc.frame_z.xyz);
         }
         if (USE_FAP && (FAP_SLOTS > 0u || FAP_LAST) && has_fap) {
             p = fap_group(base + FAP_TEXEL, p, fw0, fw1, fa, fb);

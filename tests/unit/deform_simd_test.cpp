@@ -121,8 +121,9 @@ TEST(DeformSimd, NeutralIsExactlyTheRestPose) {
     std::vector<float> out(5 * mesh.vertex_count * 4);
     qf::deform_cpu_simd(mesh, params, out);
     for (std::size_t h = 0; h < 5; ++h)
-        for (std::size_t i = 0; i < mesh.vertex_count * 4; ++i)
-            ASSERT_EQ(out[h * mesh.vertex_count * 4 + i], mesh.positions[i]) << h << " " << i;
+        for (std::size_t i = 0; i < mesh.vertex_count * 4; ++i) // w: 1 out, slide depth in
+            ASSERT_EQ(out[h * mesh.vertex_count * 4 + i], i % 4 == 3 ? 1.0f : mesh.positions[i])
+                << h << " " << i;
 }
 
 TEST(DeformSimd, ThreadCountDoesNotChangeTheResult) {

@@ -1,6 +1,7 @@
 // CPU reference deformer: each path against independent double-precision math.
 #include "quadface/deform.hpp"
 #include "quadface/error.hpp"
+#include "quadface/fdt_slide.hpp"
 #include "support/synthetic_head.hpp"
 
 #include <glm/geometric.hpp>
@@ -55,14 +56,19 @@ TEST(Deform, FdtPathAppliesTheWeightedMapsInTheFaceFrame) {
         const glm::dvec3 p(head.mesh.positions[v]);
         const glm::dvec3 rel = p - f.origin;
         const glm::dvec2 xy(glm::dot(rel, f.x_axis) / f.scale, glm::dot(rel, f.y_axis) / f.scale);
-        glm::dvec2 moved_xy = xy;
+        glm::dvec2 d(0.0);
         for (std::size_t j = 0; j < 4; ++j) {
             const auto r = head.regions[v].region[j];
             if (r == qf::no_region) continue;
-            moved_xy += double(head.regions[v].weight[j]) * (fdt.regions[r].apply(xy) - xy);
+            d += double(head.regions[v].weight[j]) * (fdt.regions[r].apply(xy) - xy);
         }
-        const glm::dvec3 expect = p + f.scale * ((moved_xy.x - xy.x) * f.x_axis +
-                                                 (moved_xy.y - xy.y) * f.y_axis);
+        // Oblique forehead skin slides (fdt_slide.hpp); elsewhere the axis is zero.
+        const qf::FdtSlide slide = qf::fdt_slide(head, v);
+        const glm::dvec2 axis(slide.axis);
+        const double along = glm::dot(d, axis);
+        d -= along * axis;
+        const glm::dvec3 expect = p + f.scale * (d.x * f.x_axis + d.y * f.y_axis -
+                                                 along * double(slide.depth) * f.z_axis);
         ASSERT_NEAR(glm::length(at(out, v) - expect), 0.0, 2e-6) << v;
         if (glm::length(expect - p) > 1e-3) ++moved;
     }

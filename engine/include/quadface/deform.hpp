@@ -70,8 +70,9 @@ bool is_rigid_fap(int fap_number);
 /// Static per-vertex inputs of one mesh, packed as the GPU reads them (one vec4 per texel).
 struct DeformMesh {
     std::size_t vertex_count = 0;
-    std::vector<float> positions;        ///< 4 per vertex: x y z 1
-    std::vector<float> weights;          ///< 16 per vertex: region w[4] | fap w[8] | jaw, head, 0, 0
+    std::vector<float> positions;        ///< 4 per vertex: x y z, FDT slide depth (fdt_slide.hpp)
+    std::vector<float> weights;          ///< 16 per vertex: region w[4] | fap w[8] | jaw, head,
+                                         ///< FDT slide axis x, y (fdt_slide.hpp)
     std::vector<std::uint32_t> indices;  ///< 4 per vertex: region ids (4 × u8), fap ids 0-3,
                                          ///< fap ids 4-7 (4 × u8 each, 0xff = none), part
     /// Face frame as 4 vec4: (origin, scale) (x_axis, 0) (y_axis, 0) (z_axis, 0).

@@ -34,6 +34,9 @@ struct NeutralFace {
     /// points without them use their owner region (Fig. 4). A head fills them
     /// (make_neutral_face(HeadAsset)); FDP files alone cannot.
     std::map<FdpId, std::array<double, region_count>> region_weights;
+    /// Issue 15: per FDP with region weights, the mesh vertex's FDT slide axis
+    /// (quadface/fdt_slide.hpp), applied as the mesh deformer applies it; absent = none.
+    std::map<FdpId, glm::dvec2> slide_axes;
 };
 
 /// From model-space FDPs, the head's face frame and its FAPUs (model units): positions move into

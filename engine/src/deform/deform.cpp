@@ -3,6 +3,7 @@
 #include "quadface/deform.hpp"
 
 #include "quadface/error.hpp"
+#include "quadface/fdt_slide.hpp"
 
 #include "concurrency/thread_pool.hpp"
 #include "deform/identity_stage.hpp"
@@ -146,7 +147,7 @@ DeformMesh make_deform_mesh(const HeadAsset& head) {
         out.positions[v * 4 + 0] = p.x;
         out.positions[v * 4 + 1] = p.y;
         out.positions[v * 4 + 2] = p.z;
-        out.positions[v * 4 + 3] = 1.0f;
+        out.positions[v * 4 + 3] = 0.0f;
         float* w = &out.weights[v * 16];
         std::uint32_t* id = &out.indices[v * 4];
         auto check_weight = [&](float value, const char* what) {
@@ -167,6 +168,10 @@ DeformMesh make_deform_mesh(const HeadAsset& head) {
                 w[j] = weight;
             }
             id[0] = packed;
+            const FdtSlide slide = fdt_slide(head, v); // issue 15: oblique forehead skin
+            w[14] = slide.axis.x;
+            w[15] = slide.axis.y;
+            out.positions[v * 4 + 3] = slide.depth;
         }
         if (!head.influences.empty()) {
             const FapInfluences slots = lid_in_last_slot(head.influences[v]);
@@ -425,10 +430,16 @@ void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span
                     dx += w[j] * (c[0] * xx + c[1] * xy + c[2] * yy + c[3] * x + c[4] * y + c[5]);
                     dy += w[j] * (c[6] * xx + c[7] * xy + c[8] * yy + c[9] * x + c[10] * y + c[11]);
                 }
+                // Where the maps would push oblique skin through the skull it slides instead
+                // (fdt_slide.hpp); a zero axis leaves d exactly as it is.
+                const float along = dx * w[14] + dy * w[15];
+                dx -= along * w[14];
+                dy -= along * w[15];
+                const float dz = -along * neutral[3];
                 const float s = fr[3];
                 float p[3];
                 for (int c = 0; c < 3; ++c)
-                    p[c] = p0[c] + s * (dx * fr[4 + c] + dy * fr[8 + c]);
+                    p[c] = p0[c] + s * (dx * fr[4 + c] + dy * fr[8 + c] + dz * fr[12 + c]);
                 for (unsigned k = 0; k < 7; ++k) {
                     const std::uint32_t f = (id[1 + k / 4] >> (8 * (k % 4))) & 0xffu;
                     if (f == 0xffu) continue;

@@ -194,6 +194,7 @@ template <std::size_t L>
     const float s = fr[3];
     const float sx[3] = {s * fr[4], s * fr[5], s * fr[6]};
     const float sy[3] = {s * fr[8], s * fr[9], s * fr[10]};
+    const float sz[3] = {s * fr[12], s * fr[13], s * fr[14]};
     constexpr auto eye_left = static_cast<std::uint32_t>(Part::EyeLeft);
     constexpr auto eye_right = static_cast<std::uint32_t>(Part::EyeRight);
     for (std::size_t bi = 0; bi < job.block_count; ++bi) {
@@ -225,6 +226,15 @@ template <std::size_t L>
                 moved = true;
             }
             if (moved) {
+                if (w[14] != 0.0f || w[15] != 0.0f) { // deform_cpu's slide (fdt_slide.hpp)
+                    const Vec along = dx * w[14] + dy * w[15];
+                    dx -= along * w[14];
+                    dy -= along * w[15];
+                    const Vec dz = -along * p0[3];
+                    x += dz * sz[0];
+                    y += dz * sz[1];
+                    z += dz * sz[2];
+                }
                 x += dx * sx[0] + dy * sy[0];
                 y += dx * sx[1] + dy * sy[1];
                 z += dx * sx[2] + dy * sy[2];

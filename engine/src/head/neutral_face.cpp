@@ -1,3 +1,4 @@
+#include "quadface/fdt_slide.hpp"
 #include "quadface/head.hpp"
 
 namespace quadface {
@@ -19,6 +20,9 @@ NeutralFace make_neutral_face(const HeadAsset& head) {
         }
         if (any) {
             face.region_weights.emplace(id, weights);
+            if (const glm::vec2 q = fdt_slide(head, vertex).axis; q != glm::vec2(0.0f)) {
+                face.slide_axes.emplace(id, glm::dvec2(q)); // its depth is not in the face frame's xy
+            }
         }
     }
     return face;

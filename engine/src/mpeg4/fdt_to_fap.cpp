@@ -177,6 +177,10 @@ FdpPositions apply_fdt(const Fdt& fdt, const NeutralFace& neutral) {
             if (total > 0.0) {
                 // Weights sum to 1 on face vertices; a fringe vertex keeps the rest unmoved.
                 moved += (1.0 - total) * glm::dvec2{p.x, p.y};
+                if (auto q = neutral.slide_axes.find(id); q != neutral.slide_axes.end()) {
+                    const glm::dvec2 d = moved - glm::dvec2{p.x, p.y};
+                    moved -= glm::dot(d, q->second) * q->second; // as the deformer (issue 15)
+                }
                 out.emplace(id, glm::dvec3{moved.x, moved.y, p.z});
                 continue;
             }
