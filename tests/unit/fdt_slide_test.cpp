@@ -26,7 +26,8 @@ std::vector<glm::dvec3> deform_by(const HeadAsset& head, const Fdt& fdt) {
     std::vector<float> out(head.mesh.vertex_count() * 4);
     deform_cpu(mesh, params, out, 0);
     std::vector<glm::dvec3> p(head.mesh.vertex_count());
-    for (std::size_t v = 0; v < p.size(); ++v) p[v] = {out[4 * v], out[4 * v + 1], out[4 * v + 2]};
+    for (std::size_t v = 0; v < p.size(); ++v)
+        p[v] = {out[4 * v], out[4 * v + 1], out[4 * v + 2]};
     return p;
 }
 
@@ -38,16 +39,19 @@ Fdt shipped(const std::string& expression, double t) {
 // The same head without normals: no vertex slides, the plain maps of the old FDT stage.
 HeadAsset plain_maps(const HeadAsset& head) {
     HeadAsset out = head;
-    for (auto& n : out.mesh.normals) n = glm::vec3(0.0f);
+    for (auto& n : out.mesh.normals)
+        n = glm::vec3(0.0f);
     return out;
 }
 
 bool mostly_upper_face(const RegionWeights& rw) {
     double total = 0.0, upper = 0.0;
     for (std::size_t j = 0; j < max_regions_per_vertex; ++j) {
-        if (rw.region[j] == no_region) continue;
+        if (rw.region[j] == no_region)
+            continue;
         total += rw.weight[j];
-        if (rw.region[j] <= region_index(Region::BrowRight)) upper += rw.weight[j];
+        if (rw.region[j] <= region_index(Region::BrowRight))
+            upper += rw.weight[j];
     }
     return total >= 0.5 && upper >= 0.5 * total;
 }
@@ -57,9 +61,11 @@ bool mostly_upper_face(const RegionWeights& rw) {
 double edge_on_push(const HeadAsset& head, const std::vector<glm::dvec3>& deformed) {
     std::vector<double> along;
     for (std::size_t v = 0; v < deformed.size(); ++v) {
-        if (head.mesh.parts[v] != Part::Skin || !mostly_upper_face(head.regions[v])) continue;
+        if (head.mesh.parts[v] != Part::Skin || !mostly_upper_face(head.regions[v]))
+            continue;
         const glm::dvec3 n = glm::normalize(glm::dvec3(head.mesh.normals[v]));
-        if (glm::dot(n, head.frame.z_axis) > 0.3) continue;
+        if (glm::dot(n, head.frame.z_axis) > 0.3)
+            continue;
         along.push_back(std::abs(glm::dot(deformed[v] - glm::dvec3(head.mesh.positions[v]), n)) /
                         head.fapu.es0);
     }
@@ -70,7 +76,8 @@ double edge_on_push(const HeadAsset& head, const std::vector<glm::dvec3>& deform
 
 std::vector<const HeadAsset*> heads() {
     std::vector<const HeadAsset*> out{&test::makehuman_head()};
-    if (const HeadAsset* ict = test::ict_head()) out.push_back(ict);
+    if (const HeadAsset* ict = test::ict_head())
+        out.push_back(ict);
     return out;
 }
 
@@ -132,23 +139,26 @@ TEST(FdtSlide, AFullSlideIsTangentAndTheNearestTangentMove) {
         const RegionWeights& rw = head.regions[v];
         double total = 0.0, upper = 0.0;
         for (std::size_t j = 0; j < max_regions_per_vertex; ++j) {
-            if (rw.region[j] == no_region) continue;
+            if (rw.region[j] == no_region)
+                continue;
             total += rw.weight[j];
-            if (rw.region[j] <= region_index(Region::BrowRight)) upper += rw.weight[j];
+            if (rw.region[j] <= region_index(Region::BrowRight))
+                upper += rw.weight[j];
         }
         const glm::dvec3 n = glm::normalize(glm::dvec3(head.mesh.normals[v]));
         const glm::dvec3 nf(glm::dot(n, f.x_axis), glm::dot(n, f.y_axis), glm::dot(n, f.z_axis));
         const glm::dvec3 p(head.mesh.positions[v]);
         const glm::dvec3 map = f.to_face(plain[v]) - f.to_face(p);
-        if (total <= 0.0 || upper < total || nf.z > 0.3 || glm::length(map) < 1e-3) continue;
+        if (total <= 0.0 || upper < total || nf.z > 0.3 || glm::length(map) < 1e-3)
+            continue;
         const glm::dvec3 got = f.to_face(slid[v]) - f.to_face(p);
         EXPECT_NEAR(glm::dot(got, nf), 0.0, 2e-5) << v;
         // A tangent move (map.xy + e, dz) costs |e|² + 0.25 dz²; the least over all of them is
         // (d·n)² / (n_x² + n_y² + 4 n_z²), and the slide must cost exactly that.
-        const double cost = std::pow(got.x - map.x, 2) + std::pow(got.y - map.y, 2) +
-                            0.25 * got.z * got.z;
-        const double least = std::pow(glm::dot(map, nf), 2) /
-                             (nf.x * nf.x + nf.y * nf.y + 4.0 * nf.z * nf.z);
+        const double cost =
+            std::pow(got.x - map.x, 2) + std::pow(got.y - map.y, 2) + 0.25 * got.z * got.z;
+        const double least =
+            std::pow(glm::dot(map, nf), 2) / (nf.x * nf.x + nf.y * nf.y + 4.0 * nf.z * nf.z);
         EXPECT_NEAR(cost, least, 1e-6 + 1e-3 * least) << v;
         ++checked;
     }
@@ -165,7 +175,8 @@ TEST(FdtSlide, FeaturePointsFollowTheMeshVertexUnderThem) {
         const auto mesh = deform_by(*head, fdt);
         std::size_t with_axis = 0;
         for (const auto& [id, vertex] : head->fdp_vertex) {
-            if (!neutral.region_weights.contains(id)) continue;
+            if (!neutral.region_weights.contains(id))
+                continue;
             with_axis += neutral.slide_axes.contains(id);
             const glm::dvec3 m = head->frame.to_face(mesh[vertex]);
             const glm::dvec3 a = moved.at(id);

@@ -48,17 +48,21 @@ bool upper_face(std::uint8_t region) {
 } // namespace
 
 FdtSlide fdt_slide(const HeadAsset& head, std::size_t v) {
-    if (v >= head.regions.size() || v >= head.mesh.normals.size()) return {};
+    if (v >= head.regions.size() || v >= head.mesh.normals.size())
+        return {};
     const RegionWeights& rw = head.regions[v];
     double total = 0.0, upper = 0.0;
     for (std::size_t j = 0; j < max_regions_per_vertex; ++j) {
-        if (rw.region[j] == no_region || !(rw.weight[j] > 0.0f)) continue;
+        if (rw.region[j] == no_region || !(rw.weight[j] > 0.0f))
+            continue;
         total += rw.weight[j];
-        if (upper_face(rw.region[j])) upper += rw.weight[j];
+        if (upper_face(rw.region[j]))
+            upper += rw.weight[j];
     }
     const glm::dvec3 normal(head.mesh.normals[v]);
     const double length = glm::length(normal);
-    if (!(upper > 0.0) || !(length > 0.0) || !std::isfinite(length)) return {};
+    if (!(upper > 0.0) || !(length > 0.0) || !std::isfinite(length))
+        return {};
     const FaceFrame& f = head.frame;
     const glm::dvec3 n = normal / length;
     const double nx = glm::dot(n, f.x_axis), ny = glm::dot(n, f.y_axis), nz = glm::dot(n, f.z_axis);
@@ -70,7 +74,8 @@ FdtSlide fdt_slide(const HeadAsset& head, std::size_t v) {
                                       (facing_none - facing_full));
     }
     const double strength = (1.0 - facing) * (upper / total);
-    if (!(strength > 0.0)) return {};
+    if (!(strength > 0.0))
+        return {};
     // d·n = 0 for the new displacement (d − α (n_x, n_y), −α n_z / depth_cost) when
     // α = (d·n_xy) / K; axis and depth carry the square root of s / K so the stage needs one dot.
     const double k = std::sqrt(strength / (nx * nx + ny * ny + nz * nz / depth_cost));
