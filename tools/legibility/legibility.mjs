@@ -7,7 +7,9 @@
 //        [--fdt DIR] [--set frontal1|frontal|full] [--look painted|grey] [--size N] [--reuse]
 //        [--batch]   (one `quadface sheet` per head and pose, cut into the cases: the same
 //                     renderer and camera, one process per pose instead of one per case)
-//   node legibility.mjs classify --modules DIR [--expect CLASS] IMAGE.png ...
+//        [--average N] (each case's scores: the mean over the image and N copies with noise of
+//                     +-2/255 per channel, fixed per case; default 8, 0 = the image alone)
+//   node legibility.mjs classify --modules DIR [--expect CLASS] [--average N] IMAGE.png ...
 //   node legibility.mjs stability --modules DIR [--copies N] [--amplitude A] [--seed S] IMAGE.png ...
 //        (how often the verdict survives noise of +-A/255 per channel, invisible at A = 2)
 import { spawn } from 'node:child_process';
@@ -92,12 +94,13 @@ function matrixMarkdown(rows) {
 }
 
 function caseTable(rows) {
-  const lines = ['| expression | t | yaw | pitch | read as | p(shown) | p(read) |',
-    '|---|---:|---:|---:|---|---:|---:|'];
+  // kept: of the image and its noisy copies, how many read as the averaged verdict on their own.
+  const lines = ['| expression | t | yaw | pitch | read as | p(shown) | p(read) | kept |',
+    '|---|---:|---:|---:|---|---:|---:|---:|'];
   for (const r of rows) {
     const p = (c) => (r.scores[c] ?? 0).toFixed(2);
     lines.push(`| ${r.expression} | ${r.t} | ${r.yaw} | ${r.pitch} | ${r.top} | ` +
-      `${p(r.expression)} | ${r.face ? p(r.top) : '-'} |`);
+      `${p(r.expression)} | ${r.face ? p(r.top) : '-'} | ${r.copies ? `${r.kept}/${r.copies + 1}` : '-'} |`);
   }
   return lines.join('\n');
 }
@@ -132,10 +135,58 @@ async function renderPoseSheet(o, dir, imageDir, grid, pose, PNG) {
   fs.unlinkSync(sheetFile);
 }
 
+// Independent uniform noise of at most `amplitude`/255 per colour channel, from a fixed-seed
+// xorshift: copy k of an image is the same in every run.
+function* noisyCopies(png, copies, amplitude, seed) {
+  let state = (seed >>> 0) || 1;
+  const next = () => { state ^= state << 13; state >>>= 0; state ^= state >>> 17; state ^= state << 5; state >>>= 0; return state; };
+  for (let k = 0; k < copies; ++k) {
+    const data = Buffer.from(png.data);
+    for (let i = 0; i < data.length; ++i) {
+      if (i % 4 === 3) continue;
+      const d = (next() % (2 * amplitude + 1)) - amplitude;
+      data[i] = Math.min(255, Math.max(0, data[i] + d));
+    }
+    yield { width: png.width, height: png.height, data };
+  }
+}
+
+// FNV-1a of a case's file name: each case its own noise, the same in every run.
+function seedOf(text) {
+  let h = 0x811c9dc5;
+  for (let i = 0; i < text.length; ++i) { h ^= text.charCodeAt(i); h = Math.imul(h, 0x01000193) >>> 0; }
+  return h;
+}
+
+function averageCount(o) {
+  const n = Number(o.average ?? 8);
+  if (!(Number.isInteger(n) && n >= 0 && n <= 100)) fail(`--average ${o.average}: expected 0..100`);
+  return n;
+}
+
+// The judge's verdict on an image, steadied (docs/legibility.md, method): the scores averaged
+// over the image and `copies` invisibly noisy copies of it, the top class that of the mean.
+// `kept` counts the copies (and the image) whose own top class is that one.
+async function classifyAveraged(classifier, file, copies) {
+  const png = classifier.readPng(file);
+  const base = await classifier.classifyPixels(png);
+  if (copies === 0 || !base.face) return { ...base, kept: 1, copies: 0 };
+  const verdicts = [base];
+  for (const copy of noisyCopies(png, copies, 2, seedOf(path.basename(file)))) {
+    verdicts.push(await classifier.classifyPixels(copy));
+  }
+  const scores = Object.fromEntries(CLASSES.map((c) => [c,
+    Math.round(1000 * verdicts.reduce((sum, v) => sum + (v.scores[c] ?? 0), 0) / verdicts.length) / 1000]));
+  const top = CLASSES.reduce((a, b) => (scores[b] > scores[a] ? b : a), CLASSES[0]);
+  const kept = verdicts.filter((v) => v.top === top).length;
+  return { face: true, confidence: base.confidence, scores, top, kept, copies, single: base.top };
+}
+
 async function runCases(o) {
   for (const k of ['modules', 'quadface', 'out']) if (!o[k]) fail(`run needs --${k}`);
   if (o.head.length === 0) fail('run needs at least one --head NAME=HEADDIR');
   const list = cases(o.set ?? 'frontal1');
+  const average = averageCount(o);
   const classifier = await loadClassifier(o.modules);
   const results = [];
   for (const spec of o.head) {
@@ -171,7 +222,7 @@ async function runCases(o) {
     for (let i = 0; i < list.length; ++i) {
       const file = await next;
       if (i + 1 < list.length) next = renderCase(list[i + 1]);
-      const verdict = await classifier.classify(file);
+      const verdict = await classifyAveraged(classifier, file, average);
       const row = { head: name, ...list[i], image: path.relative(o.out, file), ...verdict };
       results.push(row);
       process.stderr.write(`${name} ${list[i].expression} t=${list[i].t} yaw=${list[i].yaw} ` +
@@ -180,7 +231,9 @@ async function runCases(o) {
   }
   const heads = [...new Set(results.map((r) => r.head))];
   let md = `# Legibility: ${o.set ?? 'frontal1'} set, ${o.look ?? 'painted'} look\n\n` +
-    `Classifier: @vladmandic/human ${classifier.version} emotion model, tfjs ${classifier.backend()} backend.\n`;
+    `Classifier: @vladmandic/human ${classifier.version} emotion model, tfjs ${classifier.backend()} backend; ` +
+    (average > 0 ? `each case's scores averaged over the image and ${average} copies with noise of +-2/255 per channel.\n`
+                 : 'each case\'s scores from the image alone.\n');
   for (const h of heads) {
     const mine = results.filter((r) => r.head === h);
     md += `\n## ${h}: all cases\n\n${matrixMarkdown(mine)}\n`;
@@ -198,10 +251,11 @@ async function classifyFiles(o) {
   if (o.positional.length === 0) fail('classify needs IMAGE.png ...');
   if (o.expect && !CLASSES.includes(o.expect)) fail(`--expect ${o.expect}: not one of ${CLASSES.join(', ')}`);
   for (const f of o.positional) if (!fs.existsSync(f)) fail(`${f}: no such file`);
+  const average = o.average === undefined ? 0 : averageCount(o);
   const classifier = await loadClassifier(o.modules);
   let wrong = 0;
   for (const f of o.positional) {
-    const verdict = await classifier.classify(f);
+    const verdict = await classifyAveraged(classifier, f, average);
     process.stdout.write(JSON.stringify({ image: f, ...verdict }) + '\n');
     if (o.expect && verdict.top !== o.expect) {
       process.stderr.write(`legibility: ${f} reads as ${verdict.top}, expected ${o.expect}\n`);
@@ -223,22 +277,15 @@ async function stability(o) {
   if (!(Number.isInteger(amplitude) && amplitude >= 1 && amplitude <= 64)) fail(`--amplitude ${o.amplitude}: expected 1..64`);
   for (const f of o.positional) if (!fs.existsSync(f)) fail(`${f}: no such file`);
   const classifier = await loadClassifier(o.modules);
-  let state = (Number(o.seed ?? 1) >>> 0) || 1;
-  const next = () => { state ^= state << 13; state >>>= 0; state ^= state >>> 17; state ^= state << 5; state >>>= 0; return state; };
+  const seed = Number(o.seed ?? 1);
   for (const f of o.positional) {
     const png = classifier.readPng(f);
     const base = await classifier.classify(f);
     const tops = {};
     let kept = 0, lo = 1, hi = 0;
     const mean = Object.fromEntries(CLASSES.map((c) => [c, 0]));
-    for (let k = 0; k < copies; ++k) {
-      const data = Buffer.from(png.data);
-      for (let i = 0; i < data.length; ++i) {
-        if (i % 4 === 3) continue;
-        const d = (next() % (2 * amplitude + 1)) - amplitude;
-        data[i] = Math.min(255, Math.max(0, data[i] + d));
-      }
-      const v = await classifier.classifyPixels({ width: png.width, height: png.height, data });
+    for (const copy of noisyCopies(png, copies, amplitude, seed)) {
+      const v = await classifier.classifyPixels(copy);
       tops[v.top] = (tops[v.top] ?? 0) + 1;
       if (v.top === base.top) ++kept;
       for (const c of CLASSES) mean[c] += (v.scores[c] ?? 0) / copies;
