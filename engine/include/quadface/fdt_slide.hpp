@@ -6,8 +6,6 @@
 
 #include <glm/vec2.hpp>
 
-#include <vector>
-
 namespace quadface {
 
 /// How the FDT stage moves vertex `v` (all zero: exactly as the maps say). With the vertex's
