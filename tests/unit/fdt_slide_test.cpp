@@ -44,16 +44,25 @@ HeadAsset plain_maps(const HeadAsset& head) {
     return out;
 }
 
-bool mostly_upper_face(const RegionWeights& rw) {
+// A vertex's region weights in all, and those of the forehead and brow regions (ids 0-3).
+struct Shares {
     double total = 0.0, upper = 0.0;
+};
+Shares shares(const RegionWeights& rw) {
+    Shares out;
     for (std::size_t j = 0; j < max_regions_per_vertex; ++j) {
         if (rw.region[j] == no_region)
             continue;
-        total += rw.weight[j];
+        out.total += rw.weight[j];
         if (rw.region[j] <= region_index(Region::BrowRight))
-            upper += rw.weight[j];
+            out.upper += rw.weight[j];
     }
-    return total >= 0.5 && upper >= 0.5 * total;
+    return out;
+}
+
+bool mostly_upper_face(const RegionWeights& rw) {
+    const Shares s = shares(rw);
+    return s.total >= 0.5 && s.upper >= 0.5 * s.total;
 }
 
 // The 95th percentile of |displacement · neutral normal| (ES0) over forehead and brow skin that
@@ -116,11 +125,7 @@ TEST(FdtSlide, EverythingElseMovesExactlyAsTheMapsSay) {
         moved += glm::length(plain[v] - slid[v]) > 1e-4 * head.fapu.es0;
         const glm::dvec3 n = glm::normalize(glm::dvec3(head.mesh.normals[v]));
         EXPECT_LT(glm::dot(n, head.frame.z_axis), 0.7) << v; // never skin facing the front
-        bool upper = false;
-        for (std::size_t j = 0; j < max_regions_per_vertex; ++j)
-            upper = upper || (head.regions[v].region[j] <= region_index(Region::BrowRight) &&
-                              head.regions[v].weight[j] > 0.0f);
-        EXPECT_TRUE(upper) << v;
+        EXPECT_GT(shares(head.regions[v]).upper, 0.0) << v;  // forehead or brow skin
     }
     EXPECT_GT(sliding, 100u);
     EXPECT_GT(moved, 50u);
@@ -136,15 +141,7 @@ TEST(FdtSlide, AFullSlideIsTangentAndTheNearestTangentMove) {
     const FaceFrame& f = head.frame;
     std::size_t checked = 0;
     for (std::size_t v = 0; v < plain.size(); ++v) {
-        const RegionWeights& rw = head.regions[v];
-        double total = 0.0, upper = 0.0;
-        for (std::size_t j = 0; j < max_regions_per_vertex; ++j) {
-            if (rw.region[j] == no_region)
-                continue;
-            total += rw.weight[j];
-            if (rw.region[j] <= region_index(Region::BrowRight))
-                upper += rw.weight[j];
-        }
+        const auto [total, upper] = shares(head.regions[v]);
         const glm::dvec3 n = glm::normalize(glm::dvec3(head.mesh.normals[v]));
         const glm::dvec3 nf(glm::dot(n, f.x_axis), glm::dot(n, f.y_axis), glm::dot(n, f.z_axis));
         const glm::dvec3 p(head.mesh.positions[v]);
