@@ -140,8 +140,9 @@ TEST(Render, CpuBackendDrawsTheSamePicture) {
     EXPECT_LE(differing(gpu, cpu, 0, 0, 192, 96, 4), 192 * 96 / 200);
 }
 
-// Antialiasing off (or 2x) draws the same picture as 4x but for edge pixels, also across batches
-// (the single-sampled pass loads the colour image back from its transfer layout).
+// Antialiasing off, 2x (1x on lavapipe) or the edge filter draw the same picture as 4x but for
+// edge pixels, also across batches (the single-sampled pass loads the colour image back from its
+// transfer layout; the edge filter reads the whole frame after the last batch).
 TEST(Render, FewerSamplesChangeOnlyEdgePixels) {
     const auto head = make_synthetic_head();
     std::mt19937 rng(4);
@@ -149,23 +150,32 @@ TEST(Render, FewerSamplesChangeOnlyEdgePixels) {
     for (auto& h : heads) h.fdt = qf::testing::random_fdt(rng, 0.05);
     qf::ImageRGBA8 four;
     {
-        QF_RENDERER(r, head, qf::RendererOptions{});
+        qf::RendererOptions o;
+        o.samples = 4;
+        QF_RENDERER(r, head, o);
         four = r->render(heads, {96, 96, 3});
     }
-    for (unsigned samples : {1u, 2u}) {
+    struct Setting {
+        unsigned samples;
+        bool edge_aa;
+    };
+    for (const Setting setting : {Setting{1, false}, Setting{2, false}, Setting{1, true}}) {
         qf::RendererOptions o;
-        o.samples = samples;
+        o.samples = setting.samples;
+        o.edge_aa = setting.edge_aa;
         o.max_batch_bytes = std::uint64_t{head.mesh.vertex_count()} * 16; // one head per batch
         QF_RENDERER(r, head, o);
         ASSERT_EQ(r->heads_per_batch(), 1u);
         const auto image = r->render(heads, {96, 96, 3});
-        keep(image, "samples_" + std::to_string(samples));
+        const std::string name = "samples_" + std::to_string(setting.samples) +
+                                 (setting.edge_aa ? "_edge_aa" : "");
+        keep(image, name);
         EXPECT_EQ(r->validation_messages(), 0u);
         // Every tile is drawn (later batches did not clear earlier ones)...
         for (int t = 0; t < 3; ++t) EXPECT_GT(covered(image, t * 96, 0, t * 96 + 96, 96), 0.45);
         // ...and only silhouette and feature edges differ noticeably (a few % of pixels).
-        EXPECT_LE(differing(four, image, 0, 0, 288, 96, 24), 288 * 96 / 20) << samples;
-        EXPECT_GT(differing(four, image, 0, 0, 288, 96, 0), 0) << samples; // really not 4x
+        EXPECT_LE(differing(four, image, 0, 0, 288, 96, 24), 288 * 96 / 20) << name;
+        EXPECT_GT(differing(four, image, 0, 0, 288, 96, 0), 0) << name; // really not 4x
     }
     qf::RendererOptions bad;
     bad.samples = 3;

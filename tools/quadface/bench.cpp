@@ -1,6 +1,7 @@
 // quadface bench: deformation throughput (vertex-heads per second) of the Vulkan path and the
 // CPU reference, raster and encode cost, each beside the floors of this machine measured in the
 // same run (these machines are shared and noisy: compare ratios measured together).
+#include "bench_aa.hpp"
 #include "bench_dataset.hpp"
 #include "bench_deform.hpp"
 #include "bench_identity.hpp"
@@ -25,6 +26,7 @@
 #include <filesystem>
 #include <iostream>
 #include <random>
+#include <string_view>
 #include <thread>
 
 #include <unistd.h>
@@ -42,7 +44,7 @@ double ms_since(Clock::time_point start) {
 
 struct FrameTimes {
     double wall_ms = 0, gpu_ms = 0, deform_ms = 0, normals_ms = 0, raster_ms = 0, readback_ms = 0,
-           host_readback_ms = 0, cpu_deform_ms = 0, cpu_normals_ms = 0;
+           host_readback_ms = 0, cpu_deform_ms = 0, cpu_normals_ms = 0, aa_ms = 0;
 };
 
 // One warm-up frame (lavapipe JIT-compiles shaders and allocates at first use: lavapipe.md §7
@@ -52,7 +54,7 @@ FrameTimes time_frames(Renderer& renderer, const std::vector<HeadInstance>& head
                        const FrameLayout& layout, int repeats, ImageRGBA8* last) {
     *last = renderer.render(heads, layout);
     std::vector<double> wall, gpu, deform, normals, raster, readback, host_readback, cpu_deform,
-        cpu_normals;
+        cpu_normals, aa;
     for (int r = 0; r < repeats; ++r) {
         FrameStats stats;
         const auto start = Clock::now();
@@ -66,10 +68,12 @@ FrameTimes time_frames(Renderer& renderer, const std::vector<HeadInstance>& head
         host_readback.push_back(stats.host_readback_ms);
         cpu_deform.push_back(stats.cpu_deform_ms);
         cpu_normals.push_back(stats.cpu_normals_ms);
+        aa.push_back(stats.aa_ms);
     }
     return {bench_median(wall),          bench_median(gpu),        bench_median(deform),
             bench_median(normals),       bench_median(raster),     bench_median(readback),
-            bench_median(host_readback), bench_median(cpu_deform), bench_median(cpu_normals)};
+            bench_median(host_readback), bench_median(cpu_deform), bench_median(cpu_normals),
+            bench_median(aa)};
 }
 
 std::filesystem::path bench_dir() {
@@ -92,19 +96,23 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
         }
     } cleanup{dir};
 
-    // Antialiasing settings, each on its own renderer (the sample count is fixed per pipeline),
-    // with levels of detail (the default) and, for comparison, always the full mesh.
+    // Antialiasing settings, each on its own renderer (the sample count is fixed per pipeline):
+    // the default edge filter over 1x, 1x without it and 4x MSAA, with levels of detail (the
+    // default), and 1x on the full mesh for comparison.
     struct RenderConfig {
+        const char* aa; // edge, off or msaa (the --aa names)
         unsigned samples;
         bool lod;
     };
-    std::vector<RenderConfig> configs{{4, true}, {1, true}, {4, false}, {1, false}};
+    std::vector<RenderConfig> configs{
+        {"edge", 1, true}, {"off", 1, true}, {"msaa", 4, true}, {"off", 1, false}};
     if (args.has("samples")) {
         const auto samples = static_cast<unsigned>(args.get_int("samples", 4, 1, 4));
-        configs = {{samples, true}, {samples, false}};
+        const char* aa = samples == 1 ? "off" : "msaa";
+        configs = {{aa, samples, true}, {aa, samples, false}};
     }
     if (quick)
-        configs = {{RendererOptions{}.samples, true}, {1, false}};
+        configs = {{"edge", 1, true}, {"off", 1, false}};
     struct RasterCase {
         std::size_t heads;
         std::uint32_t tile, columns;
@@ -117,23 +125,25 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
     report["sheet"] = nlohmann::json::array();
     ImageRGBA8 largest;
     if (human) {
-        std::printf("\n%-7s %5s %9s %10s %10s %9s %9s %9s %9s %8s\n", "frame", "heads", "size",
-                    "wall ms", "device ms", "deform", "normals", "raster", "readback", "ms/head");
+        std::printf("\n%-12s %5s %9s %10s %10s %9s %9s %9s %7s %9s %8s\n", "frame", "heads",
+                    "size", "wall ms", "device ms", "deform", "normals", "raster", "aa",
+                    "readback", "ms/head");
     }
     std::unique_ptr<Renderer> turntable_renderer;
-    for (const auto [samples, lod] : configs) {
+    for (const auto [aa, samples, lod] : configs) {
         RendererOptions options;
         options.lod = lod;
         options.device = args.get_or("device", "");
         options.fap_axes = standard_fap_axes(head.fapu);
         apply_look_options(args, options);
         options.samples = samples;
+        options.edge_aa = std::string_view(aa) == "edge";
         options.backend = scene_backend(args); // auto by default, resolved per renderer
         auto renderer = std::make_unique<Renderer>(head, options);
         const std::string device = renderer->device_description();
         const char* backend = backend_name(renderer->backend());
         if (human)
-            std::printf("(%ux, %s, deform backend %s on %s)\n", samples,
+            std::printf("(%ux, antialiasing %s, %s, deform backend %s on %s)\n", samples, aa,
                         lod ? "levels of detail" : "full mesh", backend, device.c_str());
         for (const auto& c : raster_cases) {
             const auto heads = make_bench_heads(c.heads, false, library, neutral);
@@ -142,6 +152,7 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
                 time_frames(*renderer, heads, {c.tile, c.tile, c.columns}, repeats, &image);
             report["raster"].push_back(
                 {{"samples", samples},
+                 {"aa", aa},
                  {"lod", lod},
                  {"heads", c.heads},
                  {"width", image.width},
@@ -152,6 +163,7 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
                  {"normals_ms", t.normals_ms},
                  {"raster_ms", t.raster_ms},
                  {"readback_ms", t.readback_ms},
+                 {"aa_ms", t.aa_ms},
                  {"host_readback_ms", t.host_readback_ms},
                  {"cpu_deform_ms", t.cpu_deform_ms},
                  {"cpu_normals_ms", t.cpu_normals_ms},
@@ -160,11 +172,11 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
                  {"backend", backend}});
             if (human) {
                 std::printf(
-                    "%-7s %5zu %9s %10.1f %10.1f %9.2f %9.2f %9.1f %9.2f %8.2f\n",
-                    (std::to_string(samples) + (lod ? "x lod" : "x")).c_str(), c.heads,
+                    "%-12s %5zu %9s %10.1f %10.1f %9.2f %9.2f %9.1f %7.1f %9.2f %8.2f\n",
+                    (std::to_string(samples) + "x " + aa + (lod ? " lod" : "")).c_str(), c.heads,
                     (std::to_string(image.width) + "x" + std::to_string(image.height)).c_str(),
                     t.wall_ms, t.gpu_ms, t.deform_ms + t.cpu_deform_ms,
-                    t.normals_ms + t.cpu_normals_ms, t.raster_ms,
+                    t.normals_ms + t.cpu_normals_ms, t.raster_ms, t.aa_ms,
                     t.readback_ms + t.host_readback_ms, t.raster_ms / static_cast<double>(c.heads));
                 std::fflush(stdout);
             }
@@ -198,6 +210,7 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
             write_ms.push_back(total_ms.back() - rendered);
         }
         report["sheet"].push_back({{"samples", samples},
+                                   {"aa", aa},
                                    {"lod", lod},
                                    {"heads", side * side},
                                    {"tile", spec.tile},
@@ -209,9 +222,9 @@ void run_frame_benchmarks(const Args& args, const HeadAsset& head, const FdtLibr
                                    {"device", device},
                                    {"backend", backend}});
         if (human) {
-            std::printf("sheet %ux%s %zu heads (%dx%d png level 1): %.1f ms end to end = %.1f "
+            std::printf("sheet %ux %s%s %zu heads (%dx%d png level 1): %.1f ms end to end = %.1f "
                         "render+compose + %.1f png\n",
-                        samples, lod ? " lod" : "", side * side, sheet.width, sheet.height, bench_median(total_ms),
+                        samples, aa, lod ? " lod" : "", side * side, sheet.width, sheet.height, bench_median(total_ms),
                         bench_median(render_ms), bench_median(write_ms));
             std::fflush(stdout);
         }
@@ -405,8 +418,9 @@ int run_bench(const Args& args) {
     // imported ICT head (`quadface import ict -o DIR`).
     report["deform"] = nlohmann::json::array();
     const DeformBenchOptions deform_options{head_counts, repeats, human};
-    deform_bench(head, library, *renderer, floors, deform_options, report["deform"]);
-    if (auto ict_dir = args.get("ict")) {
+    if (!args.has("aa-only"))
+        deform_bench(head, library, *renderer, floors, deform_options, report["deform"]);
+    if (auto ict_dir = args.get("ict"); ict_dir && !args.has("aa-only")) {
         const HeadAsset ict = load_head(*ict_dir);
         auto ict_renderer = gpu_renderer(ict);
         deform_bench(ict, library, *ict_renderer, floors, deform_options, report["deform"]);
@@ -416,11 +430,14 @@ int run_bench(const Args& args) {
                        quick ? 16 : 64, repeats, human, report["identity"]);
     }
 
-    // Frame cost (issue 6): raster, the sheet end to end, encoders and the turntable pipeline.
+    // Issue 16: the antialiasing settings side by side, interleaved.
     if (!args.has("deform-only"))
+        aa_bench(args, head, library, neutral, quick, repeats, human, report);
+    // Frame cost (issue 6): raster, the sheet end to end, encoders and the turntable pipeline.
+    if (!args.has("deform-only") && !args.has("aa-only"))
         run_frame_benchmarks(args, head, library, neutral, quick, repeats, human, report);
     // Issue 19: samples per second of `quadface dataset` at 256², labels included.
-    if (!args.has("deform-only"))
+    if (!args.has("deform-only") && !args.has("aa-only"))
         dataset_bench(args, head, quick ? 16 : 128, human, report);
     // Issue 16: the whole run's peak resident memory (the largest frame and the dataset).
     report["peak_rss_bytes"] = peak_rss_bytes();
@@ -436,12 +453,14 @@ int run_bench(const Args& args) {
 const Registrar bench_command{Command{
     "bench", "measure deformation throughput, raster and encode cost against this machine's floors",
     "quadface bench [--quick] [--heads 1,16,64,256,1024] [--repeats N] [--samples 4|2|1] [--json] "
-    "[--head DIR] [--ict DIR] [--deform-only]",
+    "[--head DIR] [--ict DIR] [--deform-only | --aa-only]",
     scene_options({{"quick", false, "small sizes and few repeats (a smoke test)"},
                    {"heads", true, "head counts to deform (default 1,16,64,256,1024)"},
                    {"repeats", true, "timed repeats per case, median reported (default 5)"},
                    {"ict", true, "also deform this imported ICT head (quadface import ict -o DIR)"},
-                   {"deform-only", false, "only the deformation section (no raster/encode)"}}),
+                   {"deform-only", false, "only the deformation section (no raster/encode)"},
+                   {"aa-only", false,
+                    "only the antialiasing section (1x, edge filter and 4x, interleaved)"}}),
     run_bench}};
 
 } // namespace

@@ -71,7 +71,7 @@ int run_dataset_command(const Args& args) {
 
     // The spec's head and FDT library unless the flags name others.
     std::vector<std::string> argv;
-    for (const char* key : {"head", "fdt", "device", "backend", "framing", "samples"}) {
+    for (const char* key : {"head", "fdt", "device", "backend", "framing", "samples", "aa"}) {
         if (auto v = args.get(key)) {
             argv.insert(argv.end(), {std::string("--") + key, *v});
         } else if (std::string_view(key) == "head" && !spec.head.empty()) {

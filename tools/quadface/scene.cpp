@@ -33,10 +33,13 @@ std::vector<OptionSpec> look_options(std::vector<OptionSpec> options) {
                        "face (the face ~60% of the tile width; the default except for turntables) or "
                        "head (the whole mesh, orbiting its centre, as turntables in profile want; "
                        "their default)"});
+    options.push_back({"aa", true,
+                       "antialiasing: edge (default: an edge-directed filter over the 1x image, "
+                       "~1.1x its cost), msaa (4 samples per pixel; on lavapipe ~4x the 1x "
+                       "raster) or off"});
     options.push_back({"samples", true,
-                       "antialiasing samples per pixel: 4 (default), 2 or 1 (off; on lavapipe "
-                       "~3x faster rasterisation, jagged silhouettes; lavapipe has no 2x and "
-                       "draws it as 1)"});
+                       "multisample antialiasing instead of --aa: 4, 2 or 1 (off; lavapipe has "
+                       "no 2x and draws it as 1x with the edge filter)"});
     options.push_back({"lod", true,
                        "on (default: small tiles draw a simplified mesh, deformed on its own "
                        "vertices) or off (always the full mesh)"});
@@ -59,10 +62,21 @@ void apply_look_options(const Args& args, RendererOptions& options,
     if (framing != "face" && framing != "head")
         throw_usage("--framing: '" + framing + "' is not face or head");
     options.face_fraction = framing == "face" ? 0.6 : 0.0;
-    const auto samples = args.get_int("samples", RendererOptions{}.samples, 1, 4);
-    if (samples == 3)
-        throw_usage("--samples: 3 is not 1, 2 or 4");
-    options.samples = static_cast<unsigned>(samples);
+    if (args.has("aa") && args.has("samples"))
+        throw_usage("--aa and --samples both choose the antialiasing: give one");
+    if (args.has("samples")) {
+        const auto samples = args.get_int("samples", 1, 1, 4);
+        if (samples == 3)
+            throw_usage("--samples: 3 is not 1, 2 or 4");
+        options.samples = static_cast<unsigned>(samples);
+        options.edge_aa = samples != 1;
+    } else {
+        const std::string aa = args.get_or("aa", "edge");
+        if (aa != "edge" && aa != "msaa" && aa != "off")
+            throw_usage("--aa: '" + aa + "' is not edge, msaa or off");
+        options.samples = aa == "msaa" ? 4u : 1u;
+        options.edge_aa = aa == "edge";
+    }
     const std::string lod = args.get_or("lod", "on");
     if (lod != "on" && lod != "off")
         throw_usage("--lod: '" + lod + "' is not on or off");

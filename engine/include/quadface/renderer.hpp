@@ -100,10 +100,14 @@ struct RendererOptions {
     /// back of the head may leave the tile in profile). 0 = orbit and fit the whole mesh, as
     /// turntables want.
     double face_fraction = 0.6;
-    /// Multisample antialiasing: 4 (default), 2 or 1 (off). On lavapipe 4x costs ~3-4x the
-    /// raster time of 1x (docs/performance.md), and lavapipe offers no 2x: a count the device
-    /// lacks falls to the next lower one it has.
-    unsigned samples = 4;
+    /// Multisample antialiasing: 1 (the default, with `edge_aa`), 2 or 4. On lavapipe 4x costs
+    /// ~3-4x the raster time of 1x (docs/performance.md), and lavapipe offers no 2x: a count
+    /// the device lacks falls to the next lower one it has.
+    unsigned samples = 1;
+    /// Issue 16: edge-directed post-process antialiasing (FXAA-style, render/edge_aa.hpp) of a
+    /// single-sampled frame, the default quality; ignored when the frame is multisampled.
+    /// samples = 1 with edge_aa = false draws with no antialiasing at all.
+    bool edge_aa = true;
     /// Levels of detail (issue 16): a frame of small tiles draws a simplified level of the head
     /// (meshoptimizer), deformed on its own vertices, chosen from the tile width; false always
     /// draws the full mesh. Renderer::deform() always deforms the full mesh.
@@ -152,6 +156,7 @@ struct FrameStats {
     double normals_ms = 0.0; ///< normals pass: normals.comp, or the upload of the CPU normals
     double raster_ms = 0.0;  ///< the render passes
     double readback_ms = 0.0; ///< the image copy into the readback buffer (device)
+    double aa_ms = 0.0;       ///< the edge antialiasing pass (RendererOptions::edge_aa; device)
     double host_readback_ms = 0.0; ///< fence wait after the device finished + memcpy (host)
     double cpu_deform_ms = 0.0;  ///< host deformation (CPU backend)
     double cpu_normals_ms = 0.0; ///< host normals (CPU backend)

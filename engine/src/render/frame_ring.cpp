@@ -52,11 +52,17 @@ void FrameRing::stamp(const FrameSlot& s, std::uint32_t index) const {
                         stamp_capacity + index);
 }
 
-void FrameRing::finish(FrameSlot& s, VkImage image, VkExtent2D e) const {
+void FrameRing::ensure_readback(FrameSlot& s, VkExtent2D e) const {
     const VkDeviceSize bytes = VkDeviceSize{e.width} * e.height * 4;
+    // Storage too: the edge antialiasing pass writes it (render/aa_pass.hpp).
     if (!s.readback.get() || s.readback.size() != bytes)
-        s.readback =
-            vk::Buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryIntent::Readback);
+        s.readback = vk::Buffer(*ctx_, bytes,
+                                VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT,
+                                vk::MemoryIntent::Readback);
+}
+
+void FrameRing::finish(FrameSlot& s, VkImage image, VkExtent2D e) const {
+    ensure_readback(s, e);
     stamp(s, static_cast<std::uint32_t>(Stamp::ReadbackBegin));
     VkBufferImageCopy copy{};
     copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
@@ -67,6 +73,29 @@ void FrameRing::finish(FrameSlot& s, VkImage image, VkExtent2D e) const {
                        VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
                        VK_ACCESS_HOST_READ_BIT);
     stamp(s, static_cast<std::uint32_t>(Stamp::ReadbackEnd));
+    // Every stamp below Batches is read back with WAIT_BIT: an unwritten one would never be
+    // available.
+    stamp(s, static_cast<std::uint32_t>(Stamp::AaBegin));
+    stamp(s, static_cast<std::uint32_t>(Stamp::AaEnd));
+    s.filtered = false;
+    submit(s, e);
+}
+
+void FrameRing::finish_filtered(FrameSlot& s, VkExtent2D e,
+                                const std::function<void(VkCommandBuffer)>& copy,
+                                const std::function<void(VkCommandBuffer, const vk::Buffer&)>& filter) const {
+    ensure_readback(s, e);
+    stamp(s, static_cast<std::uint32_t>(Stamp::ReadbackBegin));
+    copy(s.cmd);
+    stamp(s, static_cast<std::uint32_t>(Stamp::ReadbackEnd));
+    stamp(s, static_cast<std::uint32_t>(Stamp::AaBegin));
+    filter(s.cmd, s.readback);
+    stamp(s, static_cast<std::uint32_t>(Stamp::AaEnd));
+    s.filtered = true;
+    submit(s, e);
+}
+
+void FrameRing::submit(FrameSlot& s, VkExtent2D e) const {
     stamp(s, static_cast<std::uint32_t>(Stamp::FrameEnd));
     vk::check(vkEndCommandBuffer(s.cmd), "vkEndCommandBuffer");
     VkFence f = s.fence.get();
@@ -102,6 +131,8 @@ SlotTimes FrameRing::times(const FrameSlot& s) const {
                                        t[static_cast<std::uint32_t>(Stamp::FrameBegin)]) *
                    ms;
     out.readback_ms = span(static_cast<std::uint32_t>(Stamp::ReadbackBegin));
+    if (s.filtered)
+        out.aa_ms = span(static_cast<std::uint32_t>(Stamp::AaBegin));
     for (std::uint32_t b = 0; b < timed; ++b) {
         out.deform_ms += span(batch_stamp(b, 0));
         out.normals_ms += span(batch_stamp(b, 2));

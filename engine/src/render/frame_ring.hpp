@@ -11,12 +11,21 @@
 #include "vk/vk.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace quadface::render {
 
 /// Where a pass's two stamps sit in a slot's timestamp pool.
-enum class Stamp : std::uint32_t { FrameBegin = 0, FrameEnd, ReadbackBegin, ReadbackEnd, Batches };
+enum class Stamp : std::uint32_t {
+    FrameBegin = 0,
+    FrameEnd,
+    ReadbackBegin,
+    ReadbackEnd,
+    AaBegin, ///< the edge antialiasing pass (render/aa_pass.hpp), when the frame has one
+    AaEnd,
+    Batches
+};
 /// Per timed batch: deform, normals and raster, each a begin/end pair.
 inline constexpr std::uint32_t stamps_per_batch = 6;
 inline constexpr std::uint32_t timed_batches = 20;
@@ -31,12 +40,14 @@ struct FrameSlot {
     std::uint64_t ticket = 0;
     bool in_flight = false;
     std::uint32_t width = 0, height = 0, batches = 0;
+    bool filtered = false; ///< the readback buffer was written by a pass after the copy (AA)
     double host_deform_ms = 0.0, host_normals_ms = 0.0; ///< CPU backend work for this frame
 };
 
 /// Device milliseconds of a collected frame, from its stamps.
 struct SlotTimes {
     double frame_ms = 0.0, deform_ms = 0.0, normals_ms = 0.0, raster_ms = 0.0, readback_ms = 0.0;
+    double aa_ms = 0.0;
 };
 
 class FrameRing {
@@ -60,12 +71,21 @@ public:
     /// Copies `image` (TRANSFER_SRC layout) into the slot's readback buffer between the readback
     /// stamps, stamps FrameEnd, ends the command buffer and submits it with the slot's fence.
     void finish(FrameSlot& slot, VkImage image, VkExtent2D extent) const;
+    /// As finish(), for a frame whose pixels reach the readback buffer through a pass of their
+    /// own: `copy` records the image's copy out (timed as the readback), `filter` the pass that
+    /// writes `slot.readback` from it (timed as AaBegin..AaEnd) and makes it host-visible.
+    void finish_filtered(FrameSlot& slot, VkExtent2D extent,
+                         const std::function<void(VkCommandBuffer)>& copy,
+                         const std::function<void(VkCommandBuffer, const vk::Buffer&)>& filter) const;
     /// Waits for the slot's fence.
     void wait(FrameSlot& slot) const;
     /// Reads the stamps of a waited-for slot.
     SlotTimes times(const FrameSlot& slot) const;
 
 private:
+    void ensure_readback(FrameSlot& slot, VkExtent2D extent) const;
+    void submit(FrameSlot& slot, VkExtent2D extent) const;
+
     const vk::Context* ctx_;
     vk::CommandPool pool_;
     std::vector<FrameSlot> slots_;

@@ -37,6 +37,8 @@ public:
     /// The single-sampled image the readback copies (TRANSFER_SRC after record()).
     VkImage resolved() const { return resolve_.get(); }
     VkExtent2D extent() const { return extent_; }
+    /// The sample count the device gave (a count it lacks falls to the next lower one).
+    bool multisampled() const { return samples_ != VK_SAMPLE_COUNT_1_BIT; }
 
 private:
     void create_pipeline();

@@ -5,6 +5,7 @@
 #include "quadface/identity.hpp"
 
 #include "quadface/error.hpp"
+#include "render/aa_pass.hpp"
 #include "render/camera.hpp"
 #include "render/deform_pass.hpp"
 #include "render/frame_ring.hpp"
@@ -18,6 +19,7 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <optional>
 
 namespace quadface {
 namespace {
@@ -114,6 +116,7 @@ struct Renderer::Impl {
     render::MeshPass mesh_pass;
     std::map<int, std::unique_ptr<DeviceLevel>> coarser; ///< by halvings
     render::FrameRing ring;
+    std::optional<render::AaPass> aa; ///< edge antialiasing of a single-sampled frame
     IdentityRig people;         // issue 19
     bool standard_axes = false; // issue 19: the FAP axes follow each person's FAPU
 
@@ -124,6 +127,8 @@ struct Renderer::Impl {
           mesh(full.mesh), n(mesh.vertex_count), mesh_pass(ctx, mesh, options),
           ring(ctx, ring_size()), people(head), standard_axes(opts.fap_axes.empty()) {
         choose_batch_limit();
+        if (options.edge_aa && !mesh_pass.multisampled())
+            aa.emplace(ctx, ring_size());
     }
 
     // The passes keep references to the level's mesh: it is built in place and never moves.
@@ -274,6 +279,8 @@ struct Renderer::Impl {
         const std::uint32_t slot = ring.index_of(ticket);
         const auto total = static_cast<std::uint32_t>(heads.size());
         mesh_pass.ensure_targets(e);
+        if (aa)
+            aa->ensure_targets(e);
         ensure_targets(std::min(total, batch_limit));
         DeviceLevel& level = level_for(layout);
         prepare(level, slot, heads, &s);
@@ -306,7 +313,15 @@ struct Renderer::Impl {
             stamp(5);
         }
         s.batches = batch;
-        ring.finish(s, mesh_pass.resolved(), e);
+        if (aa) {
+            ring.finish_filtered(
+                s, e, [&](VkCommandBuffer c) { aa->record_copy(c, mesh_pass.resolved()); },
+                [&](VkCommandBuffer c, const vk::Buffer& readback) {
+                    aa->record_filter(c, slot, readback, layout.tile_width, layout.tile_height);
+                });
+        } else {
+            ring.finish(s, mesh_pass.resolved(), e);
+        }
         s.ticket = ticket;
         ++next_ticket;
         return ticket;
@@ -336,6 +351,7 @@ struct Renderer::Impl {
             stats->compute_ms = t.deform_ms + t.normals_ms;
             stats->raster_ms = t.raster_ms;
             stats->readback_ms = t.readback_ms;
+            stats->aa_ms = t.aa_ms;
             stats->cpu_deform_ms = s.host_deform_ms;
             stats->cpu_normals_ms = s.host_normals_ms;
             stats->host_readback_ms =
