@@ -22,15 +22,27 @@ TEST(BenchCli, QuickRunReportsEverySection) {
         EXPECT_GT(row.at("cpu_vertex_heads_per_s").get<double>(), 0.0);
         EXPECT_GT(row.at("vulkan_fraction_of_floor").get<double>(), 0.0);
     }
-    // Raster: 1 head at 256² and 16 at 512², with the default 4x antialiasing and levels of
-    // detail, then 1x on the full mesh.
+    // Raster: 1 head at 256² and 16 at 512², with the default edge antialiasing and levels of
+    // detail, then 1x without antialiasing on the full mesh.
     const auto& raster = report.at("raster");
     ASSERT_EQ(raster.size(), 4u);
     EXPECT_EQ(raster[1].at("width").get<int>(), 512);
-    EXPECT_EQ(raster[1].at("samples").get<int>(), 4);
+    EXPECT_EQ(raster[1].at("samples").get<int>(), 1);
+    EXPECT_EQ(raster[1].at("aa").get<std::string>(), "edge");
+    EXPECT_GT(raster[1].at("aa_ms").get<double>(), 0.0);
     EXPECT_TRUE(raster[1].at("lod").get<bool>());
     EXPECT_EQ(raster[3].at("samples").get<int>(), 1);
+    EXPECT_EQ(raster[3].at("aa").get<std::string>(), "off");
     EXPECT_FALSE(raster[3].at("lod").get<bool>());
+    // Issue 16: 1x, the edge filter and 4x side by side, each with its distance from 4x.
+    const auto& aa = report.at("antialiasing");
+    ASSERT_EQ(aa.size(), 3u);
+    EXPECT_EQ(aa[1].at("aa").get<std::string>(), "edge");
+    EXPECT_GT(aa[1].at("aa_ms").get<double>(), 0.0);
+    EXPECT_GT(aa[0].at("edge_pixels").get<double>(), 0.0);
+    EXPECT_LT(aa[1].at("mean_edge_diff_vs_msaa").get<double>(),
+              aa[0].at("mean_edge_diff_vs_msaa").get<double>());
+    EXPECT_EQ(aa[2].at("mean_edge_diff_vs_msaa").get<double>(), 0.0);
     // Issue 16: the run's peak resident memory, at least the 512² frame it read back.
     EXPECT_GT(report.at("peak_rss_bytes").get<double>(), 512.0 * 512.0 * 4.0);
     for (const auto& row : raster) {
