@@ -47,8 +47,8 @@ void expect_twin(std::uint32_t tile) {
         changed += cpu[i] != drawn[i] ? 1 : 0;
         unequal += cpu[i] != filtered[i] ? 1 : 0;
         for (int c = 0; c < 32; c += 8)
-            worst = std::max(worst, std::abs(int((cpu[i] >> c) & 255u) -
-                                             int((filtered[i] >> c) & 255u)));
+            worst = std::max(worst,
+                             std::abs(int((cpu[i] >> c) & 255u) - int((filtered[i] >> c) & 255u)));
     }
     // The filter did something, on a few % of the pixels (the edges)...
     EXPECT_GT(changed, cpu.size() / 200) << tile;

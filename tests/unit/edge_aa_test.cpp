@@ -42,7 +42,8 @@ TEST(EdgeAa, FlatAndLowContrastPixelsAreLeftExactlyAlone) {
     const qr::EdgeAaParams p{32, 16, 32, 16};
     std::vector<std::uint32_t> img(32 * 16);
     for (std::size_t i = 0; i < img.size(); ++i)
-        img[i] = grey(120 + static_cast<std::uint32_t>(i % 3)) ^ static_cast<std::uint32_t>((i % 7) << 8);
+        img[i] = grey(120 + static_cast<std::uint32_t>(i % 3)) ^
+                 static_cast<std::uint32_t>((i % 7) << 8);
     std::vector<std::uint32_t> out(img.size());
     qr::edge_aa_cpu(img, p, out);
     EXPECT_EQ(out, img);

@@ -33,8 +33,8 @@ int channel_diff(const ImageRGBA8& a, const ImageRGBA8& b, std::size_t pixel) {
 void aa_bench(const Args& args, const HeadAsset& head, const FdtLibrary& library,
               const NeutralFace& neutral, bool quick, int repeats, bool human,
               nlohmann::json& report) {
-    const std::array<Setting, 3> settings{
-        Setting{"off", 1, false}, Setting{"edge", 1, true}, Setting{"msaa", 4, false}};
+    const std::array<Setting, 3> settings{Setting{"off", 1, false}, Setting{"edge", 1, true},
+                                          Setting{"msaa", 4, false}};
     const std::size_t count = quick ? 16 : 64;
     const std::uint32_t tile = quick ? 128 : 256, columns = quick ? 4 : 8;
     const auto heads = make_bench_heads(count, false, library, neutral);
@@ -87,8 +87,8 @@ void aa_bench(const Args& args, const HeadAsset& head, const FdtLibrary& library
         std::printf("\nantialiasing, %zu heads %ux%u, interleaved x%d (device ms, medians; cost = "
                     "(raster + aa) / 1x raster, per round):\n%-6s %9s %8s %9s %9s %7s %12s %12s\n",
                     count, columns * tile, tile * static_cast<std::uint32_t>(count / columns),
-                    repeats, "aa", "raster", "aa", "readback", "device", "cost",
-                    "edge dist", "px off 4x");
+                    repeats, "aa", "raster", "aa", "readback", "device", "cost", "edge dist",
+                    "px off 4x");
     for (std::size_t k = 0; k < settings.size(); ++k) {
         const double dist = edges ? on_edges[k] / static_cast<double>(edges) : 0.0;
         report["antialiasing"].push_back({{"aa", settings[k].aa},
@@ -105,9 +105,8 @@ void aa_bench(const Args& args, const HeadAsset& head, const FdtLibrary& library
                                           {"device", renderers[k]->device_description()}});
         if (human)
             std::printf("%-6s %9.1f %8.1f %9.2f %9.1f %7.2f %12.2f %12zu\n", settings[k].aa,
-                        bench_median(raster[k]), bench_median(aa[k]),
-                        bench_median(readback[k]), bench_median(device[k]),
-                        bench_median(cost[k]), dist, off_pixels[k]);
+                        bench_median(raster[k]), bench_median(aa[k]), bench_median(readback[k]),
+                        bench_median(device[k]), bench_median(cost[k]), dist, off_pixels[k]);
     }
     if (human)
         std::printf("(edge dist: mean largest-channel distance from 4x over the %zu pixels where "

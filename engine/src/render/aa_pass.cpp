@@ -95,8 +95,8 @@ void AaPass::record_filter(VkCommandBuffer cmd, std::uint32_t slot, const vk::Bu
         s.dst_view = ctx_.texel_view(readback, VK_FORMAT_R32_UINT);
         // Whole 16-byte groups only (all of it when the width is a multiple of 4, the one case
         // the shader stores through this view).
-        s.dst_quads = ctx_.texel_view(readback, VK_FORMAT_R32G32B32A32_UINT, 0,
-                                      readback.size() / 16 * 16);
+        s.dst_quads =
+            ctx_.texel_view(readback, VK_FORMAT_R32G32B32A32_UINT, 0, readback.size() / 16 * 16);
         vk::write_texel(dev, s.set, 0, frame_view_.get(), aa_texel_type);
         vk::write_texel(dev, s.set, 1, s.dst_view.get(), aa_texel_type);
         vk::write_texel(dev, s.set, 2, frame_quads_.get(), aa_texel_type);

@@ -54,8 +54,7 @@ std::uint32_t blend(std::uint32_t m, std::uint32_t s, float f) {
 }
 
 std::uint32_t filter_pixel(const Neighbourhood& p) {
-    const float lm = p.l(0, 0), ln = p.l(0, -1), ls = p.l(0, 1), lw = p.l(-1, 0),
-                le = p.l(1, 0);
+    const float lm = p.l(0, 0), ln = p.l(0, -1), ls = p.l(0, 1), lw = p.l(-1, 0), le = p.l(1, 0);
     const float lmax = std::max(std::max(std::max(ln, ls), std::max(lw, le)), lm);
     const float lmin = std::min(std::min(std::min(ln, ls), std::min(lw, le)), lm);
     const float range = lmax - lmin;
@@ -108,8 +107,8 @@ std::uint32_t filter_pixel(const Neighbourhood& p) {
     // (the edge really ends there, rather than the pixel being on the far side of it).
     const bool centre_smaller = lm - l_avg < 0.0f;
     const bool nearer_n = dn < dp;
-    const bool good = nearer_n ? ((end_n < 0.0f) != centre_smaller)
-                               : ((end_p < 0.0f) != centre_smaller);
+    const bool good =
+        nearer_n ? ((end_n < 0.0f) != centre_smaller) : ((end_p < 0.0f) != centre_smaller);
     const float dist = static_cast<float>(std::min(dn, dp));
     const float span = static_cast<float>(dn + dp);
     const float edge_offset = good ? 0.5f - dist / span : 0.0f;

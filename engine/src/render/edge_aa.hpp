@@ -25,7 +25,7 @@ struct EdgeAaParams {
 /// The filter's constants, shared with edge_aa.comp (which has them as literals). Luma is in
 /// units of 1/65280 (Rec. 601 weights in 1/256ths times the byte), an integer, so sums and
 /// differences of lumas are exact on both sides whether or not multiply-adds are fused.
-inline constexpr float edge_aa_threshold = 0.125f;     // local contrast, relative to max luma
+inline constexpr float edge_aa_threshold = 0.125f;      // local contrast, relative to max luma
 inline constexpr float edge_aa_threshold_min = 2037.0f; // ... and absolute: 0.0312 (dark areas)
 /// FXAA 3.11's sub-pixel blend is 0.75; 0.25 measured nearer 4x MSAA on the default head
 /// (its shading detail softened less), docs/performance.md.

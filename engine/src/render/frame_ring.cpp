@@ -56,9 +56,10 @@ void FrameRing::ensure_readback(FrameSlot& s, VkExtent2D e) const {
     const VkDeviceSize bytes = VkDeviceSize{e.width} * e.height * 4;
     // Storage too: the edge antialiasing pass writes it (render/aa_pass.hpp).
     if (!s.readback.get() || s.readback.size() != bytes)
-        s.readback = vk::Buffer(*ctx_, bytes,
-                                VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT,
-                                vk::MemoryIntent::Readback);
+        s.readback =
+            vk::Buffer(*ctx_, bytes,
+                       VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT,
+                       vk::MemoryIntent::Readback);
 }
 
 void FrameRing::finish(FrameSlot& s, VkImage image, VkExtent2D e) const {
@@ -81,9 +82,9 @@ void FrameRing::finish(FrameSlot& s, VkImage image, VkExtent2D e) const {
     submit(s, e);
 }
 
-void FrameRing::finish_filtered(FrameSlot& s, VkExtent2D e,
-                                const std::function<void(VkCommandBuffer)>& copy,
-                                const std::function<void(VkCommandBuffer, const vk::Buffer&)>& filter) const {
+void FrameRing::finish_filtered(
+    FrameSlot& s, VkExtent2D e, const std::function<void(VkCommandBuffer)>& copy,
+    const std::function<void(VkCommandBuffer, const vk::Buffer&)>& filter) const {
     ensure_readback(s, e);
     stamp(s, static_cast<std::uint32_t>(Stamp::ReadbackBegin));
     copy(s.cmd);

@@ -74,9 +74,10 @@ public:
     /// As finish(), for a frame whose pixels reach the readback buffer through a pass of their
     /// own: `copy` records the image's copy out (timed as the readback), `filter` the pass that
     /// writes `slot.readback` from it (timed as AaBegin..AaEnd) and makes it host-visible.
-    void finish_filtered(FrameSlot& slot, VkExtent2D extent,
-                         const std::function<void(VkCommandBuffer)>& copy,
-                         const std::function<void(VkCommandBuffer, const vk::Buffer&)>& filter) const;
+    void
+    finish_filtered(FrameSlot& slot, VkExtent2D extent,
+                    const std::function<void(VkCommandBuffer)>& copy,
+                    const std::function<void(VkCommandBuffer, const vk::Buffer&)>& filter) const;
     /// Waits for the slot's fence.
     void wait(FrameSlot& slot) const;
     /// Reads the stamps of a waited-for slot.
