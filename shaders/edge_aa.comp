@@ -14,11 +14,20 @@
 // test alone (src4 / dst4 are the same buffers read and written 4 words at a time).
 layout(local_size_x = 16, local_size_y = 8) in;
 layout(constant_id = 0) const bool QUADS = false;
+// The pass is three dispatches (render/aa_pass.cpp): CLASSIFY writes every pixel as drawn and
+// lists the pixels with contrast; ARGS turns the list's length into the FILTER dispatch's size;
+// FILTER runs the edge filter on the listed pixels only. On lavapipe a divergent branch saves
+// nothing (both sides run under a lane mask, and a loop at least once), so filtering only
+// where the contrast test passes has to be a dispatch of its own.
+const uint CLASSIFY = 0u, ARGS = 1u, FILTER = 2u;
+layout(constant_id = 1) const uint MODE = CLASSIFY;
 
 layout(set = 0, binding = 0, r32ui) uniform readonly uimageBuffer src;
 layout(set = 0, binding = 1, r32ui) uniform writeonly uimageBuffer dst;
 layout(set = 0, binding = 2, rgba32ui) uniform readonly uimageBuffer src4;
 layout(set = 0, binding = 3, rgba32ui) uniform writeonly uimageBuffer dst4;
+// count: pixels listed; args: FILTER's dispatch size; list: their indices y * width + x
+layout(set = 0, binding = 4) buffer Work { uint count; uint args[3]; uint list[]; } work;
 
 layout(push_constant) uniform Push {
     uint width, height, tile_width, tile_height, pitch;
@@ -63,11 +72,19 @@ struct Hood {
     uint m, north, south, west, east;
 };
 
-// llvmpipe has no branches around divergent code: both sides of an `if` run under a lane mask,
-// and a loop runs at least once. So the filter runs for every pixel and only its result is
-// chosen; what keeps it cheap is that it reads nothing beyond the neighbourhood it is given but
-// the taps of its edge search, whose loop ends once all 8 lanes have found their edge's ends
-// (a pixel without contrast starts with both ends found).
+bool has_edge(Hood h) {
+    float ln = h.n[0][1], lw = h.n[1][0], lm = h.n[1][1], le = h.n[1][2], ls = h.n[2][1];
+    float lmax = max(max(max(ln, ls), max(lw, le)), lm);
+    float lmin = min(min(min(ln, ls), min(lw, le)), lm);
+    return !(lmax - lmin < max(THRESHOLD_MIN, lmax * THRESHOLD));
+}
+
+void list_pixel(uvec2 p) {
+    work.list[atomicAdd(work.count, 1u)] = p.y * pc.width + p.x;
+}
+
+// The filter of one listed pixel: it reads nothing beyond the neighbourhood it is given but the
+// taps of its edge search (a pixel without contrast starts with both ends found).
 uint filter_hood(Hood h) {
     float lnw = h.n[0][0], ln = h.n[0][1], lne = h.n[0][2];
     float lw = h.n[1][0], lm = h.n[1][1], le = h.n[1][2];
@@ -129,8 +146,8 @@ uint filter_hood(Hood h) {
     return no_edge || !(f > 0.0) ? h.m : blend(h.m, other, f);
 }
 
-// One pixel pixel by pixel (tile widths not a multiple of 4): its 9 words loaded.
-uint filter_pixel() {
+// The neighbourhood of the pixel at g_pos, 9 loads.
+Hood hood_at() {
     Hood h;
     uint w[3][3];
     [[unroll]] for (int r = 0; r < 3; ++r)
@@ -143,12 +160,12 @@ uint filter_pixel() {
     h.south = w[2][1];
     h.west = w[1][0];
     h.east = w[1][2];
-    return filter_hood(h);
+    return h;
 }
 
-// Four pixels x0 .. x0+3 of row y, all inside the tile: the 3x6 window is 3 vector and 6
-// scalar loads (on lavapipe a per-lane load costs more than the filter's arithmetic).
-void filter_quad(uint x0, uint y) {
+// CLASSIFY, four pixels x0 .. x0+3 of row y, all inside the tile: the 3x6 window is 3 vector
+// and 6 scalar loads.
+void classify_quad(uint x0, uint y) {
     uint w[3][6];
     float lw[3][6];
     [[unroll]] for (int r = 0; r < 3; ++r) {
@@ -163,24 +180,38 @@ void filter_quad(uint x0, uint y) {
         [[unroll]] for (int c = 0; c < 6; ++c)
             lw[r][c] = luma(w[r][c]);
     }
-    uvec4 words;
+    imageStore(dst4, int((y * pc.width + x0) / 4u), uvec4(w[1][1], w[1][2], w[1][3], w[1][4]));
     [[unroll]] for (int i = 0; i < 4; ++i) {
         Hood h;
         [[unroll]] for (int r = 0; r < 3; ++r)
             [[unroll]] for (int c = 0; c < 3; ++c)
                 h.n[r][c] = lw[r][i + c];
-        h.m = w[1][i + 1];
-        h.north = w[0][i + 1];
-        h.south = w[2][i + 1];
-        h.west = w[1][i];
-        h.east = w[1][i + 2];
-        g_pos = ivec2(x0 + uint(i), y);
-        words[i] = filter_hood(h);
+        if (has_edge(h))
+            list_pixel(uvec2(x0 + uint(i), y));
     }
-    imageStore(dst4, int((y * pc.width + x0) / 4u), words);
 }
 
 void main() {
+    if (MODE == ARGS) {
+        work.args[0] = (work.count + 127u) / 128u; // FILTER: 128 listed pixels a workgroup
+        work.args[1] = 1u;
+        work.args[2] = 1u;
+        return;
+    }
+    if (MODE == FILTER) {
+        uint i = gl_WorkGroupID.x * 128u + gl_LocalInvocationIndex;
+        if (i >= work.count) return;
+        uint index = work.list[i];
+        uvec2 p = uvec2(index % pc.width, index / pc.width);
+        uvec2 tile = uvec2(pc.tile_width, pc.tile_height);
+        uvec2 lo = p - p % tile;
+        g_lo = ivec2(lo);
+        g_hi = ivec2(lo + tile - 1u);
+        g_pos = ivec2(p);
+        imageStore(dst, int(index), uvec4(filter_hood(hood_at())));
+        return;
+    }
+    // CLASSIFY: one workgroup z per tile, so the clamp to the tile is uniform.
     uint columns = pc.width / pc.tile_width;
     uvec2 tile = uvec2(gl_WorkGroupID.z % columns, gl_WorkGroupID.z / columns);
     uvec2 lo = tile * uvec2(pc.tile_width, pc.tile_height);
@@ -190,10 +221,13 @@ void main() {
     if (QUADS) {
         uint x0 = lo.x + (p.x - lo.x) * 4u;
         if (x0 > uint(g_hi.x) || p.y > uint(g_hi.y)) return;
-        filter_quad(x0, p.y);
+        classify_quad(x0, p.y);
         return;
     }
     if (p.x > uint(g_hi.x) || p.y > uint(g_hi.y)) return;
     g_pos = ivec2(p);
-    imageStore(dst, int(p.y * pc.width + p.x), uvec4(filter_pixel()));
+    Hood h = hood_at();
+    imageStore(dst, int(p.y * pc.width + p.x), uvec4(h.m));
+    if (has_edge(h))
+        list_pixel(p);
 }

@@ -24,12 +24,15 @@ constexpr auto aa_texel_type = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
 AaPass::AaPass(const vk::Context& ctx, std::uint32_t slots) : ctx_(ctx), slots_(slots) {
     const auto cs = VK_SHADER_STAGE_COMPUTE_BIT;
     const std::array b{vk::binding(0, aa_texel_type, cs), vk::binding(1, aa_texel_type, cs),
-                       vk::binding(2, aa_texel_type, cs), vk::binding(3, aa_texel_type, cs)};
+                       vk::binding(2, aa_texel_type, cs), vk::binding(3, aa_texel_type, cs),
+                       vk::binding(4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs)};
     layout_ = ctx.set_layout(b);
     const VkDescriptorSetLayout l = layout_.get();
     pipeline_layout_ = ctx.pipeline_layout({&l, 1}, sizeof(AaPush), cs);
     module_ = ctx.shader(shaders::spv_edge_aa_comp);
-    const std::array<VkDescriptorPoolSize, 1> sizes{VkDescriptorPoolSize{aa_texel_type, 4 * slots}};
+    const std::array<VkDescriptorPoolSize, 2> sizes{
+        VkDescriptorPoolSize{aa_texel_type, 4 * slots},
+        VkDescriptorPoolSize{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, slots}};
     descriptors_ = vk::DescriptorAllocator(ctx, sizes, slots);
     for (Slot& s : slots_)
         s.set = descriptors_.allocate(layout_.get());
@@ -54,6 +57,11 @@ void AaPass::ensure_targets(VkExtent2D e) {
                         vk::MemoryIntent::Device);
     frame_view_ = ctx_.texel_view(frame_, VK_FORMAT_R32_UINT);
     frame_quads_ = ctx_.texel_view(frame_, VK_FORMAT_R32G32B32A32_UINT);
+    // The count, the FILTER dispatch's size, then room to list every pixel.
+    work_ = vk::Buffer(ctx_, 16 + std::uint64_t{e.width} * e.height * 4,
+                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
+                           VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                       vk::MemoryIntent::Device);
     extent_ = e;
     pitch_ = pitch;
     // A new buffer may reuse a freed one's handle: rewrite every set at its next use.
@@ -77,10 +85,10 @@ void AaPass::record_copy(VkCommandBuffer cmd, VkImage image) const {
                        VK_ACCESS_SHADER_READ_BIT);
 }
 
-VkPipeline AaPass::pipeline(bool quads) {
-    vk::Pipeline& p = pipelines_[quads ? 1 : 0];
+VkPipeline AaPass::pipeline(std::uint32_t mode, bool quads) {
+    vk::Pipeline& p = pipelines_[mode == 0 && quads ? 3 : mode];
     if (!p.get()) {
-        const std::array<std::uint32_t, 1> spec{quads ? 1u : 0u};
+        const std::array<std::uint32_t, 2> spec{quads ? 1u : 0u, mode};
         p = ctx_.compute_pipeline(pipeline_layout_.get(), module_, spec);
     }
     return p.get();
@@ -101,22 +109,38 @@ void AaPass::record_filter(VkCommandBuffer cmd, std::uint32_t slot, const vk::Bu
         vk::write_texel(dev, s.set, 1, s.dst_view.get(), aa_texel_type);
         vk::write_texel(dev, s.set, 2, frame_quads_.get(), aa_texel_type);
         vk::write_texel(dev, s.set, 3, s.dst_quads.get(), aa_texel_type);
+        vk::write_buffer(dev, s.set, 4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, work_.get());
         s.bound_src = frame_.get();
         s.bound_dst = readback.get();
     }
-    // Whole 4-pixel groups per tile row (edge_aa.comp's QUADS); any other width pixel by pixel.
-    const bool quads = tile_width % 4 == 0;
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline(quads));
+    const auto compute = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+    const auto rw = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+    // The previous frame's FILTER may still read the list (write after read).
+    vk::memory_barrier(cmd, compute | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT, 0,
+                       VK_PIPELINE_STAGE_TRANSFER_BIT, 0);
+    vkCmdFillBuffer(cmd, work_.get(), 0, 4, 0);
+    vk::memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, compute,
+                       rw);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1,
                             &s.set, 0, nullptr);
     const AaPush push{extent_.width, extent_.height, tile_width, tile_height, pitch_};
     vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push),
                        &push);
-    // One workgroup z per tile (edge_aa.comp); the frame is whole tiles (Renderer::submit).
+    // CLASSIFY: whole 4-pixel groups per tile row (QUADS), any other width pixel by pixel; one
+    // workgroup z per tile (the frame is whole tiles, Renderer::submit).
+    const bool quads = tile_width % 4 == 0;
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline(0, quads));
     const std::uint32_t tiles = (extent_.width / tile_width) * (extent_.height / tile_height);
     const std::uint32_t columns = quads ? tile_width / 4 : tile_width;
     vkCmdDispatch(cmd, (columns + group_x - 1) / group_x, (tile_height + group_y - 1) / group_y,
                   tiles);
+    vk::memory_barrier(cmd, compute, rw, compute, rw);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline(1, false)); // ARGS
+    vkCmdDispatch(cmd, 1, 1, 1);
+    vk::memory_barrier(cmd, compute, rw, compute | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT,
+                       rw | VK_ACCESS_INDIRECT_COMMAND_READ_BIT);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline(2, false)); // FILTER
+    vkCmdDispatchIndirect(cmd, work_.get(), 4);
     vk::buffer_barrier(cmd, readback.get(), VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                        VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
                        VK_ACCESS_HOST_READ_BIT);

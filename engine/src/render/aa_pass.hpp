@@ -26,7 +26,8 @@ public:
                        std::uint32_t tile_width, std::uint32_t tile_height);
 
 private:
-    VkPipeline pipeline(bool quads);
+    /// edge_aa.comp's MODE (0 classify, 1 args, 2 filter); quads only for classify.
+    VkPipeline pipeline(std::uint32_t mode, bool quads);
 
     struct Slot {
         VkDescriptorSet set = VK_NULL_HANDLE;
@@ -37,11 +38,12 @@ private:
     vk::DescriptorSetLayout layout_;
     vk::PipelineLayout pipeline_layout_;
     vk::ShaderModule module_;
-    std::array<vk::Pipeline, 2> pipelines_; // edge_aa.comp's QUADS off / on, made at first use
+    std::array<vk::Pipeline, 4> pipelines_; // classify, args, filter, classify in quads; at first use
     vk::DescriptorAllocator descriptors_;
     std::vector<Slot> slots_;
     vk::Buffer frame_; // the colour image's words
     vk::BufferViewHandle frame_view_, frame_quads_;
+    vk::Buffer work_; // edge_aa.comp's Work: the count, FILTER's dispatch size, the list
     std::uint32_t pitch_ = 0; // words per row of frame_
     VkExtent2D extent_{0, 0};
 };
