@@ -6,12 +6,12 @@
 //   src  the frame as rendered, RGBA8 words (R in the low byte), copied out of the colour image
 //        (rows of pc.pitch words)
 //   dst  the filtered frame (the readback buffer, rows of pc.width words)
-// One workgroup covers 16x8 invocations of one tile (gl_WorkGroupID.z is the tile), so the
-// clamp of every neighbourhood to its tile, which keeps side-by-side heads from bleeding, is
-// uniform. With QUADS (tile widths a multiple of 4) an invocation filters 4 pixels of a row:
-// on lavapipe a per-lane buffer load costs more than the filter's arithmetic, and the 3x6
-// window of 4 pixels is 3 vector + 6 scalar loads, against 5 loads a pixel for the contrast
-// test alone (src4 / dst4 are the same buffers read and written 4 words at a time).
+// In CLASSIFY one workgroup covers 16x8 invocations of one tile (gl_WorkGroupID.z is the tile),
+// so the clamp of every neighbourhood to its tile, which keeps side-by-side heads from
+// bleeding, is uniform. With QUADS (tile widths a multiple of 4) an invocation classifies 4
+// pixels of a row from their 3x6 window, 3 vector + 6 scalar loads against 5 loads a pixel for
+// the contrast test alone (per-lane loads are gathers on lavapipe; src4 / dst4 are the same
+// buffers read and written 4 words at a time).
 layout(local_size_x = 16, local_size_y = 8) in;
 layout(constant_id = 0) const bool QUADS = false;
 // The pass is three dispatches (render/aa_pass.cpp): CLASSIFY writes every pixel as drawn and

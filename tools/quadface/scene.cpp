@@ -35,7 +35,7 @@ std::vector<OptionSpec> look_options(std::vector<OptionSpec> options) {
                        "their default)"});
     options.push_back({"aa", true,
                        "antialiasing: edge (default: an edge-directed filter over the 1x image, "
-                       "~1.1x its cost), msaa (4 samples per pixel; on lavapipe ~4x the 1x "
+                       "~1.15x its cost on lavapipe), msaa (4 samples per pixel; ~3x the 1x "
                        "raster) or off"});
     options.push_back({"samples", true,
                        "multisample antialiasing instead of --aa: 4, 2 or 1 (off; lavapipe has "

@@ -1,6 +1,7 @@
 // The frame graph: per batch of heads, deform -> normals -> raster into the heads' tiles, then the
-// readback copy. Each part is its own module (frame_ring, deform_pass, mesh_pass, camera,
-// gpu_mesh); this file owns their order and the public API (quadface/renderer.hpp).
+// readback copy, or, with the edge filter (the default), the copy out and the filter into the
+// readback buffer. Each part is its own module (frame_ring, deform_pass, mesh_pass, aa_pass,
+// camera, gpu_mesh); this file owns their order and the public API (quadface/renderer.hpp).
 #include "quadface/renderer.hpp"
 #include "quadface/identity.hpp"
 
