@@ -72,6 +72,7 @@ TEST(PhotoRoundTrip, IctSculptedExpressionsFromPhotosMatchTheMeshFits) {
     HeadAsset sculpted = *ict;
 
     std::size_t checked = 0;
+    double dense_sum = 0.0, sparse_sum = 0.0;
     for (const char* name : {"smile", "sad", "fear", "surprise", "anger", "disgust"}) {
         const auto prototype = prototypes.find(name);
         ASSERT_NE(prototype, prototypes.end()) << name;
@@ -94,36 +95,53 @@ TEST(PhotoRoundTrip, IctSculptedExpressionsFromPhotosMatchTheMeshFits) {
             one_face(sculpted_renderer.render(std::span(&neutral_instance, 1), layout), name);
         const PhotoPairPoints pair =
             photo_pair_correspondences(neutral.points, expressive.points, "neutral", name);
-        const Fdt photo_fdt = fit_fdt(pair.points, photo_options).fdt;
+        // As fit --photos: the landmarks made dense on the head (a smoothing spline, the
+        // hairline held), then the mesh fit's per-region least squares. The landmarks' own
+        // per-region fit (the paper's, photo_options) was 0.61-1.50.
+        const Fdt photo_fdt =
+            fit_fdt(dense_photo_correspondences(pair.points, *ict, photo_smoothing), fit_options)
+                .fdt;
+        const Fdt sparse_fdt = fit_fdt(pair.points, photo_options).fdt;
 
         const auto base = deform_by(*ict, Fdt::neutral());
         const auto by_mesh = deform_by(*ict, mesh_fdt);
-        const auto by_photo = deform_by(*ict, photo_fdt);
-        double difference = 0.0, displacement = 0.0;
-        std::size_t n = 0;
-        for (std::size_t v = 0; v < base.size(); ++v) {
-            if (!is_face_vertex(ict->regions[v])) {
-                continue;
+        const auto ratio_of = [&](const Fdt& fdt, double& displacement_rms) {
+            const auto by_photo = deform_by(*ict, fdt);
+            double difference = 0.0, displacement = 0.0;
+            std::size_t n = 0;
+            for (std::size_t v = 0; v < base.size(); ++v) {
+                if (!is_face_vertex(ict->regions[v])) {
+                    continue;
+                }
+                const glm::dvec3 d = by_photo[v] - by_mesh[v];
+                const glm::dvec3 m = by_mesh[v] - base[v];
+                difference += glm::dot(d, d);
+                displacement += glm::dot(m, m);
+                ++n;
             }
-            const glm::dvec3 d = by_photo[v] - by_mesh[v];
-            const glm::dvec3 m = by_mesh[v] - base[v];
-            difference += glm::dot(d, d);
-            displacement += glm::dot(m, m);
-            ++n;
-        }
-        ASSERT_GT(n, 1000u);
-        const double ratio = std::sqrt(difference / displacement);
-        std::printf("round trip %-9s difference / displacement RMS = %.3f (stable points %.4f ES0, "
-                    "displacement RMS %.4f ES0)\n",
-                    name, ratio, pair.stable_rms,
-                    std::sqrt(displacement / static_cast<double>(n)) / ict->fapu.es0);
-        // The issue asks for <= 0.30; the photo fits are not there (docs/photos.md): 0.61-1.50 at
-        // this size on the recalibrated recipe (anger the worst). The bound keeps them from
-        // getting worse.
-        EXPECT_LE(ratio, 1.6) << name;
+            EXPECT_GT(n, 1000u);
+            displacement_rms = std::sqrt(displacement / static_cast<double>(n)) / ict->fapu.es0;
+            return std::sqrt(difference / displacement);
+        };
+        double displacement_rms = 0.0;
+        const double ratio = ratio_of(photo_fdt, displacement_rms);
+        const double sparse_ratio = ratio_of(sparse_fdt, displacement_rms);
+        std::printf("round trip %-9s difference / displacement RMS = %.3f (landmarks fitted alone "
+                    "%.3f; stable points %.4f ES0, displacement RMS %.4f ES0)\n",
+                    name, ratio, sparse_ratio, pair.stable_rms, displacement_rms);
+        // The issue asks for <= 0.30; the photo fits are not there (docs/photos.md): 0.46-1.03
+        // at this size (sad and anger the worst; 0.51-1.21 fitting the landmarks alone, on ICT
+        // as import ict draws it since main 166689e, without the lower lash cards). The bound
+        // keeps them from getting worse; the dense fit must beat the landmarks' own on the whole.
+        EXPECT_LE(ratio, 1.1) << name;
+        dense_sum += ratio;
+        sparse_sum += sparse_ratio;
         ++checked;
     }
     EXPECT_EQ(checked, 6u);
+    std::printf("round trip mean: dense %.3f, landmarks alone %.3f\n", dense_sum / 6.0,
+                sparse_sum / 6.0);
+    EXPECT_LT(dense_sum, 0.9 * sparse_sum);
     std::filesystem::remove_all(cache);
 }
 
