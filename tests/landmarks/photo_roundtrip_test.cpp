@@ -63,7 +63,12 @@ TEST(PhotoRoundTrip, IctSculptedExpressionsFromPhotosMatchTheMeshFits) {
 
     // Every photo with one renderer: the head's neutral face framing, so the camera is the same
     // for every shot (the alignment would absorb a change, but nothing here asks it to).
+    // 4x MSAA, as a camera integrates each pixel's coverage (and as the figures below were
+    // measured; issue 16 made a 1x edge filter the renderer's default, which took one ratio to
+    // 1.12).
     RendererOptions options;
+    options.samples = 4;
+    options.edge_aa = false;
     Renderer renderer(*ict, options);
     const FrameLayout layout{640, 640, 1};
     const HeadInstance neutral_instance;
