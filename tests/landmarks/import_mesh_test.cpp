@@ -2,6 +2,7 @@
 // (ICT-FaceKit's OBJ, MakeHuman's Collada) and on a glTF the project writes itself: the FDPs it
 // places against the hand-made ones, the six expressions on the auto-annotated heads, and the
 // conformity table against the hand-annotated heads'.
+#include "support/deform_by_fdt.hpp"
 #include "unit/head_fixture.hpp"
 
 #include "mesh.hpp"
@@ -168,15 +169,9 @@ void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, con
 }
 
 std::vector<glm::dvec3> displacements(const HeadAsset& head, const Fdt& fdt) {
-    const DeformMesh mesh = make_deform_mesh(head);
-    std::vector<float> params(head_param_floats);
-    pack_head_params(mesh, fdt, FapFrame{}, {}, params);
-    std::vector<float> out(head.mesh.vertex_count() * 4);
-    deform_cpu(mesh, params, out, 0);
-    std::vector<glm::dvec3> d(head.mesh.vertex_count());
+    std::vector<glm::dvec3> d = testing::deform_by_fdt(head, fdt);
     for (std::size_t v = 0; v < d.size(); ++v) {
-        d[v] = glm::dvec3(out[4 * v], out[4 * v + 1], out[4 * v + 2]) -
-               glm::dvec3(head.mesh.positions[v]);
+        d[v] -= glm::dvec3(head.mesh.positions[v]);
     }
     return d;
 }

@@ -3,6 +3,7 @@
 // the FDT fitted from the sculpted mesh itself. Both deform the neutral head; over the face
 // vertices the RMS of their difference is to stay within 30 % of the mesh FDT's displacement RMS
 // (the target, not met yet: see the bound below).
+#include "support/deform_by_fdt.hpp"
 #include "unit/head_fixture.hpp"
 
 #include "import.hpp"
@@ -28,18 +29,7 @@ LandmarkDetector& shared_landmark_detector(); // auto_fdp_test.cpp: loaded once 
 
 namespace {
 
-std::vector<glm::dvec3> deform_by(const HeadAsset& head, const Fdt& fdt) {
-    const DeformMesh mesh = make_deform_mesh(head);
-    std::vector<float> params(head_param_floats);
-    pack_head_params(mesh, fdt, FapFrame{}, {}, params);
-    std::vector<float> out(head.mesh.vertex_count() * 4);
-    deform_cpu(mesh, params, out, 0);
-    std::vector<glm::dvec3> positions(head.mesh.vertex_count());
-    for (std::size_t v = 0; v < positions.size(); ++v) {
-        positions[v] = {out[4 * v], out[4 * v + 1], out[4 * v + 2]};
-    }
-    return positions;
-}
+using testing::deform_by_fdt;
 
 DetectedFace one_face(const ImageRGBA8& image, const std::string& what) {
     const auto faces = shared_landmark_detector().detect(image);
@@ -108,10 +98,10 @@ TEST(PhotoRoundTrip, IctSculptedExpressionsFromPhotosMatchTheMeshFits) {
                 .fdt;
         const Fdt sparse_fdt = fit_fdt(pair.points, photo_options).fdt;
 
-        const auto base = deform_by(*ict, Fdt::neutral());
-        const auto by_mesh = deform_by(*ict, mesh_fdt);
+        const auto base = deform_by_fdt(*ict, Fdt::neutral());
+        const auto by_mesh = deform_by_fdt(*ict, mesh_fdt);
         const auto ratio_of = [&](const Fdt& fdt, double& displacement_rms) {
-            const auto by_photo = deform_by(*ict, fdt);
+            const auto by_photo = deform_by_fdt(*ict, fdt);
             double difference = 0.0, displacement = 0.0;
             std::size_t n = 0;
             for (std::size_t v = 0; v < base.size(); ++v) {

@@ -1,6 +1,7 @@
 // Issue 15, the temple pinch: the FDT's 2D maps pushed forehead and brow skin seen edge-on from
 // the front along its normal (into the head at the temples under sad and anger). The FDT stage
 // now slides that skin (quadface/fdt_slide.hpp); everything facing the front moves as before.
+#include "support/deform_by_fdt.hpp"
 #include "unit/head_fixture.hpp"
 
 #include "quadface/deform.hpp"
@@ -19,17 +20,7 @@ namespace quadface {
 
 namespace {
 
-std::vector<glm::dvec3> deform_by(const HeadAsset& head, const Fdt& fdt) {
-    const DeformMesh mesh = make_deform_mesh(head);
-    std::vector<float> params(head_param_floats);
-    pack_head_params(mesh, fdt, FapFrame{}, {}, params);
-    std::vector<float> out(head.mesh.vertex_count() * 4);
-    deform_cpu(mesh, params, out, 0);
-    std::vector<glm::dvec3> p(head.mesh.vertex_count());
-    for (std::size_t v = 0; v < p.size(); ++v)
-        p[v] = {out[4 * v], out[4 * v + 1], out[4 * v + 2]};
-    return p;
-}
+using testing::deform_by_fdt;
 
 Fdt shipped(const std::string& expression, double t) {
     const FdtLibrary library = load_fdt_library(test::source_dir() + "/scenes/fdt");
@@ -99,8 +90,8 @@ TEST(FdtSlide, TheTemplesSlideInsteadOfSinkingUnderSadAndAnger) {
     for (const HeadAsset* head : heads()) {
         for (const char* expression : {"sad", "anger"}) {
             const Fdt fdt = shipped(expression, 1.25);
-            const double before = edge_on_push(*head, deform_by(plain_maps(*head), fdt));
-            const double after = edge_on_push(*head, deform_by(*head, fdt));
+            const double before = edge_on_push(*head, deform_by_fdt(plain_maps(*head), fdt));
+            const double after = edge_on_push(*head, deform_by_fdt(*head, fdt));
             EXPECT_GT(before, 0.05) << head->name << " " << expression;
             EXPECT_LT(after, 0.025) << head->name << " " << expression;
         }
@@ -112,7 +103,7 @@ TEST(FdtSlide, TheTemplesSlideInsteadOfSinkingUnderSadAndAnger) {
 TEST(FdtSlide, EverythingElseMovesExactlyAsTheMapsSay) {
     const HeadAsset& head = test::makehuman_head();
     const Fdt fdt = shipped("surprise", 1.0);
-    const auto plain = deform_by(plain_maps(head), fdt), slid = deform_by(head, fdt);
+    const auto plain = deform_by_fdt(plain_maps(head), fdt), slid = deform_by_fdt(head, fdt);
     std::size_t sliding = 0, moved = 0;
     for (std::size_t v = 0; v < plain.size(); ++v) {
         const FdtSlide s = fdt_slide(head, v);
@@ -137,7 +128,7 @@ TEST(FdtSlide, EverythingElseMovesExactlyAsTheMapsSay) {
 TEST(FdtSlide, AFullSlideIsTangentAndTheNearestTangentMove) {
     const HeadAsset& head = test::makehuman_head();
     const Fdt fdt = shipped("anger", 1.0);
-    const auto plain = deform_by(plain_maps(head), fdt), slid = deform_by(head, fdt);
+    const auto plain = deform_by_fdt(plain_maps(head), fdt), slid = deform_by_fdt(head, fdt);
     const FaceFrame& f = head.frame;
     std::size_t checked = 0;
     for (std::size_t v = 0; v < plain.size(); ++v) {
@@ -169,7 +160,7 @@ TEST(FdtSlide, FeaturePointsFollowTheMeshVertexUnderThem) {
         const NeutralFace neutral = make_neutral_face(*head);
         const Fdt fdt = shipped("sad", 1.0);
         const FdpPositions moved = apply_fdt(fdt, neutral);
-        const auto mesh = deform_by(*head, fdt);
+        const auto mesh = deform_by_fdt(*head, fdt);
         std::size_t with_axis = 0;
         for (const auto& [id, vertex] : head->fdp_vertex) {
             if (!neutral.region_weights.contains(id))

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
-#include <numeric>
 #include <set>
 
 namespace quadface::import {
@@ -180,23 +179,8 @@ void split_tongue(const ObjMesh& obj, const fs::path& obj_path, HeadMesh& mesh) 
 // lies below their eyeball's centre are the lower lashes; they are hidden like the other helpers.
 void hide_lower_lashes(const ObjMesh& obj, HeadMesh& mesh) {
     const std::size_t n = mesh.positions.size();
-    std::vector<std::uint32_t> parent(n);
-    std::iota(parent.begin(), parent.end(), 0u);
-    const auto find = [&](std::uint32_t a) {
-        while (parent[a] != a) {
-            parent[a] = parent[parent[a]];
-            a = parent[a];
-        }
-        return a;
-    };
-    for (std::size_t t = 0; t + 2 < obj.indices.size(); t += 3) {
-        if (mesh.parts[obj.indices[t]] != Part::Eyelashes) {
-            continue;
-        }
-        const std::uint32_t a = find(obj.indices[t]);
-        parent[find(obj.indices[t + 1])] = a;
-        parent[find(obj.indices[t + 2])] = a;
-    }
+    // ICT's sub-meshes share no vertex, so each card is a piece of the whole mesh.
+    const std::vector<std::uint32_t> card = connected_pieces(n, obj.indices);
     glm::vec3 eye_sum[2] = {glm::vec3(0.0f), glm::vec3(0.0f)};
     float eye_count[2] = {0.0f, 0.0f};
     std::map<std::uint32_t, std::pair<glm::vec3, float>> card_sums;
@@ -207,7 +191,7 @@ void hide_lower_lashes(const ObjMesh& obj, HeadMesh& mesh) {
             eye_sum[side] += mesh.positions[v];
             eye_count[side] += 1.0f;
         } else if (part == Part::Eyelashes) {
-            auto& [sum, count] = card_sums[find(v)];
+            auto& [sum, count] = card_sums[card[v]];
             sum += mesh.positions[v];
             count += 1.0f;
         }
@@ -226,7 +210,7 @@ void hide_lower_lashes(const ObjMesh& obj, HeadMesh& mesh) {
         }
     }
     for (std::uint32_t v = 0; v < n; ++v) {
-        if (mesh.parts[v] == Part::Eyelashes && lower_cards.count(find(v)) != 0) {
+        if (mesh.parts[v] == Part::Eyelashes && lower_cards.count(card[v]) != 0) {
             mesh.parts[v] = Part::Hidden;
         }
     }

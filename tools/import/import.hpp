@@ -4,7 +4,9 @@
 // Feature points and the derived data are added afterwards (read_fdp_file, derive_head_data).
 #include "quadface/head.hpp"
 
+#include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -58,6 +60,10 @@ std::vector<glm::vec3> read_ict_shape(const IctModel& model, const std::string& 
 /// Area-weighted vertex normals; vertices at the same position share one normal so that seams
 /// (split for UVs or parts) do not show.
 void compute_normals(HeadMesh& mesh);
+/// For each vertex, the representative vertex of its connected piece over the triangle list
+/// `indices` (3 per triangle, each < vertex_count); vertices in no triangle are their own piece.
+std::vector<std::uint32_t> connected_pieces(std::size_t vertex_count,
+                                            std::span<const std::uint32_t> indices);
 /// Lowercase hex SHA-256 of a file. Throws Error(Input) naming the file.
 std::string sha256_file(const std::filesystem::path& path);
 /// Runs a program (no shell) and throws Error(Runtime) naming it when it fails.

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <tuple>
@@ -17,6 +18,28 @@
 extern char** environ;
 
 namespace quadface::import {
+
+std::vector<std::uint32_t> connected_pieces(std::size_t vertex_count,
+                                            std::span<const std::uint32_t> indices) {
+    std::vector<std::uint32_t> parent(vertex_count);
+    std::iota(parent.begin(), parent.end(), 0u);
+    const auto find = [&](std::uint32_t a) {
+        while (parent[a] != a) {
+            parent[a] = parent[parent[a]];
+            a = parent[a];
+        }
+        return a;
+    };
+    for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+        const std::uint32_t a = find(indices[t]);
+        parent[find(indices[t + 1])] = a;
+        parent[find(indices[t + 2])] = a;
+    }
+    for (std::uint32_t v = 0; v < vertex_count; ++v) {
+        parent[v] = find(v);
+    }
+    return parent;
+}
 
 void compute_normals(HeadMesh& mesh) {
     const std::size_t n = mesh.positions.size();

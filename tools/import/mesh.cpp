@@ -20,7 +20,6 @@
 #include <array>
 #include <cmath>
 #include <map>
-#include <numeric>
 #include <tuple>
 
 namespace quadface::import {
@@ -211,24 +210,11 @@ void fit_sphere(const std::vector<glm::dvec3>& positions, MeshComponent& c) {
 }
 
 std::vector<MeshComponent> components_of(const Soup& soup) {
-    std::vector<std::uint32_t> parent(soup.positions.size());
-    std::iota(parent.begin(), parent.end(), 0u);
-    const auto find = [&](std::uint32_t a) {
-        while (parent[a] != a) {
-            parent[a] = parent[parent[a]];
-            a = parent[a];
-        }
-        return a;
-    };
-    for (std::size_t t = 0; t + 2 < soup.indices.size(); t += 3) {
-        const std::uint32_t a = find(soup.indices[t]);
-        parent[find(soup.indices[t + 1])] = a;
-        parent[find(soup.indices[t + 2])] = a;
-    }
+    const std::vector<std::uint32_t> piece = connected_pieces(soup.positions.size(), soup.indices);
     std::map<std::uint32_t, std::size_t> index_of_root;
     std::vector<MeshComponent> out;
     for (std::uint32_t v = 0; v < soup.positions.size(); ++v) {
-        const auto [it, inserted] = index_of_root.emplace(find(v), out.size());
+        const auto [it, inserted] = index_of_root.emplace(piece[v], out.size());
         if (inserted) {
             out.emplace_back();
         }
