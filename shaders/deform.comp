@@ -74,6 +74,7 @@ layout(push_constant) uniform Push {
     vec4 frame_x;
     vec4 frame_y;
     vec4 frame_z;
+    vec4 globe[2];     // left, right eyeball: face-frame centre xyz, sclera radius w (face units)
     uint vertex_count;
     uint head_count;   // heads in this batch
     uint param_first;  // first head of the batch in u_params
@@ -141,6 +142,33 @@ vec3 fap_group(uint fb0, vec3 p, vec4 fw0, vec4 fw1, uvec4 fa, uvec4 fb) {
     return fap_last_slot(fb0, p, fw1.w, fb.w);
 }
 
+// ---- eyeball constraint of the FDT stage (the CPU twin is deform/globe_stage.hpp) -----------
+// Lid skin the maps would move into an eyeball is lifted forwards onto it (x, y as mapped).
+const float GLOBE_GAP = 0.02;
+const uint PART_SKIN = QF_PART_SKIN;
+
+// The vertex's nearer eyeball at neutral face-frame f0: (centre, squared distance to keep), w = 0
+// where the constraint does not apply.
+vec4 globe_contact(vec3 f0, uint part) {
+    if (part != PART_SKIN) return vec4(0.0);
+    vec2 a = f0.xy - pc.globe[0].xy, b = f0.xy - pc.globe[1].xy;
+    vec4 e = dot(b, b) < dot(a, a) ? pc.globe[1] : pc.globe[0];
+    vec3 q = f0 - e.xyz;
+    float r2 = dot(q, q);
+    if (!(e.w > 0.0) || !(q.z > 0.0) || r2 < e.w * e.w) return vec4(0.0);
+    float keep = min(sqrt(r2), e.w + GLOBE_GAP);
+    return vec4(e.xyz, keep * keep);
+}
+
+// The depth to add at deformed face-frame f so that it keeps its distance; 0 where it does.
+float globe_lift(vec4 g, vec3 f) {
+    vec2 q = f.xy - g.xy;
+    float rho2 = dot(q, q);
+    if (!(rho2 < g.w)) return 0.0;
+    return max(sqrt(g.w - rho2) - (f.z - g.z), 0.0);
+}
+// ---- end of the eyeball constraint ------------------------------------------------------------
+
 // ---- identity stage (issue 19; the CPU twin is identity_offset in deform/identity_stage.hpp) --
 // The person's neutral: the generic neutral plus the basis mean (weight c0, 1 for a person) and
 // Σ c_k · component_k. A head whose c0 is 0 is the generic neutral and skips the stage; the
@@ -176,6 +204,7 @@ void main() {
     float s = pc.frame_origin.w;
     float x = dot(rel, pc.frame_x.xyz) / s;
     float y = dot(rel, pc.frame_y.xyz) / s;
+    float z = dot(rel, pc.frame_z.xyz) / s;
     vec3 m2 = vec3(x * x, x * y, y * y);
     vec3 m1 = vec3(x, y, 1.0);
     uvec4 r = min(uvec4(ids.x, ids.x >> 8u, ids.x >> 16u, ids.x >> 24u) & 0xffu, uvec4(15u));
@@ -186,6 +215,7 @@ void main() {
     bool has_fap = any(notEqual(fw0, vec4(0.0))) || any(notEqual(fw1, vec4(0.0)));
     bool is_eye = ids.w == PART_EYE_LEFT || ids.w == PART_EYE_RIGHT;
     uint eye_rows = ids.w == PART_EYE_RIGHT ? 6u : 3u;
+    vec4 globe = USE_FDT && FDT_SLOTS > 0u ? globe_contact(vec3(x, y, z), ids.w) : vec4(0.0);
 
     for (uint i = 0u; i < HEADS_PER_INVOCATION; ++i) {
         uint h = first + i;
@@ -193,10 +223,12 @@ void main() {
         uint base = (pc.param_first + h) * HEAD_PARAM_TEXELS;
         vec3 p = p0;
         vec3 hm2 = m2, hm1 = m1;
+        float hz = z;
         if (IDENTITY_SLOTS > 0u && head_texel(base + IDENTITY_TEXEL).x != 0.0) {
             p += identity_offset(base, v);
             vec3 hrel = p - pc.frame_origin.xyz;
             float hx = dot(hrel, pc.frame_x.xyz) / s, hy = dot(hrel, pc.frame_y.xyz) / s;
+            hz = dot(hrel, pc.frame_z.xyz) / s;
             hm2 = vec3(hx * hx, hx * hy, hy * hy);
             hm1 = vec3(hx, hy, 1.0);
         }
@@ -206,7 +238,11 @@ void main() {
             // Issue 15: oblique forehead skin slides instead of going through the skull.
             float along = dot(d, rigid_w.zw);
             d -= along * rigid_w.zw;
-            p += d.x * sx + d.y * sy - along * pos.w * (s * pc.frame_z.xyz);
+            float dz = -along * pos.w;
+            // Lid skin goes over the eyeball, not into it; an unmoved vertex stays exactly put.
+            if (globe.w > 0.0 && (d.x != 0.0 || d.y != 0.0))
+                dz += globe_lift(globe, vec3(hm1.xy + d, hz + dz));
+            p += d.x * sx + d.y * sy + dz * (s * pc.frame_z.xyz);
         }
         if (USE_FAP && (FAP_SLOTS > 0u || FAP_LAST) && has_fap) {
             p = fap_group(base + FAP_TEXEL, p, fw0, fw1, fa, fb);

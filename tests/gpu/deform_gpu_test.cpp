@@ -2,10 +2,14 @@
 #include "gpu_support.hpp"
 
 #include "quadface/deform.hpp"
+#include "quadface/fdt.hpp"
+#include "quadface/head.hpp"
 #include "support/synthetic_identity.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 
 namespace qf = quadface;
 using qf::testing::make_synthetic_head;
@@ -253,4 +257,31 @@ TEST(DeformGpu, IdentityStageMatchesCpuReference) {
         for (std::size_t j = 0; j < 4 * n; ++j)
             ASSERT_EQ(a.positions[i * 4 * n + j], c.positions[i * 4 * n + j]) << "head " << i;
     EXPECT_EQ(gpu->validation_messages(), 0u);
+}
+
+// The FDT stage's eyeball constraint (deform/globe_stage.hpp) on the default head: anger at
+// t = 1.25 lifts lid skin over the eyeballs, and deform.comp lifts it as the reference does.
+TEST(DeformGpu, LidsGoOverTheEyeballsAsOnTheCpu) {
+    const qf::HeadAsset head = qf::load_head(QUADFACE_MAKEHUMAN_HEAD);
+    QF_RENDERER(r, head, qf::RendererOptions{});
+    const auto fdts =
+        qf::read_fdt_file(std::string(QUADFACE_SOURCE_DIR) + "/scenes/fdt/anger.json");
+    ASSERT_FALSE(fdts.empty());
+    std::vector<qf::HeadInstance> heads(3);
+    heads[1].fdt = qf::interpolate(fdts[0], 1.25);
+    heads[2].fdt = qf::interpolate(fdts[0], 0.6);
+    const auto gpu = r->deform(heads);
+    expect_match(head, heads, gpu, {});
+    // Without the eyeballs the reference puts the same lid skin elsewhere: the lift happened.
+    auto mesh = qf::make_deform_mesh(head);
+    mesh.globes = {};
+    std::vector<float> params(qf::head_param_floats), plain(mesh.vertex_count * 4);
+    qf::pack_head_params(mesh, heads[1].fdt, heads[1].faps, {}, params);
+    qf::deform_cpu(mesh, params, plain);
+    double lifted = 0.0;
+    for (std::size_t i = 0; i < plain.size(); ++i)
+        lifted =
+            std::max(lifted, std::abs(double(gpu.positions[mesh.vertex_count * 4 + i]) - plain[i]));
+    EXPECT_GT(lifted, 0.02 * head.fapu.es0);
+    EXPECT_EQ(r->validation_messages(), 0u);
 }

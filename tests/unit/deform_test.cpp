@@ -45,7 +45,8 @@ TEST(Deform, NeutralIsExactlyTheRestPose) {
 
 TEST(Deform, FdtPathAppliesTheWeightedMapsInTheFaceFrame) {
     const auto head = make_synthetic_head();
-    const auto mesh = qf::make_deform_mesh(head);
+    auto mesh = qf::make_deform_mesh(head);
+    mesh.globes = {}; // the maps alone: the eyeball constraint has tests of its own (globe_stage)
     std::mt19937 rng(7);
     const qf::Fdt fdt = qf::testing::random_fdt(rng, 0.05);
     const auto out = run(mesh, fdt, qf::FapFrame{});

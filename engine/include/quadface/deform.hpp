@@ -6,8 +6,10 @@
 // Per head h and vertex v (DESIGN.md "GPU", "FAP-driven deformation"):
 //   p0   = neutral position (model space)
 //   d_f  = FDT path: Σ_j w_j · (map_hj(x, y) − (x, y)) for the vertex's ≤ 4 regions, where (x, y)
-//          is the vertex in the face frame; the face-frame displacement is taken back to model space
-//          (z is kept in the face frame: the maps only move x and y)
+//          is the vertex in the face frame; the face-frame displacement is taken back to model
+//          space (z is kept in the face frame: the maps only move x and y), except where oblique
+//          forehead skin slides (fdt_slide.hpp) and where lid skin would go into an eyeball: it
+//          is lifted forwards onto it (deform/globe_stage.hpp)
 //   d_a  = FAP path: Σ_k w_k · D_h[fap_k] over the vertex's ≤ 8 influences, where D_h[i] =
 //          value_i × FAPU_i × direction_i (model space) is precomputed per head on the host
 //   p1   = p0 + d_f + d_a, then, when the last slot holds a lid FAP (19-22), p1 turned about the
@@ -77,6 +79,9 @@ struct DeformMesh {
                                          ///< fap ids 4-7 (4 × u8 each, 0xff = none), part
     /// Face frame as 4 vec4: (origin, scale) (x_axis, 0) (y_axis, 0) (z_axis, 0).
     std::array<float, 16> frame{};
+    /// The eyeballs the FDT stage keeps lid skin out of (engine/src/deform/globe_stage.hpp), as 2
+    /// vec4: left, right eye, (face-frame centre, sclera radius) in face units; zero = none.
+    std::array<float, 8> globes{};
     // Host-side constants for building the per-head rigid matrices.
     FaceFrame face_frame;
     glm::dvec3 jaw_pivot{0.0}, head_pivot{0.0};

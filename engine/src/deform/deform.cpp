@@ -6,6 +6,7 @@
 #include "quadface/fdt_slide.hpp"
 
 #include "concurrency/thread_pool.hpp"
+#include "deform/globe_stage.hpp"
 #include "deform/identity_stage.hpp"
 
 #include <glm/geometric.hpp>
@@ -211,6 +212,7 @@ DeformMesh make_deform_mesh(const HeadAsset& head) {
             static_cast<float>(frame_rows[i][c]);
     }
     out.frame[3] = static_cast<float>(f.scale);
+    out.globes = deform_detail::eyeball_globes(head);
     out.face_frame = f;
     out.jaw_pivot = head.rigid.jaw_pivot;
     out.head_pivot = head.rigid.head_pivot;
@@ -401,20 +403,24 @@ void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span
             const std::uint32_t* id = &mesh.indices[v * 4];
             const std::uint32_t part = id[3];
             // The vertex in the face frame: the FDT maps' monomials.
-            auto monomials = [&](const float* q, float m[5]) {
+            // (m[5] is the depth, for the eyeball constraint.)
+            auto monomials = [&](const float* q, float m[6]) {
                 const float rel[3] = {q[0] - fr[0], q[1] - fr[1], q[2] - fr[2]};
                 m[0] = (rel[0] * fr[4] + rel[1] * fr[5] + rel[2] * fr[6]) * inv_scale;
                 m[1] = (rel[0] * fr[8] + rel[1] * fr[9] + rel[2] * fr[10]) * inv_scale;
                 m[2] = m[0] * m[0], m[3] = m[0] * m[1], m[4] = m[1] * m[1];
+                m[5] = (rel[0] * fr[12] + rel[1] * fr[13] + rel[2] * fr[14]) * inv_scale;
             };
-            float own[5];
+            float own[6];
             monomials(neutral, own);
+            const deform_detail::GlobeContact globe =
+                deform_detail::globe_contact(mesh.globes.data(), own[0], own[1], own[5], part);
             for (std::size_t h = 0; h < heads; ++h) {
                 const float* hp = &params[h * head_param_floats];
                 // The identity stage first (issue 19): the person's neutral, and its monomials.
                 // Heads without a person skip it.
                 float p0[3] = {neutral[0], neutral[1], neutral[2]};
-                float person[5];
+                float person[6];
                 const float* m = own;
                 if (deform_detail::uses_identity(mesh, hp)) {
                     deform_detail::identity_offset(mesh, v, hp, p0);
@@ -435,7 +441,11 @@ void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span
                 const float along = dx * w[14] + dy * w[15];
                 dx -= along * w[14];
                 dy -= along * w[15];
-                const float dz = -along * neutral[3];
+                float dz = -along * neutral[3];
+                // Lid skin that the maps would move into an eyeball goes over it (an unmoved
+                // vertex is left exactly where it is: t = 0 is the neutral bit for bit).
+                if (globe.keep2 > 0.0f && (dx != 0.0f || dy != 0.0f))
+                    dz += deform_detail::globe_lift(globe, x + dx, y + dy, m[5] + dz);
                 const float s = fr[3];
                 float p[3];
                 for (int c = 0; c < 3; ++c)

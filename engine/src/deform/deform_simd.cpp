@@ -11,6 +11,7 @@
 #include "quadface/error.hpp"
 
 #include "concurrency/thread_pool.hpp"
+#include "deform/globe_stage.hpp"
 #include "deform/identity_stage.hpp"
 
 #include <cstring>
@@ -226,15 +227,27 @@ template <std::size_t L>
                 moved = true;
             }
             if (moved) {
+                Vec dz{};
                 if (w[14] != 0.0f || w[15] != 0.0f) { // deform_cpu's slide (fdt_slide.hpp)
                     const Vec along = dx * w[14] + dy * w[15];
                     dx -= along * w[14];
                     dy -= along * w[15];
-                    const Vec dz = -along * p0[3];
-                    x += dz * sz[0];
-                    y += dz * sz[1];
-                    z += dz * sz[2];
+                    dz = -along * p0[3];
                 }
+                // deform_cpu's eyeball constraint, per lane: few vertices lie on an eyeball.
+                const float fz = (rel[0] * fr[12] + rel[1] * fr[13] + rel[2] * fr[14]) * inv_scale;
+                const deform_detail::GlobeContact globe =
+                    deform_detail::globe_contact(mesh.globes.data(), fx, fy, fz, id[3]);
+                if (globe.keep2 > 0.0f) {
+                    for (std::size_t l = 0; l < b.count; ++l) {
+                        if (dx[l] != 0.0f || dy[l] != 0.0f)
+                            dz[l] += deform_detail::globe_lift(globe, fx + dx[l], fy + dy[l],
+                                                               fz + dz[l]);
+                    }
+                }
+                x += dz * sz[0];
+                y += dz * sz[1];
+                z += dz * sz[2];
                 x += dx * sx[0] + dy * sy[0];
                 y += dx * sx[1] + dy * sy[1];
                 z += dx * sx[2] + dy * sy[2];

@@ -156,6 +156,7 @@ DeformMesh person_constants(const DeformMesh& mesh, const PersonShape& person) {
     DeformMesh out;
     out.vertex_count = mesh.vertex_count;
     out.frame = mesh.frame; // the kernels' frame stays the head's (one per dispatch)
+    out.globes = mesh.globes; // and so do the eyeballs the FDT stage keeps lids out of
     out.face_frame = person.frame;
     out.jaw_pivot = person.jaw_pivot;
     out.head_pivot = person.head_pivot;

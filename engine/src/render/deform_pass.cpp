@@ -46,6 +46,7 @@ std::uint8_t stages_used(std::span<const float> block) {
 
 struct DeformPush {
     float frame[16];
+    float globes[8]; // DeformMesh::globes (deform/globe_stage.hpp)
     std::uint32_t vertex_count, head_count, param_first, vertex_first, vertex_end, pad[3];
 };
 struct NormalsPush {
@@ -151,6 +152,7 @@ public:
         barrier_before_targets_write(cmd);
         DeformPush dp{};
         std::memcpy(dp.frame, mesh_.mesh.frame.data(), sizeof(dp.frame));
+        std::memcpy(dp.globes, mesh_.mesh.globes.data(), sizeof(dp.globes));
         dp.vertex_count = mesh_.vertex_count;
         dp.head_count = count;
         dp.param_first = first;
