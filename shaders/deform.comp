@@ -224,6 +224,7 @@ void main() {
         vec3 p = p0;
         vec3 hm2 = m2, hm1 = m1;
         float hz = z;
+        vec4 hglobe = globe;
         if (IDENTITY_SLOTS > 0u && head_texel(base + IDENTITY_TEXEL).x != 0.0) {
             p += identity_offset(base, v);
             vec3 hrel = p - pc.frame_origin.xyz;
@@ -231,6 +232,7 @@ void main() {
             hz = dot(hrel, pc.frame_z.xyz) / s;
             hm2 = vec3(hx * hx, hx * hy, hy * hy);
             hm1 = vec3(hx, hy, 1.0);
+            if (USE_FDT && FDT_SLOTS > 0u) hglobe = globe_contact(vec3(hx, hy, hz), ids.w);
         }
         if (USE_FDT && FDT_SLOTS > 0u) {
             vec2 d = vec2(0.0);
@@ -239,9 +241,10 @@ void main() {
             float along = dot(d, rigid_w.zw);
             d -= along * rigid_w.zw;
             float dz = -along * pos.w;
-            // Lid skin goes over the eyeball, not into it; an unmoved vertex stays exactly put.
-            if (globe.w > 0.0 && (d.x != 0.0 || d.y != 0.0))
-                dz += globe_lift(globe, vec3(hm1.xy + d, hz + dz));
+            // Lid skin goes over the eyeball, not into it; an unmoved vertex stays exactly put;
+            // a person keeps to the head's eyeballs from its own neutral (globe_stage.hpp).
+            if (hglobe.w > 0.0 && (d.x != 0.0 || d.y != 0.0))
+                dz += globe_lift(hglobe, vec3(hm1.xy + d, hz + dz));
             p += d.x * sx + d.y * sy + dz * (s * pc.frame_z.xyz);
         }
         if (USE_FAP && (FAP_SLOTS > 0u || FAP_LAST) && has_fap) {

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -19,9 +20,13 @@ namespace qf = quadface;
 
 namespace {
 
+// `globes`: the eyeballs the FDT stage keeps lids out of, when not the head's own fit.
 std::vector<float> deform(const qf::HeadAsset& head, const std::vector<qf::Fdt>& fdts,
-                          const std::vector<std::vector<float>>& people) {
-    const auto mesh = qf::make_deform_mesh(head);
+                          const std::vector<std::vector<float>>& people,
+                          const std::array<float, 8>* globes = nullptr) {
+    auto mesh = qf::make_deform_mesh(head);
+    if (globes != nullptr)
+        mesh.globes = *globes;
     std::vector<float> params(fdts.size() * qf::head_param_floats);
     for (std::size_t i = 0; i < fdts.size(); ++i) {
         const auto block = std::span(params).subspan(i * qf::head_param_floats,
@@ -70,7 +75,9 @@ TEST(IdentityStage, AnExpressionOnAPersonIsTheExpressionOnThatPersonsMesh) {
     qf::HeadAsset baked = head;
     baked.mesh.positions = qf::person_positions(head, c);
     baked.identity = {};
-    const auto reference = deform(baked, {fdt}, {{}});
+    // With the head's eyeballs: a person keeps to them from its own neutral (globe_stage.hpp).
+    const auto globes = qf::make_deform_mesh(head).globes;
+    const auto reference = deform(baked, {fdt}, {{}}, &globes);
     EXPECT_LE(max_diff(with_stage, reference), 1e-5);
 }
 

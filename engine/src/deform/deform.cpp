@@ -403,29 +403,37 @@ void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span
             const std::uint32_t* id = &mesh.indices[v * 4];
             const std::uint32_t part = id[3];
             // The vertex in the face frame: the FDT maps' monomials.
-            // (m[5] is the depth, for the eyeball constraint.)
-            auto monomials = [&](const float* q, float m[6]) {
+            auto monomials = [&](const float* q, float m[5]) {
                 const float rel[3] = {q[0] - fr[0], q[1] - fr[1], q[2] - fr[2]};
                 m[0] = (rel[0] * fr[4] + rel[1] * fr[5] + rel[2] * fr[6]) * inv_scale;
                 m[1] = (rel[0] * fr[8] + rel[1] * fr[9] + rel[2] * fr[10]) * inv_scale;
                 m[2] = m[0] * m[0], m[3] = m[0] * m[1], m[4] = m[1] * m[1];
-                m[5] = (rel[0] * fr[12] + rel[1] * fr[13] + rel[2] * fr[14]) * inv_scale;
             };
-            float own[6];
+            float own[5];
             monomials(neutral, own);
+            const float own_z = ((neutral[0] - fr[0]) * fr[12] + (neutral[1] - fr[1]) * fr[13] +
+                                 (neutral[2] - fr[2]) * fr[14]) *
+                                inv_scale;
             const deform_detail::GlobeContact globe =
-                deform_detail::globe_contact(mesh.globes.data(), own[0], own[1], own[5], part);
+                deform_detail::globe_contact(mesh.globes.data(), own[0], own[1], own_z, part);
             for (std::size_t h = 0; h < heads; ++h) {
                 const float* hp = &params[h * head_param_floats];
                 // The identity stage first (issue 19): the person's neutral, and its monomials.
                 // Heads without a person skip it.
                 float p0[3] = {neutral[0], neutral[1], neutral[2]};
-                float person[6];
+                float person[5];
                 const float* m = own;
+                float depth = own_z;
+                deform_detail::GlobeContact contact = globe;
                 if (deform_detail::uses_identity(mesh, hp)) {
                     deform_detail::identity_offset(mesh, v, hp, p0);
                     monomials(p0, person);
                     m = person;
+                    depth = ((p0[0] - fr[0]) * fr[12] + (p0[1] - fr[1]) * fr[13] +
+                             (p0[2] - fr[2]) * fr[14]) *
+                            inv_scale;
+                    contact =
+                        deform_detail::globe_contact(mesh.globes.data(), m[0], m[1], depth, part);
                 }
                 const float x = m[0], y = m[1], xx = m[2], xy = m[3], yy = m[4];
                 float dx = 0.0f, dy = 0.0f;
@@ -443,9 +451,10 @@ void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span
                 dy -= along * w[15];
                 float dz = -along * neutral[3];
                 // Lid skin that the maps would move into an eyeball goes over it (an unmoved
-                // vertex is left exactly where it is: t = 0 is the neutral bit for bit).
-                if (globe.keep2 > 0.0f && (dx != 0.0f || dy != 0.0f))
-                    dz += deform_detail::globe_lift(globe, x + dx, y + dy, m[5] + dz);
+                // vertex is left exactly where it is: t = 0 is the neutral bit for bit). A person
+                // keeps to the head's eyeballs from its own neutral (globe_stage.hpp).
+                if (contact.keep2 > 0.0f && (dx != 0.0f || dy != 0.0f))
+                    dz += deform_detail::globe_lift(contact, x + dx, y + dy, depth + dz);
                 const float s = fr[3];
                 float p[3];
                 for (int c = 0; c < 3; ++c)

@@ -12,7 +12,9 @@
 // engine moved them on the eyeball sphere, reference/mpeg4.md §5.2), so the stage keeps each
 // skin vertex that starts outside an eyeball at least min(its neutral distance, radius +
 // globe_gap) from the eyeball's centre, by moving it forwards only: x and y stay what the maps
-// say, so FDT -> FAP values, the conformity check and the feature points are unchanged.
+// say, so FDT -> FAP values, the conformity check and the feature points are unchanged. A person
+// (identity stage) keeps to the head's fitted eyeballs from its own neutral, as the person's mesh
+// baked into a head of its own would (a person's eyes sit a few millimetres from them).
 #include "quadface/deform.hpp"
 
 #include <algorithm>
