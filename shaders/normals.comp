@@ -11,8 +11,15 @@
 // per-lane address is a ~46-instruction gather call, an imageLoad far less (issue 16, as for
 // deform.comp's head blocks); the fans still read each neighbour once.
 //   out_normal SSBO vec4, heads × N  unit normal, w = 0
+//   u_still    RGBA32F, N texels     the neutral normal, w = 1 where no vertex of the fan has a
+//                                    region weight (render/fan_adjacency.hpp still_fan_normals)
 // One invocation handles one vertex for HEADS_PER_INVOCATION heads (the renderer uses 4: the
 // adjacency read once for all four; within the noise of 1 at load 9, docs/performance.md).
+// Still fans (issue 16): in a batch that runs the FDT stage alone (pc.still_fans), a fan without
+// region weights is exactly at rest, so its normal is the neutral one and its compression 0; those
+// vertices (~40 % of MakeHuman: scalp, neck, ears) store them and skip the fan. On lavapipe the
+// fan loop's arithmetic alone costs more than all of deform.comp (docs/performance.md), so work
+// skipped is the one large saving left.
 layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const uint HEADS_PER_INVOCATION = 8;
 const uint FAN_START = 0x80000000u;
@@ -22,10 +29,12 @@ layout(set = 0, binding = 1, r32ui) uniform readonly uimageBuffer u_fans;
 layout(set = 0, binding = 2, rgba32f) uniform readonly imageBuffer u_deformed;
 layout(set = 0, binding = 3) writeonly buffer Normals { vec4 out_normal[]; };
 #include "compression.glsl" // issue 15 (wrinkles): bindings 4-6, the compression beside the normal
+layout(set = 0, binding = 7, rgba32f) uniform readonly imageBuffer u_still;
 
 layout(push_constant) uniform Push {
     uint vertex_count;
     uint head_count;
+    uint still_fans; // 1: the batch runs the FDT stage alone
 } pc;
 
 void main() {
@@ -33,6 +42,16 @@ void main() {
     if (v >= pc.vertex_count) return;
     uint first = gl_WorkGroupID.y * HEADS_PER_INVOCATION;
     uint heads = min(HEADS_PER_INVOCATION, pc.head_count - first);
+    if (pc.still_fans != 0u) {
+        vec4 still = imageLoad(u_still, int(v));
+        if (still.w != 0.0) {
+            for (uint i = 0u; i < heads; ++i) {
+                out_normal[(first + i) * pc.vertex_count + v] = vec4(still.xyz, 0.0);
+                out_compression[(first + i) * pc.vertex_count + v] = vec4(0.0); // at rest
+            }
+            return;
+        }
+    }
     uint begin = imageLoad(u_offsets, int(v)).x;
     uint end = imageLoad(u_offsets, int(v) + 1).x;
     vec3 pv[HEADS_PER_INVOCATION];
@@ -40,8 +59,8 @@ void main() {
     vec3 sum[HEADS_PER_INVOCATION];
     vec3 strain[HEADS_PER_INVOCATION]; // wrinkles (compression.glsl)
     for (uint i = 0u; i < HEADS_PER_INVOCATION; ++i) {
-        pv[i] = i < heads ? imageLoad(u_deformed, int((first + i) * pc.vertex_count + v)).xyz
-                          : vec3(0.0);
+        uint h = min(first + i, pc.head_count - 1u); // a short chunk repeats its last head
+        pv[i] = imageLoad(u_deformed, int(h * pc.vertex_count + v)).xyz;
         prev[i] = vec3(0.0);
         sum[i] = vec3(0.0);
         strain[i] = vec3(0.0); // wrinkles
@@ -51,12 +70,18 @@ void main() {
         bool starts = (word & FAN_START) != 0u;
         int u = int(word & ~FAN_START);
         vec4 comp_entry = imageLoad(u_comp_entry, int(e)); // wrinkles
+        // A fan's first neighbour adds no triangle: with prev = 0 its cross product is exactly 0.
+        // Every lane starts a fan in the first round and few later, so this block is mostly
+        // skipped and the sum needs no per-lane select (llvmpipe runs both sides of a branch).
+        if (starts)
+            for (uint i = 0u; i < HEADS_PER_INVOCATION; ++i) prev[i] = vec3(0.0);
         for (uint i = 0u; i < HEADS_PER_INVOCATION; ++i) {
-            if (i >= heads) break;
-            vec3 q = imageLoad(u_deformed, int((first + i) * pc.vertex_count) + u).xyz - pv[i];
+            // No test per head inside the loop: a chunk short of heads computes its last head
+            // again (not stored), which costs less than masking every head's terms.
+            int row = int(min(first + i, pc.head_count - 1u) * pc.vertex_count);
+            vec3 q = imageLoad(u_deformed, row + u).xyz - pv[i];
             vec3 a = prev[i];
-            if (!starts)
-                sum[i] += vec3(a.y * q.z - a.z * q.y, a.z * q.x - a.x * q.z, a.x * q.y - a.y * q.x);
+            sum[i] += vec3(a.y * q.z - a.z * q.y, a.z * q.x - a.x * q.z, a.x * q.y - a.y * q.x);
             prev[i] = q;
             strain[i] += compression_term(comp_entry, q); // wrinkles
         }

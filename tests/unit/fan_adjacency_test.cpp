@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace qf = quadface;
 
@@ -59,6 +60,35 @@ TEST(FanAdjacency, ClosedFanReadsEachNeighbourOnceAndTheFirstTwice) {
     const auto fans = qf::render::build_fans(qf::build_adjacency(hexagon, 7), 7);
     EXPECT_EQ(fans.offsets[1] - fans.offsets[0], 7u); // against 12 in the triangle list
     EXPECT_EQ(fans.entries[0] & qf::render::fan_index_mask, fans.entries[6]);
+}
+
+TEST(FanAdjacency, StillFansAreThoseWithoutARegionWeightAnywhereAndKeepTheNeutralNormal) {
+    // The flat hexagon of the test above, one rim vertex (1) with a region weight: the centre and
+    // the rim neighbours 2 and 6 share a triangle with it, so only 3, 4 and 5 are still.
+    std::vector<std::uint32_t> hexagon;
+    for (std::uint32_t i = 0; i < 6; ++i)
+        hexagon.insert(hexagon.end(), {0, 1 + i, 1 + (i + 1) % 6});
+    qf::DeformMesh mesh;
+    mesh.vertex_count = 7;
+    mesh.positions.assign(7 * 4, 0.0f);
+    for (std::size_t i = 0; i < 6; ++i) {
+        mesh.positions[(1 + i) * 4] = static_cast<float>(std::cos(double(i) * 1.0471975512));
+        mesh.positions[(1 + i) * 4 + 1] = static_cast<float>(std::sin(double(i) * 1.0471975512));
+    }
+    mesh.weights.assign(7 * 16, 0.0f);
+    mesh.weights[1 * 16 + 2] = 0.25f; // any slot counts, not only the first
+    const auto adj = qf::build_adjacency(hexagon, 7);
+    const auto fans = qf::render::build_fans(adj, 7);
+    const auto still = qf::render::still_fan_normals(mesh, adj, fans);
+    ASSERT_EQ(still.size(), 7u * 4);
+    std::vector<float> normals(7 * 4);
+    qf::compute_normals_cpu(adj, 7, 1, mesh.positions, normals, 1);
+    for (std::size_t v = 0; v < 7; ++v) {
+        EXPECT_EQ(still[v * 4 + 3], v >= 3 && v <= 5 ? 1.0f : 0.0f) << "vertex " << v;
+        for (std::size_t c = 0; c < 3; ++c)
+            EXPECT_EQ(still[v * 4 + c], normals[v * 4 + c]) << "vertex " << v;
+    }
+    EXPECT_NEAR(still[2], 1.0f, 1e-6); // the flat hexagon faces +z
 }
 
 } // namespace

@@ -138,4 +138,49 @@ TEST(SlotOrder, FapSlotsAreCompactedIntoGroupsAndTheFapPathDeformsBitIdentically
                 << "head " << h << " vertex " << i;
 }
 
+TEST(SlotOrder, WithTrianglesTheStillFansComeFirstInTheirGroups) {
+    // Issue 16: normals.comp skips the vertices on no triangle with a region weight in FDT-only
+    // batches; ordered first within each group, they fill whole subgroups.
+    const auto head = qf::testing::make_synthetic_head({.rings = 20, .segments = 24, .seed = 3});
+    qf::DeformMesh plain = qf::make_deform_mesh(head), with_still = plain;
+    const auto a = qf::render::order_by_region_slots(plain);
+    const auto b = qf::render::order_by_region_slots(with_still, head.mesh.indices);
+    EXPECT_EQ(a.group_begin, b.group_begin);
+    const std::size_t n = plain.vertex_count;
+    std::vector<bool> moving(n, false);
+    for (std::size_t t = 0; t < head.mesh.indices.size(); t += 3) {
+        bool any = false;
+        for (std::size_t k = 0; k < 3; ++k)
+            any = any || with_still.weights[head.mesh.indices[t + k] * 16] != 0.0f;
+        for (std::size_t k = 0; k < 3 && any; ++k)
+            moving[head.mesh.indices[t + k]] = true;
+    }
+    std::size_t still = 0, runs = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool s = !moving[b.order[i]];
+        still += s ? 1 : 0;
+        if (s && (i == 0 || moving[b.order[i - 1]]))
+            ++runs;
+    }
+    ASSERT_GT(still, 20u);
+    // One run per (FAP slots, slot 7) group of the 0-region vertices at most, each at the group's
+    // start; the groups carry the same slot counts as without triangles.
+    EXPECT_LE(runs, 8u);
+    for (const auto& g : b.groups) {
+        bool seen_moving = false;
+        for (std::uint32_t i = g.begin; i < g.end; ++i) {
+            if (moving[b.order[i]])
+                seen_moving = true;
+            else
+                EXPECT_FALSE(seen_moving) << "a still vertex after a moving one at " << i;
+        }
+    }
+    std::size_t a_vertices = 0, b_vertices = 0;
+    for (const auto& g : a.groups)
+        a_vertices += (g.end - g.begin) * (g.region_slots * 100 + g.fap_slots * 2 + g.fap_last);
+    for (const auto& g : b.groups)
+        b_vertices += (g.end - g.begin) * (g.region_slots * 100 + g.fap_slots * 2 + g.fap_last);
+    EXPECT_EQ(a_vertices, b_vertices);
+}
+
 } // namespace

@@ -50,6 +50,7 @@ struct DeformPush {
 };
 struct NormalsPush {
     std::uint32_t vertex_count, head_count;
+    std::uint32_t still_fans; ///< 1: the batch runs the FDT stage alone (normals.comp)
 };
 static_assert(sizeof(DeformPush) <= 128, "push constants must fit the 128-byte minimum");
 
@@ -75,7 +76,7 @@ public:
             vk::binding(0, storage_texel, cs), vk::binding(1, storage_texel, cs),
             vk::binding(2, storage_texel, cs), vk::binding(3, storage, cs),
             vk::binding(4, storage_texel, cs), vk::binding(5, storage_texel, cs),
-            vk::binding(6, storage, cs)};
+            vk::binding(6, storage, cs),       vk::binding(7, storage_texel, cs)}; // 7: still fans
         deform_layout_ = ctx.set_layout(deform_b);
         normals_layout_ = ctx.set_layout(normals_b);
         const VkDescriptorSetLayout dl = deform_layout_.get(), nl = normals_layout_.get();
@@ -92,7 +93,7 @@ public:
         // the normals set: 5 storage texel, 2 storage.
         const std::array<VkDescriptorPoolSize, 3> sizes{
             VkDescriptorPoolSize{texel, 4 * slots}, VkDescriptorPoolSize{storage, slots + 2},
-            VkDescriptorPoolSize{storage_texel, slots + 5}};
+            VkDescriptorPoolSize{storage_texel, slots + 6}};
         descriptors_ = vk::DescriptorAllocator(ctx, sizes, slots + 1);
         const VkDevice dev = ctx.device();
         for (std::uint32_t i = 0; i < slots; ++i) {
@@ -109,6 +110,7 @@ public:
         vk::write_texel(dev, normals_set_, 1, mesh.others_view.get(), st);
         vk::write_texel(dev, normals_set_, 4, mesh.comp_entry_view.get(), st);   // wrinkles
         vk::write_texel(dev, normals_set_, 5, mesh.comp_tangent_view.get(), st); // wrinkles
+        vk::write_texel(dev, normals_set_, 7, mesh.still_view.get(), st);
     }
 
     DeformBackend backend() const override { return DeformBackend::Gpu; }
@@ -214,9 +216,14 @@ public:
                                VK_ACCESS_TRANSFER_READ_BIT);
     }
 
-    void record_normals(VkCommandBuffer cmd, std::uint32_t, std::uint32_t,
+    void record_normals(VkCommandBuffer cmd, std::uint32_t slot, std::uint32_t first,
                         std::uint32_t count) override {
-        NormalsPush np{mesh_.vertex_count, count};
+        // A batch that runs the FDT stage alone leaves every still fan at rest (a 0-slot vertex
+        // only stores its position): normals.comp writes their neutral normals.
+        std::uint8_t stages = 0;
+        for (std::uint32_t i = first; i < first + count; ++i)
+            stages |= slots_[slot].stages[i];
+        NormalsPush np{mesh_.vertex_count, count, (stages & ~stage_fdt) == 0 ? 1u : 0u};
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, normals_pipe_.get());
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, normals_pl_.get(), 0, 1,
                                 &normals_set_, 0, nullptr);

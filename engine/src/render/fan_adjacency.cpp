@@ -55,4 +55,24 @@ FanAdjacency build_fans(const VertexAdjacency& adjacency, std::size_t vertex_cou
     return out;
 }
 
+std::vector<float> still_fan_normals(const DeformMesh& mesh, const VertexAdjacency& adjacency,
+                                     const FanAdjacency& fans) {
+    const std::size_t n = mesh.vertex_count;
+    if (fans.offsets.size() != n + 1 || mesh.weights.size() != n * 16)
+        throw_usage("still_fan_normals: the fans or weights do not match the mesh");
+    std::vector<float> out(n * 4);
+    compute_normals_cpu(adjacency, n, 1, mesh.positions, out, 1);
+    auto moves = [&](std::size_t v) {
+        const float* w = &mesh.weights[v * 16];
+        return w[0] != 0.0f || w[1] != 0.0f || w[2] != 0.0f || w[3] != 0.0f;
+    };
+    for (std::size_t v = 0; v < n; ++v) {
+        bool still = !moves(v);
+        for (std::uint32_t e = fans.offsets[v]; still && e < fans.offsets[v + 1]; ++e)
+            still = !moves(fans.entries[e] & fan_index_mask);
+        out[v * 4 + 3] = still ? 1.0f : 0.0f;
+    }
+    return out;
+}
+
 } // namespace quadface::render

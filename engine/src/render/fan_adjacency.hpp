@@ -20,6 +20,14 @@ struct FanAdjacency {
     std::vector<std::uint32_t> entries; ///< neighbour index, | fan_start on each fan's first
 };
 
+/// Per vertex, 4 floats: its neutral normal (compute_normals_cpu over the mesh's positions) and
+/// w = 1 where neither the vertex nor any fan neighbour has a non-zero region weight, else 0. A
+/// batch that runs the FDT stage alone leaves such a fan exactly at rest (deform.comp's 0-slot
+/// vertices only store their position), so its normal is this one and its compression exactly
+/// 0: normals.comp's still-fan path writes those instead of gathering the fan (issue 16).
+std::vector<float> still_fan_normals(const DeformMesh& mesh, const VertexAdjacency& adjacency,
+                                     const FanAdjacency& fans);
+
 /// Chains every vertex's triangles (adjacency.others pairs) into fans; every triangle lands in
 /// exactly one fan. Throws Error(Input) for meshes of 2^31 vertices or more.
 FanAdjacency build_fans(const VertexAdjacency& adjacency, std::size_t vertex_count);

@@ -76,16 +76,28 @@ std::uint32_t fap_bucket(std::uint32_t m) {
 
 } // namespace
 
-SlotOrder order_by_region_slots(DeformMesh& mesh) {
+SlotOrder order_by_region_slots(DeformMesh& mesh, std::span<const std::uint32_t> triangles) {
     constexpr auto fap_counts = static_cast<std::uint32_t>(max_faps_per_vertex); // 0-7 in slots 0-6
     const std::size_t n = mesh.vertex_count;
     std::vector<std::uint32_t> count(n, 0), key(n, 0);
-    for (std::size_t v = 0; v < n; ++v) {
+    for (std::size_t v = 0; v < n; ++v)
         count[v] = compact_regions(mesh, v);
+    // Issue 16: a vertex on a triangle with a region weight is not still (fan_adjacency.hpp);
+    // the still ones go first within their group, so the normals pass skips whole subgroups.
+    std::vector<std::uint32_t> moving(n, 0);
+    for (std::size_t t = 0; t + 2 < triangles.size(); t += 3) {
+        const std::uint32_t a = triangles[t], b = triangles[t + 1], c = triangles[t + 2];
+        if (a >= n || b >= n || c >= n)
+            throw_input("a triangle's vertex index is out of range");
+        if (count[a] + count[b] + count[c] > 0)
+            moving[a] = moving[b] = moving[c] = 1;
+    }
+    for (std::size_t v = 0; v < n; ++v) {
         const std::uint32_t faps = fap_bucket(compact_faps(mesh, v));
         const bool last =
             mesh.weights[v * 16 + 11] != 0.0f && (mesh.indices[v * 4 + 2] >> 24) != 0xffu;
-        key[v] = (count[v] * fap_counts + faps) * 2 + (last ? 1u : 0u);
+        key[v] = ((count[v] * fap_counts + faps) * 2 + (last ? 1u : 0u)) * 2 +
+                 (moving[v] != 0 || count[v] > 0 ? 1u : 0u);
     }
     SlotOrder out;
     out.order.resize(n);
@@ -102,8 +114,8 @@ SlotOrder order_by_region_slots(DeformMesh& mesh) {
     for (std::size_t k = 0; k <= max_regions_per_vertex; ++k)
         out.group_begin[k + 1] = out.group_begin[k] + sizes[k];
     for (std::uint32_t i = 0; i < n; ++i) {
-        const std::uint32_t k = key[out.order[i]];
-        if (i == 0 || key[out.order[i - 1]] != k) {
+        const std::uint32_t k = key[out.order[i]] / 2; // without the still bit
+        if (i == 0 || key[out.order[i - 1]] != key[out.order[i]]) {
             SlotGroup g;
             g.begin = i;
             g.fap_last = (k & 1u) != 0;
@@ -137,7 +149,7 @@ GpuMesh upload_mesh(const vk::Context& ctx, const HeadAsset& head,
     GpuMesh g;
     g.source = std::move(source);
     DeformMesh in_head_order = make_deform_mesh(head);
-    g.slots = order_by_region_slots(in_head_order);
+    g.slots = order_by_region_slots(in_head_order, head.mesh.indices);
     g.mesh = permuted(in_head_order, g.slots.order);
     g.vertex_count = static_cast<std::uint32_t>(g.mesh.vertex_count);
     // Everything indexed by vertex follows the device order.
@@ -157,6 +169,12 @@ GpuMesh upload_mesh(const vk::Context& ctx, const HeadAsset& head,
     const FanAdjacency fans = build_fans(g.adjacency, g.vertex_count);
     g.offsets = make_static(ctx, std::span<const std::uint32_t>(fans.offsets), texel);
     g.others = make_static(ctx, std::span<const std::uint32_t>(fans.entries), texel);
+    {
+        const std::vector<float> still = still_fan_normals(g.mesh, g.adjacency, fans);
+        for (std::size_t v = 0; v < g.vertex_count; ++v)
+            g.still_vertices += still[v * 4 + 3] != 0.0f ? 1u : 0u;
+        g.still = make_static(ctx, std::span<const float>(still), texel);
+    }
     // Issue 15, wrinkles: the compression measure's neutral data and the sites, in device order.
     g.compression_rest = build_compression_rest(fans.offsets, fans.entries, g.mesh.positions);
     g.comp_entry = make_static(ctx, std::span<const float>(g.compression_rest.entries), texel);
@@ -213,6 +231,7 @@ GpuMesh upload_mesh(const vk::Context& ctx, const HeadAsset& head,
     g.ids_view = ctx.texel_view(g.ids, VK_FORMAT_R32G32B32A32_UINT);
     g.offsets_view = ctx.texel_view(g.offsets, VK_FORMAT_R32_UINT);
     g.others_view = ctx.texel_view(g.others, VK_FORMAT_R32_UINT);
+    g.still_view = ctx.texel_view(g.still, VK_FORMAT_R32G32B32A32_SFLOAT);
     g.comp_entry_view = ctx.texel_view(g.comp_entry, VK_FORMAT_R32G32B32A32_SFLOAT);
     g.comp_tangent_view = ctx.texel_view(g.comp_tangent, VK_FORMAT_R32G32B32A32_SFLOAT);
     g.wrinkle_sites_view = ctx.texel_view(g.wrinkle_sites, VK_FORMAT_R32G32B32A32_SFLOAT);

@@ -34,7 +34,9 @@ struct SlotOrder {
 /// Compacts every vertex's region slots and FAP slots 0-6 (non-zero weights first, in their
 /// order, so a sum over them is the same sum; slot 7 stays where the kernels turn a lid) and
 /// returns the order; `mesh` itself is not reordered.
-SlotOrder order_by_region_slots(DeformMesh& mesh);
+/// With `triangles` (the head's index list), the vertices on no triangle with a region weight
+/// (still fans, fan_adjacency.hpp) come first within their group (issue 16).
+SlotOrder order_by_region_slots(DeformMesh& mesh, std::span<const std::uint32_t> triangles = {});
 /// `mesh` with its per-vertex arrays in `order`.
 DeformMesh permuted(const DeformMesh& mesh, std::span<const std::uint32_t> order);
 
@@ -56,6 +58,10 @@ struct GpuMesh {
     vk::Buffer pos, weights, ids, albedo, indices;
     vk::Buffer offsets, others; ///< the normals fans (fan_adjacency.hpp): offsets, entries
     vk::BufferViewHandle pos_view, weights_view, ids_view, offsets_view, others_view;
+    /// Issue 16: the neutral normal and the still-fan flag per vertex (still_fan_normals).
+    vk::Buffer still;
+    vk::BufferViewHandle still_view;
+    std::uint32_t still_vertices = 0; ///< vertices whose fan an FDT-only batch leaves at rest
 
     // Issue 15, wrinkles: the fans' neighbour list (the CPU backend's compression runs over it),
     // the compression measure's neutral data for the normals pass, and the wrinkle sites
