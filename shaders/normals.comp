@@ -17,9 +17,9 @@
 // adjacency read once for all four; within the noise of 1 at load 9, docs/performance.md).
 // Still fans (issue 16): in a batch that runs the FDT stage alone (pc.still_fans), a fan without
 // region weights is exactly at rest, so its normal is the neutral one and its compression 0; those
-// vertices (~40 % of MakeHuman: scalp, neck, ears) store them and skip the fan. On lavapipe the
-// fan loop's arithmetic alone costs more than all of deform.comp (docs/performance.md), so work
-// skipped is the one large saving left.
+// vertices (~40 % of MakeHuman, away from every region) store them and skip the fan. On lavapipe
+// the fan loop's arithmetic alone costs as much as all of deform.comp (docs/performance.md), so
+// skipped work is the one large saving left.
 layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const uint HEADS_PER_INVOCATION = 8;
 const uint FAN_START = 0x80000000u;

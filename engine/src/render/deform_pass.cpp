@@ -90,7 +90,7 @@ public:
             normals_pipe_ = ctx.compute_pipeline(normals_pl_.get(), module, spec);
         }
         // Per slot's deform set: 4 uniform texel, 1 storage, 1 storage texel (the head blocks);
-        // the normals set: 5 storage texel, 2 storage.
+        // the normals set: 6 storage texel, 2 storage.
         const std::array<VkDescriptorPoolSize, 3> sizes{
             VkDescriptorPoolSize{texel, 4 * slots}, VkDescriptorPoolSize{storage, slots + 2},
             VkDescriptorPoolSize{storage_texel, slots + 6}};
