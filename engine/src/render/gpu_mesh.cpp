@@ -169,12 +169,8 @@ GpuMesh upload_mesh(const vk::Context& ctx, const HeadAsset& head,
     const FanAdjacency fans = build_fans(g.adjacency, g.vertex_count);
     g.offsets = make_static(ctx, std::span<const std::uint32_t>(fans.offsets), texel);
     g.others = make_static(ctx, std::span<const std::uint32_t>(fans.entries), texel);
-    {
-        const std::vector<float> still = still_fan_normals(g.mesh, g.adjacency, fans);
-        for (std::size_t v = 0; v < g.vertex_count; ++v)
-            g.still_vertices += still[v * 4 + 3] != 0.0f ? 1u : 0u;
-        g.still = make_static(ctx, std::span<const float>(still), texel);
-    }
+    g.still = make_static(ctx, std::span<const float>(still_fan_normals(g.mesh, g.adjacency, fans)),
+                          texel);
     // Issue 15, wrinkles: the compression measure's neutral data and the sites, in device order.
     g.compression_rest = build_compression_rest(fans.offsets, fans.entries, g.mesh.positions);
     g.comp_entry = make_static(ctx, std::span<const float>(g.compression_rest.entries), texel);

@@ -61,7 +61,6 @@ struct GpuMesh {
     /// Issue 16: the neutral normal and the still-fan flag per vertex (still_fan_normals).
     vk::Buffer still;
     vk::BufferViewHandle still_view;
-    std::uint32_t still_vertices = 0; ///< vertices whose fan an FDT-only batch leaves at rest
 
     // Issue 15, wrinkles: the fans' neighbour list (the CPU backend's compression runs over it),
     // the compression measure's neutral data for the normals pass, and the wrinkle sites
