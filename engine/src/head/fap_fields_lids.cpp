@@ -95,19 +95,23 @@ void unfold_lid(const Helper& h, glm::dvec3 centre, bool upper, std::span<const 
         return glm::cross(b - a, d - a);
     };
     std::vector<glm::dvec3> moved(h.n());
+    // The lid played at sign × the closing value (+1 closed, -1 opened): each active vertex
+    // turns about the eye's x axis by its weight.
+    auto turn_active = [&](double sign) {
+        for (std::uint32_t v : active) {
+            const double a = sign * (upper ? 1.0 : -1.0) * w[v] * lid_turn_unit;
+            const glm::dvec3& q = rest[v];
+            moved[v] = glm::dvec3(q.x, q.y * std::cos(a) - q.z * std::sin(a),
+                                  q.y * std::sin(a) + q.z * std::cos(a));
+        }
+    };
     std::vector<double> pull(h.n()), count(h.n());
     constexpr int max_rounds = 800;
     std::vector<double> best = w;
     std::size_t fewest = std::numeric_limits<std::size_t>::max();
     double floor = 0.0, ceiling = 0.0;
     for (int round = 0; round < max_rounds; ++round) {
-        for (std::uint32_t v : active) {
-            const double a = (upper ? 1.0 : -1.0) * w[v] * lid_turn_unit;
-            const glm::dvec3& q = rest[v];
-            moved[v] = w[v] > 0.0 ? glm::dvec3(q.x, q.y * std::cos(a) - q.z * std::sin(a),
-                                               q.y * std::sin(a) + q.z * std::cos(a))
-                                  : q;
-        }
+        turn_active(1.0);
         for (std::uint32_t v : active) {
             pull[v] = 0.0;
             count[v] = 0.0;
@@ -133,12 +137,8 @@ void unfold_lid(const Helper& h, glm::dvec3 centre, bool upper, std::span<const 
         // counts too, closed and opened (-1024) alike.
         double shortest = 1.0, longest = 1.0;
         for (double sign : {1.0, -1.0}) {
-            for (std::size_t i = 0; i < active.size() && sign < 0.0; ++i) {
-                const std::uint32_t v = active[i];
-                const double a = (upper ? -1.0 : 1.0) * w[v] * lid_turn_unit;
-                const glm::dvec3& q = rest[v];
-                moved[v] = glm::dvec3(q.x, q.y * std::cos(a) - q.z * std::sin(a),
-                                      q.y * std::sin(a) + q.z * std::cos(a));
+            if (sign < 0.0) {
+                turn_active(-1.0); // the closed lid is in `moved` already
             }
             for (const auto& t : tris) {
                 for (std::size_t e = 0; e < 3; ++e) {
