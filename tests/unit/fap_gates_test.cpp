@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -424,48 +425,109 @@ TEST(FapGates, DISABLED_TheSixExpressionsThroughFaps) {
     }
 }
 
-// All 12 fail (session 8: 53-72 %, in docs/fdt.md; what limits it is written there).
-// Deliver 8: the FDT render's mesh and the FDT -> FAP -> FAP-deformation mesh of each of the
-// six at t = 1, per-vertex RMS over face vertices, as a share of the FDT displacement's RMS.
+// All 12 fail (session 10: 40-73 %, in docs/fdt.md; what limits it is written there).
+// Deliver 8's measure for one expression at t = 1 on one head: the per-vertex RMS distance
+// between the FDT render's mesh and the FDT -> FAP -> FAP-deformation mesh over face vertices, as
+// a share of the FDT displacement's RMS. `print` adds where the difference lies: the share of the
+// squared difference per vertex's main FDT region (those above 3 %) and per face axis.
+double fdt_fap_disagreement(const HeadAsset& h, const Fdt& fdt, bool print) {
+    const DeformMesh mesh = make_deform_mesh(h);
+    const auto axes = standard_fap_axes(h.fapu);
+    const NeutralFace neutral = make_neutral_face(h);
+    std::vector<float> a(head_param_floats), b(head_param_floats);
+    pack_head_params(mesh, fdt, FapFrame{}, axes, a);
+    pack_head_params(mesh, Fdt::neutral(), fdt_to_fap(fdt, neutral), axes, b);
+    std::vector<float> pa(mesh.vertex_count * 4), pb(mesh.vertex_count * 4);
+    deform_cpu(mesh, a, pa, 1);
+    deform_cpu(mesh, b, pb, 1);
+    double diff = 0.0, own = 0.0;
+    std::size_t count = 0;
+    std::array<double, region_count> by_region{};
+    glm::dvec3 by_axis{0.0};
+    for (std::size_t v = 0; v < mesh.vertex_count; ++v) {
+        if (h.mesh.parts[v] != Part::Skin || !is_face_vertex(h.regions[v])) {
+            continue;
+        }
+        double o2 = 0.0;
+        glm::dvec3 d{0.0};
+        for (std::size_t c = 0; c < 3; ++c) {
+            d[static_cast<glm::length_t>(c)] = pa[v * 4 + c] - pb[v * 4 + c];
+            const double o = pa[v * 4 + c] - mesh.positions[v * 4 + c];
+            o2 += o * o;
+        }
+        const double d2 = glm::dot(d, d);
+        diff += d2;
+        own += o2;
+        ++count;
+        const RegionWeights& rw = h.regions[v];
+        std::size_t main = 0;
+        for (std::size_t k = 1; k < max_regions_per_vertex; ++k) {
+            if (rw.region[k] != no_region && rw.weight[k] > rw.weight[main]) {
+                main = k;
+            }
+        }
+        by_region[rw.region[main]] += d2;
+        const glm::dvec3 f = h.frame.to_face(d) - h.frame.to_face(glm::dvec3(0.0));
+        by_axis += f * f;
+    }
+    const double ratio = std::sqrt(diff / static_cast<double>(count)) /
+                         std::sqrt(own / static_cast<double>(count));
+    if (print) {
+        std::printf("[fdt-vs-fap] %s %s: RMS difference %.1f%% of the FDT displacement RMS\n",
+                    h.name.c_str(), fdt.expression.c_str(), 100.0 * ratio);
+        std::string where;
+        for (std::size_t r = 0; r < region_count; ++r) {
+            if (by_region[r] > 0.03 * diff) {
+                where += " " + std::string(region_name(region_at(r))) + " " +
+                         std::to_string(static_cast<int>(100.0 * by_region[r] / diff + 0.5)) + "%";
+            }
+        }
+        const double sum = by_axis.x + by_axis.y + by_axis.z;
+        std::printf("[fdt-vs-fap]   of the squared difference:%s; x %.0f%% y %.0f%% z %.0f%%\n",
+                    where.c_str(), 100.0 * by_axis.x / sum, 100.0 * by_axis.y / sum,
+                    100.0 * by_axis.z / sum);
+    }
+    return ratio;
+}
+
 TEST(FapGates, DISABLED_FdtAndFapPathsAgree) {
     const FdtLibrary library = load_fdt_library(test::source_dir() + "/scenes/fdt");
     for (const HeadAsset* h : test::both_heads()) {
         SCOPED_TRACE(h->name);
-        const DeformMesh mesh = make_deform_mesh(*h);
-        const auto axes = standard_fap_axes(h->fapu);
-        const NeutralFace neutral = make_neutral_face(*h);
         for (const auto& name : library.names()) {
-            const Fdt fdt = interpolate(library.at(name), 1.0);
-            std::vector<float> a(head_param_floats), b(head_param_floats);
-            pack_head_params(mesh, fdt, FapFrame{}, axes, a);
-            pack_head_params(mesh, Fdt::neutral(), fdt_to_fap(fdt, neutral), axes, b);
-            std::vector<float> pa(mesh.vertex_count * 4), pb(mesh.vertex_count * 4);
-            deform_cpu(mesh, a, pa, 1);
-            deform_cpu(mesh, b, pb, 1);
-            double diff = 0.0, own = 0.0;
-            std::size_t count = 0;
-            for (std::size_t v = 0; v < mesh.vertex_count; ++v) {
-                if (h->mesh.parts[v] != Part::Skin || !is_face_vertex(h->regions[v])) {
-                    continue;
-                }
-                double d2 = 0.0, o2 = 0.0;
-                for (std::size_t c = 0; c < 3; ++c) {
-                    const double d = pa[v * 4 + c] - pb[v * 4 + c];
-                    const double o = pa[v * 4 + c] - mesh.positions[v * 4 + c];
-                    d2 += d * d;
-                    o2 += o * o;
-                }
-                diff += d2;
-                own += o2;
-                ++count;
-            }
-            const double ratio = std::sqrt(diff / static_cast<double>(count)) /
-                                 std::sqrt(own / static_cast<double>(count));
-            std::printf("[fdt-vs-fap] %s %s: RMS difference %.1f%% of the FDT displacement RMS\n",
-                        h->name.c_str(), name.c_str(), 100.0 * ratio);
-            EXPECT_LE(ratio, 0.25) << name;
+            EXPECT_LE(fdt_fap_disagreement(*h, interpolate(library.at(name), 1.0), true), 0.25)
+                << name;
         }
     }
 }
 
+// Disgust's nose through the FAP path (raise_nose, 63): the FDT path's nose region lifts the
+// whole nose, wings and sides as far as the tip. A disc of 0.32 ES0 about the tip (sessions 1-9)
+// left the rest behind: disgust was 68.6 % (MakeHuman) and 65.3 % (ICT) off the FDT path, 62-63 %
+// of that on the nose. The nose field now covers the FDT's nose region (fap_fields.cpp
+// raise_nose): 42.7 % and 40.3 %.
+TEST(FapGates, DisgustThroughFapsLiftsTheNoseAsTheFdtPathDoes) {
+    const FdtLibrary library = load_fdt_library(test::source_dir() + "/scenes/fdt");
+    for (const HeadAsset* h : test::both_heads()) {
+        SCOPED_TRACE(h->name);
+        const double ratio = fdt_fap_disagreement(*h, interpolate(library.at("disgust"), 1.0), false);
+        EXPECT_LE(ratio, 0.50);
+        // The nostril wings rise with the tip (the nose lifts as one).
+        FapFrame frame;
+        frame.set(63, 200.0);
+        const DeformMesh mesh = make_deform_mesh(*h);
+        std::vector<float> params(head_param_floats), out(mesh.vertex_count * 4);
+        pack_head_params(mesh, Fdt::neutral(), frame, standard_fap_axes(h->fapu), params);
+        deform_cpu(mesh, params, out, 1);
+        auto rise = [&](FdpId f) {
+            const std::size_t v = h->fdp_vertex.at(f);
+            return out[v * 4 + 1] - mesh.positions[v * 4 + 1];
+        };
+        const double tip = rise(FdpId{9, 3});
+        EXPECT_GT(tip, 0.0);
+        for (FdpId wing : {FdpId{9, 1}, FdpId{9, 2}}) {
+            EXPECT_GT(rise(wing), 0.9 * tip) << wing.to_string();
+        }
+    }
+}
 } // namespace

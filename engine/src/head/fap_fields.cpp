@@ -334,7 +334,7 @@ void points(const Helper& h, const FeatureSides& sides, std::span<const float> f
     std::vector<PointFap> list{
         {16, 0.30, -1, 0}, {17, 0.30, +1, 0}, {18, 0.35, -1, 0}, {39, 0.50, 0, +1},
         {40, 0.50, 0, -1}, {41, 0.55, 0, +1}, {42, 0.55, 0, -1}, {61, 0.30, +1, +1},
-        {62, 0.30, +1, -1}, {63, 0.32, +1, 0}, {64, 0.32, +1, 0}};
+        {62, 0.30, +1, -1}, {64, 0.32, +1, 0}};
     if (c.head.has_ears) {
         for (int fap : {65, 66, 67, 68}) {
             list.push_back({fap, 0.35, 0, fap % 2 == 1 ? +1 : -1});
@@ -375,6 +375,60 @@ void points(const Helper& h, const FeatureSides& sides, std::span<const float> f
             }
             acc.add(v, p.fap, w);
         }
+    }
+}
+
+// raise_nose (63): the nose tip's FDP alone, but the nose lifts as one (AU9 pulls the skin
+// over the nose up). A disc about the tip (0.32 ES0) left the wings and the sides of the nose
+// behind, where the FDT path's nose region moves them as far as the tip: disgust through the FAP
+// path was 65-69 % off the FDT path, two thirds of it on the nose. So the field is 1 on the
+// FDT's nose region (its region weight, the same skin the FDT path's nose map moves) below the
+// tip, falling to 0 at the pupil line up the bridge (so the inner eye corners stay) and over
+// `side` beyond the region into the cheeks, and stopping at the outer upper lip (which has
+// FAPs of its own) and short of the lower lids' margins.
+void raise_nose(const Helper& h, const FeatureSides& sides,
+                const std::array<std::vector<double>, 2>& lower_lid_field, Accumulator& acc) {
+    const auto& c = h.c;
+    const auto nose = static_cast<std::uint8_t>(region_index(Region::Nose));
+    auto region_weight = [&](std::size_t v) {
+        const RegionWeights& rw = c.head.regions[v];
+        for (std::size_t k = 0; k < max_regions_per_vertex; ++k) {
+            if (rw.region[k] == nose) {
+                return static_cast<double>(rw.weight[k]);
+            }
+        }
+        return 0.0;
+    };
+    const auto upper = strict_side(c, sides.upper_lip, sides.lower_lip);
+    std::vector<std::uint8_t> allowed(c.skin.begin(), c.skin.end());
+    std::vector<std::uint32_t> core;
+    for (std::size_t v = 0; v < h.n(); ++v) {
+        if (upper[v] == 0 && sides.upper_lip[v] < c.es0) {
+            allowed[v] = 0;
+        } else if (allowed[v] != 0 && region_weight(v) >= 0.5) {
+            core.push_back(static_cast<std::uint32_t>(v));
+        }
+    }
+    const double side = 0.45 * c.es0;
+    const auto d = geodesic_distances(c.graph, core, allowed, side);
+    const double tip = h.face(h.vertex(id(9, 3))).y;
+    const double base = h.face(h.vertex(id(9, 15))).y;
+    const double lip = h.face(h.vertex(id(8, 1))).y;
+    const double lid_band = 0.4 * c.es0;
+    for (std::size_t v = 0; v < h.n(); ++v) {
+        if (d[v] == unreachable) {
+            continue;
+        }
+        const double y = h.face(v).y;
+        double w = std::max(region_weight(v), fall(d[v] / side));
+        w *= y > tip ? fall((y - tip) / -tip) : 1.0;
+        w *= y < base ? fall((base - y) / (base - lip)) : 1.0;
+        for (const auto& lid : lower_lid_field) {
+            if (!lid.empty() && lid[v] != unreachable) {
+                w *= smooth(lid[v] / lid_band);
+            }
+        }
+        acc.add(v, 63, w);
     }
 }
 
@@ -592,6 +646,7 @@ std::vector<FapInfluences> fap_field_influences(const FieldContext& c, const Fea
     lips(h, sides, acc);
     lids(h, sides, acc, lower_lid_field);
     points(h, sides, face_mask, lower_lid_field, acc);
+    raise_nose(h, sides, lower_lid_field, acc);
     tongue(h, acc);
     smooth_corner_faps(h, acc, 6);
     auto out = pack(acc);
