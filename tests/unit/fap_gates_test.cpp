@@ -530,4 +530,36 @@ TEST(FapGates, DisgustThroughFapsLiftsTheNoseAsTheFdtPathDoes) {
         }
     }
 }
+// A brow squeeze (37/38, at the inner brow 4.1/4.2) moves the whole brow towards the midline, as
+// the FDT path's brow maps move it under sad and anger. The old squeeze faded along the brow to a
+// fifth at the outer end (4.5/4.6), and those expressions' brows through the FAP path kept their
+// outer halves in place: sad and anger were 53-73 % off the FDT path, a third of it the brows' x.
+TEST(FapGates, ABrowSqueezeMovesTheWholeBrowSideways) {
+    for (const HeadAsset* h : test::both_heads()) {
+        SCOPED_TRACE(h->name);
+        const DeformMesh mesh = make_deform_mesh(*h);
+        for (int side = 0; side < 2; ++side) {
+            FapFrame frame;
+            frame.set(side == 0 ? 37 : 38, 200.0);
+            std::vector<float> params(head_param_floats), out(mesh.vertex_count * 4);
+            pack_head_params(mesh, Fdt::neutral(), frame, standard_fap_axes(h->fapu), params);
+            deform_cpu(mesh, params, out, 1);
+            auto towards_midline = [&](FdpId f) {
+                const std::size_t v = h->fdp_vertex.at(f);
+                const glm::dvec3 d{out[v * 4] - mesh.positions[v * 4],
+                                   out[v * 4 + 1] - mesh.positions[v * 4 + 1],
+                                   out[v * 4 + 2] - mesh.positions[v * 4 + 2]};
+                const double x = (h->frame.to_face(d) - h->frame.to_face(glm::dvec3(0.0))).x;
+                return side == 0 ? -x : x; // the face's left brow moves to -x
+            };
+            const auto inner = static_cast<std::uint8_t>(side == 0 ? 1 : 2);
+            const double at_inner = towards_midline(FdpId{4, inner});
+            EXPECT_GT(at_inner, 0.0);
+            for (std::uint8_t i : {std::uint8_t(inner + 2), std::uint8_t(inner + 4)}) {
+                EXPECT_GT(towards_midline(FdpId{4, i}), 0.9 * at_inner) << "4." << int(i);
+            }
+        }
+    }
+}
+
 } // namespace

@@ -144,11 +144,16 @@ void brows(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
     for (int side = 0; side < 2; ++side) {
         const bool left = side == 0;
         const std::array<FdpId, 3> knots = brow_knots(side);
+        // The squeezes (37/38, at the inner brow) move the whole brow sideways: the corrugator
+        // pulls the brow towards the midline as one, as the FDT path's brow maps do. A squeeze
+        // fading along the brow (1, 0.6, 0.2 of it at 4.1, 4.3, 4.5) left the outer brow behind:
+        // sad and anger through the FAP path were 52.7-73.1 % off the FDT path, a third of it
+        // the brows' x; with the whole brow 48.1-67.9 %.
         const std::vector<LineFap> faps =
             left ? std::vector<LineFap>{{31, {1, 0, 0}}, {33, {0, 1, 0}}, {35, {0, 0, 1}},
-                                        {37, {1, 0.6, 0.2}}}
+                                        {37, {1, 1, 1}}}
                  : std::vector<LineFap>{{32, {1, 0, 0}}, {34, {0, 1, 0}}, {36, {0, 0, 1}},
-                                        {38, {1, 0.6, 0.2}}};
+                                        {38, {1, 1, 1}}};
         const auto allowed = brow_allowed(c, sides, side);
         const Line line = h.trace(knots, allowed);
         // Sized to the brows' range (500 ENS moves 0.4 ES0): over 0.7 ES0 a raised brow crushed
