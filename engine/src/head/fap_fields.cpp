@@ -390,7 +390,10 @@ void points(const Helper& h, const FeatureSides& sides, std::span<const float> f
 // FDT's nose region (its region weight, the same skin the FDT path's nose map moves) below the
 // tip, falling to 0 at the pupil line up the bridge (so the inner eye corners stay) and over
 // `side` beyond the region into the cheeks, and stopping at the outer upper lip (which has
-// FAPs of its own) and short of the lower lids' margins.
+// FAPs of its own) and short of the lower lids' margins. Over 0.45 ES0 beside the nose and 0.4
+// from the lids, raise_nose = 340 folded 12 (MakeHuman) and 54 (ICT) triangles at the lower lids
+// and cheek bones (5.3/5.4); over 0.7 and 0.6, 6 and 2. Pulled down (-340) the nose still folds
+// the skin between it and the upper lip: 0.28 ES0 of motion over the 0.3 ES0 from 9.15 to 8.1.
 void raise_nose(const Helper& h, const FeatureSides& sides,
                 const std::array<std::vector<double>, 2>& lower_lid_field, Accumulator& acc) {
     const auto& c = h.c;
@@ -414,12 +417,12 @@ void raise_nose(const Helper& h, const FeatureSides& sides,
             core.push_back(static_cast<std::uint32_t>(v));
         }
     }
-    const double side = 0.45 * c.es0;
+    const double side = 0.7 * c.es0;
     const auto d = geodesic_distances(c.graph, core, allowed, side);
     const double tip = h.face(h.vertex(id(9, 3))).y;
     const double base = h.face(h.vertex(id(9, 15))).y;
     const double lip = h.face(h.vertex(id(8, 1))).y;
-    const double lid_band = 0.4 * c.es0;
+    const double lid_band = 0.6 * c.es0;
     for (std::size_t v = 0; v < h.n(); ++v) {
         if (d[v] == unreachable) {
             continue;
