@@ -132,7 +132,8 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
     }
 }
 
-// 154 of its cases fail (session 9, after the lid unfolding and the lip blend; 162 in session 8:
+// 155 of its cases fail (session 10: raise_nose below; 154 in session 9, after the lid unfolding
+// and the lip blend; 162 in session 8:
 // MakeHuman 77, ICT 85; 251 in session 7, before the lip
 // profiles by x, the fades sized to the range, the wider jaw split band and lower-lid fade). Causes, found by printing the flipped
 // triangles and the worst edges with their vertices' weights (session 7 and 8):
@@ -155,6 +156,9 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
 //   0.25-0.9 ES0. Sizing their radius to 2.5x the motion (up to 1 ES0) was tried in session 8
 //   and reverted: the wide fields filled the lip vertices' 8 FAP slots, so lip FAPs lost their
 //   weight at the corners (8 = 500 folded), and 41 = 450 folded the skin under the lids again.
+// - raise_nose 63 at ±340 and ±680 since session 10's nose-wide field (fap_fields.cpp
+//   raise_nose): pulled down, the nose base folds the skin above the upper lip (0.28 ES0 of
+//   motion over the 0.3 ES0 from 9.15 to 8.1).
 // (Session 7: smoothing every field, 30 Jacobi rounds, cut the count only by lowering the weight
 // at the FDP itself; the fades were too narrow for these ranges, not noisy.)
 TEST(FapGates, DISABLED_EveryFapAloneKeepsTheMeshWhole) {
@@ -405,7 +409,7 @@ TEST(FapGates, DISABLED_SpeechFramesOfJawAndLips) {
     }
 }
 
-// 19 of its 36 cases fail (session 8: MakeHuman 9, ICT 10; 22 in session 7), mostly at t = 1.5:
+// 17 of its 36 cases fail (session 10; 19 in sessions 8-9, 22 in session 7), mostly at t = 1.5:
 // disgust's upper-lip raise (flips under the nose, 9.15), smile's corner pull with the cheek
 // (5.1/5.2), surprise's jaw at the corners (2.4/2.5), anger at 1.5 (4.1/4.2 and the lids), and
 // stretches of 2.5-3.4x. Anger and sad at t = 1 no longer fold the brows (the gate above).
@@ -425,7 +429,7 @@ TEST(FapGates, DISABLED_TheSixExpressionsThroughFaps) {
     }
 }
 
-// All 12 fail (session 10: 40-73 %, in docs/fdt.md; what limits it is written there).
+// All 12 fail (session 10: 39-68 %, in docs/fdt.md; what limits it is written there).
 // Deliver 8's measure for one expression at t = 1 on one head: the per-vertex RMS distance
 // between the FDT render's mesh and the FDT -> FAP -> FAP-deformation mesh over face vertices, as
 // a share of the FDT displacement's RMS. `print` adds where the difference lies: the share of the
@@ -505,7 +509,7 @@ TEST(FapGates, DISABLED_FdtAndFapPathsAgree) {
 // whole nose, wings and sides as far as the tip. A disc of 0.32 ES0 about the tip (sessions 1-9)
 // left the rest behind: disgust was 68.6 % (MakeHuman) and 65.3 % (ICT) off the FDT path, 62-63 %
 // of that on the nose. The nose field now covers the FDT's nose region (fap_fields.cpp
-// raise_nose): 42.7 % and 40.3 %.
+// raise_nose): 42.1 % and 39.7 %.
 TEST(FapGates, DisgustThroughFapsLiftsTheNoseAsTheFdtPathDoes) {
     const FdtLibrary library = load_fdt_library(test::source_dir() + "/scenes/fdt");
     for (const HeadAsset* h : test::both_heads()) {

@@ -148,7 +148,7 @@ void brows(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
         // pulls the brow towards the midline as one, as the FDT path's brow maps do. A squeeze
         // fading along the brow (1, 0.6, 0.2 of it at 4.1, 4.3, 4.5) left the outer brow behind:
         // sad and anger through the FAP path were 52.7-73.1 % off the FDT path, a third of it
-        // the brows' x; with the whole brow 48.1-67.9 %.
+        // the brows' x; with the whole brow 48.1-67.9 % (docs/fdt.md).
         const std::vector<LineFap> faps =
             left ? std::vector<LineFap>{{31, {1, 0, 0}}, {33, {0, 1, 0}}, {35, {0, 0, 1}},
                                         {37, {1, 1, 1}}}
