@@ -135,8 +135,9 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
 // 155 of its cases fail (session 10: raise_nose below; 154 in session 9, after the lid unfolding
 // and the lip blend; 162 in session 8:
 // MakeHuman 77, ICT 85; 251 in session 7, before the lip
-// profiles by x, the fades sized to the range, the wider jaw split band and lower-lid fade). Causes, found by printing the flipped
-// triangles and the worst edges with their vertices' weights (session 7 and 8):
+// profiles by x, the fades sized to the range, the wider jaw split band and lower-lid fade).
+// Causes, found by printing the flipped triangles and the worst edges with their vertices' weights
+// (session 7 and 8):
 // - the corner FAPs 6/7/53/54 move a corner 0.35-0.38 ES0 at 500 MW: at -500 both corners meet
 //   half way to the midline (the lips between must fold), at 500 the cheek beyond tears (3.8x
 //   over a 0.35 ES0 fade; 0.6 now); 12/13/59/60 on ICT at ±500. The upper lip at 4/51 = -500 (up
@@ -368,8 +369,9 @@ TEST(FapGates, TheTongueFollowsItsFapsOnAHeadWithATongue) {
     for (std::size_t v = 0; v < h->mesh.vertex_count(); ++v) {
         if (h->mesh.parts[v] == Part::Tongue) {
             const glm::dvec3 at(d[v * 4], d[v * 4 + 1], d[v * 4 + 2]);
-            most = std::max(most, (h->frame.to_face(at) -
-                                   h->frame.to_face(glm::dvec3(h->mesh.positions[v]))).y);
+            most = std::max(
+                most,
+                (h->frame.to_face(at) - h->frame.to_face(glm::dvec3(h->mesh.positions[v]))).y);
         }
     }
     EXPECT_GT(most, 0.95 * 500 * mns);
@@ -474,8 +476,8 @@ double fdt_fap_disagreement(const HeadAsset& h, const Fdt& fdt, bool print) {
         const glm::dvec3 f = h.frame.to_face(d) - h.frame.to_face(glm::dvec3(0.0));
         by_axis += f * f;
     }
-    const double ratio = std::sqrt(diff / static_cast<double>(count)) /
-                         std::sqrt(own / static_cast<double>(count));
+    const double ratio =
+        std::sqrt(diff / static_cast<double>(count)) / std::sqrt(own / static_cast<double>(count));
     if (print) {
         std::printf("[fdt-vs-fap] %s %s: RMS difference %.1f%% of the FDT displacement RMS\n",
                     h.name.c_str(), fdt.expression.c_str(), 100.0 * ratio);
@@ -514,7 +516,8 @@ TEST(FapGates, DisgustThroughFapsLiftsTheNoseAsTheFdtPathDoes) {
     const FdtLibrary library = load_fdt_library(test::source_dir() + "/scenes/fdt");
     for (const HeadAsset* h : test::both_heads()) {
         SCOPED_TRACE(h->name);
-        const double ratio = fdt_fap_disagreement(*h, interpolate(library.at("disgust"), 1.0), false);
+        const double ratio =
+            fdt_fap_disagreement(*h, interpolate(library.at("disgust"), 1.0), false);
         EXPECT_LE(ratio, 0.50);
         // The nostril wings rise with the tip (the nose lifts as one).
         FapFrame frame;

@@ -383,63 +383,6 @@ void points(const Helper& h, const FeatureSides& sides, std::span<const float> f
     }
 }
 
-// raise_nose (63): the nose tip's FDP alone, but the nose lifts as one (AU9 pulls the skin
-// over the nose up). A disc about the tip (0.32 ES0) left the wings and the sides of the nose
-// behind, where the FDT path's nose region moves them as far as the tip: disgust through the FAP
-// path was 65-69 % off the FDT path, two thirds of it on the nose. So the field is 1 on the
-// FDT's nose region (its region weight, the same skin the FDT path's nose map moves) below the
-// tip, falling to 0 at the pupil line up the bridge (so the inner eye corners stay) and over
-// `side` beyond the region into the cheeks, and stopping at the outer upper lip (which has
-// FAPs of its own) and short of the lower lids' margins. Over 0.45 ES0 beside the nose and 0.4
-// from the lids, raise_nose = 340 folded 12 (MakeHuman) and 54 (ICT) triangles at the lower lids
-// and cheek bones (5.3/5.4); over 0.7 and 0.6, 6 and 2. Pulled down (-340) the nose still folds
-// the skin between it and the upper lip: 0.28 ES0 of motion over the 0.3 ES0 from 9.15 to 8.1.
-void raise_nose(const Helper& h, const FeatureSides& sides,
-                const std::array<std::vector<double>, 2>& lower_lid_field, Accumulator& acc) {
-    const auto& c = h.c;
-    const auto nose = static_cast<std::uint8_t>(region_index(Region::Nose));
-    auto region_weight = [&](std::size_t v) {
-        const RegionWeights& rw = c.head.regions[v];
-        for (std::size_t k = 0; k < max_regions_per_vertex; ++k) {
-            if (rw.region[k] == nose) {
-                return static_cast<double>(rw.weight[k]);
-            }
-        }
-        return 0.0;
-    };
-    const auto upper = strict_side(c, sides.upper_lip, sides.lower_lip);
-    std::vector<std::uint8_t> allowed(c.skin.begin(), c.skin.end());
-    std::vector<std::uint32_t> core;
-    for (std::size_t v = 0; v < h.n(); ++v) {
-        if (upper[v] == 0 && sides.upper_lip[v] < c.es0) {
-            allowed[v] = 0;
-        } else if (allowed[v] != 0 && region_weight(v) >= 0.5) {
-            core.push_back(static_cast<std::uint32_t>(v));
-        }
-    }
-    const double side = 0.7 * c.es0;
-    const auto d = geodesic_distances(c.graph, core, allowed, side);
-    const double tip = h.face(h.vertex(id(9, 3))).y;
-    const double base = h.face(h.vertex(id(9, 15))).y;
-    const double lip = h.face(h.vertex(id(8, 1))).y;
-    const double lid_band = 0.6 * c.es0;
-    for (std::size_t v = 0; v < h.n(); ++v) {
-        if (d[v] == unreachable) {
-            continue;
-        }
-        const double y = h.face(v).y;
-        double w = std::max(region_weight(v), fall(d[v] / side));
-        w *= y > tip ? fall((y - tip) / -tip) : 1.0;
-        w *= y < base ? fall((base - y) / (base - lip)) : 1.0;
-        for (const auto& lid : lower_lid_field) {
-            if (!lid.empty() && lid[v] != unreachable) {
-                w *= smooth(lid[v] / lid_band);
-            }
-        }
-        acc.add(v, 63, w);
-    }
-}
-
 // The corner FAPs (6, 7, 12, 13 and their outer twins 53, 54, 59, 60) move both lips' skin at
 // the commissure. Each lip builds its share from its own geodesic fields, which do not agree
 // across the split there: on MakeHuman the upper side of the corner took 0.9 of a stretch and

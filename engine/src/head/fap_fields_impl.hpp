@@ -107,4 +107,9 @@ std::array<std::vector<std::uint8_t>, 2> lid_allowed(const FieldContext& c,
 void lids(const Helper& h, const FeatureSides& sides, Accumulator& acc,
           std::array<std::vector<double>, 2>& lower_lid_field);
 
+/// raise_nose (63) over the FDT's nose region (fap_fields_nose.cpp); `lower_lid_field` as lids
+/// gives it.
+void raise_nose(const Helper& h, const FeatureSides& sides,
+                const std::array<std::vector<double>, 2>& lower_lid_field, Accumulator& acc);
+
 } // namespace quadface::head_detail::fap_fields_impl
