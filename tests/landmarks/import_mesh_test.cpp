@@ -39,8 +39,8 @@ double landmark_bound(FdpId id) {
     // corners lie 0.7 ES0 apart in depth); the rest are landmarks moved by the template's
     // offsets, in-sample here (docs/own-head.md has the leave-one-out figures).
     static const std::map<FdpId, double> bounds{
-        {{2, 13}, 0.35}, {{2, 14}, 0.35}, {{2, 8}, 0.13}, {{2, 9}, 0.13},
-        {{3, 8}, 0.14},  {{3, 11}, 0.14}, {{8, 7}, 0.17}, {{8, 8}, 0.17},
+        {{2, 13}, 0.35}, {{2, 14}, 0.35}, {{3, 8}, 0.12},
+        {{3, 11}, 0.12}, {{8, 7}, 0.17},  {{8, 8}, 0.17},
     };
     const auto found = bounds.find(id);
     return found == bounds.end() ? 0.1 : found->second;
@@ -106,10 +106,10 @@ void expect_fdps_near(const Annotated& a, const HeadAsset& given, glm::dvec3 shi
 
 // The six expressions of scenes/fdt: the Fig. 3 rules decide as on the hand-annotated head,
 // except rules that head decides by a hair (the feature points differ by up to 0.1-0.2 ES0, and
-// the region weights under them with them): measured, none flips on ICT and 2 on MakeHuman
-// (anger's 3.1y / 3.2y, which the hand-made head decides by 0.019 ES0; before the geometric jaw
-// corners and the template's landmark offsets 3 and 6). Each expression renders as a change of
-// the face.
+// the region weights under them with them): measured, 2 flip on ICT (smile's 2.3y, which the
+// hand-made head fails by 0.059 ES0 and the auto head passes; sad's 4.6y, decided by 0.0002) and
+// 1 on MakeHuman (disgust's 2.4y, decided by 0.014). Each expression renders as a change of the
+// face.
 void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, const char* what) {
     const NeutralFace auto_face = make_neutral_face(head), hand_face = make_neutral_face(given);
     std::vector<HeadInstance> instances(1);
@@ -251,6 +251,31 @@ TEST(ImportMesh, IctObjAutoFdpsLandOnTheHandMadeOnes) {
                   std::count(ict->mesh.parts.begin(), ict->mesh.parts.end(), p))
             << part_name(p);
     }
+    // ICT's lashes are six cards per eye welded into one piece: the three along the lower lid,
+    // opaque without their alpha texture, would paint a band under the eye (import ict hides
+    // them). Only the upper cards are drawn, as on the ICT head, and none under a pupil below
+    // the lower lid's midpoint.
+    const auto drawn_lash_triangles = [](const HeadAsset& head) {
+        std::size_t n = 0;
+        for (std::size_t t = 0; t + 2 < head.mesh.indices.size(); t += 3) {
+            n += head.mesh.parts[head.mesh.indices[t]] == Part::Eyelashes ? 1 : 0;
+        }
+        return n;
+    };
+    EXPECT_EQ(drawn_lash_triangles(a.imported.head), drawn_lash_triangles(*ict));
+    std::size_t under_lower_lid = 0;
+    const HeadAsset& head = a.imported.head;
+    for (const auto v : head.mesh.indices) {
+        if (parts[v] != Part::Eyelashes) {
+            continue;
+        }
+        const glm::dvec3 p = head.frame.to_face(glm::dvec3(head.mesh.positions[v]));
+        const FdpId lid = p.x > 0.0 ? FdpId{3, 3} : FdpId{3, 4};
+        const glm::dvec3 l =
+            head.frame.to_face(glm::dvec3(head.mesh.positions[head.fdp_vertex.at(lid)]));
+        under_lower_lid += std::abs(p.x - l.x) < 0.1 && p.y < l.y ? 1 : 0;
+    }
+    EXPECT_EQ(under_lower_lid, 0u);
     // ICT is in centimetres with y up and +z front already: only the centring moved it.
     expect_fdps_near(a, *ict, a.imported.centre, "ict obj");
     expect_expressions_as_on(a.imported.head, *ict, "ict obj");

@@ -20,6 +20,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <set>
 #include <tuple>
 
 namespace quadface::import {
@@ -395,6 +396,83 @@ void weld_skin(Soup& soup, std::vector<MeshComponent>& components) {
     soup = std::move(out);
 }
 
+// A rig's lash cards come welded into one piece per eye where the cards of the upper and the lower
+// lid touch at the corners (ICT-FaceKit's OBJ: six cards per eye, one piece). Drawn without their
+// alpha texture the lower cards paint an opaque strip under the eye, a flat "bag" (import ict
+// hides them for the same reason), but a centre rule over the whole piece would take the upper
+// lashes with them. One lid's cards share edges along their roots, the two lids only corner
+// vertices, so the piece's edge-connected sheets are the lids': a sheet whose centre lies below
+// its eyeball's centre by more than a quarter of the eyeball's radius is the lower lid's (upper
+// lashes hang from a lid margin near the centre's height: ICT's sheets lie 0.03 radii above it,
+// its lower ones 0.52 below). Returns, per triangle, whether it is such a sheet's.
+std::vector<bool> lower_lash_triangles(const HeadMesh& mesh,
+                                       const std::vector<MeshComponent>& components) {
+    const std::size_t triangles = mesh.indices.size() / 3;
+    std::vector<bool> lower(triangles, false);
+    std::vector<const MeshComponent*> eyes;
+    for (const Part side : {Part::EyeLeft, Part::EyeRight}) {
+        // Components are sorted by size: the first of a side is its eyeball, not a cornea.
+        const auto it = std::find_if(components.begin(), components.end(),
+                                     [&](const MeshComponent& c) { return c.part == side; });
+        if (it != components.end()) {
+            eyes.push_back(&*it);
+        }
+    }
+    if (eyes.empty()) {
+        return lower;
+    }
+    const auto lash = [&](std::size_t t) {
+        return mesh.parts[mesh.indices[3 * t]] == Part::Eyelashes &&
+               mesh.parts[mesh.indices[3 * t + 1]] == Part::Eyelashes &&
+               mesh.parts[mesh.indices[3 * t + 2]] == Part::Eyelashes;
+    };
+    // Sheets: triangles joined where they share an edge (a triple per shared edge for
+    // connected_pieces, whose "vertices" here are triangles).
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> first_on_edge;
+    std::vector<std::uint32_t> joins;
+    for (std::size_t t = 0; t < triangles; ++t) {
+        if (!lash(t)) {
+            continue;
+        }
+        for (std::size_t k = 0; k < 3; ++k) {
+            const std::uint32_t a = mesh.indices[3 * t + k], b = mesh.indices[3 * t + (k + 1) % 3];
+            const auto [it, inserted] =
+                first_on_edge.emplace(std::minmax(a, b), static_cast<std::uint32_t>(t));
+            if (!inserted) {
+                joins.insert(joins.end(), {it->second, static_cast<std::uint32_t>(t),
+                                           static_cast<std::uint32_t>(t)});
+            }
+        }
+    }
+    const std::vector<std::uint32_t> sheet = connected_pieces(triangles, joins);
+    std::map<std::uint32_t, std::pair<glm::dvec3, double>> sums;
+    for (std::size_t t = 0; t < triangles; ++t) {
+        if (lash(t)) {
+            auto& sum_count = sums[sheet[t]];
+            for (std::size_t k = 0; k < 3; ++k) {
+                sum_count.first += glm::dvec3(mesh.positions[mesh.indices[3 * t + k]]);
+            }
+            sum_count.second += 3.0;
+        }
+    }
+    std::set<std::uint32_t> lower_sheets;
+    for (const auto& [root, sum_count] : sums) {
+        const glm::dvec3 centre = sum_count.first / sum_count.second;
+        const MeshComponent& eye = **std::min_element(
+            eyes.begin(), eyes.end(), [&](const MeshComponent* a, const MeshComponent* b) {
+                return glm::distance(a->sphere_centre, centre) <
+                       glm::distance(b->sphere_centre, centre);
+            });
+        if (centre.y < eye.sphere_centre.y - 0.25 * eye.radius) {
+            lower_sheets.insert(root);
+        }
+    }
+    for (std::size_t t = 0; t < triangles; ++t) {
+        lower[t] = lash(t) && lower_sheets.count(sheet[t]) != 0;
+    }
+    return lower;
+}
+
 } // namespace
 
 MeshImport import_mesh(const fs::path& source, const MeshImportOptions& options) {
@@ -454,12 +532,26 @@ MeshImport import_mesh(const fs::path& source, const MeshImportOptions& options)
             mesh.parts[v] = c.part;
         }
     }
-    // Hidden pieces are not drawn: their triangles go (the vertices stay, unused).
+    // Hidden pieces and lower lash sheets are not drawn: their triangles go (the vertices stay,
+    // unused; a lash vertex no drawn triangle keeps is hidden too).
+    const std::vector<bool> lower_lashes = lower_lash_triangles(mesh, out.components);
     std::vector<std::uint32_t> drawn;
+    std::vector<bool> vertex_drawn(mesh.positions.size(), false);
     for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-        if (mesh.parts[mesh.indices[t]] != Part::Hidden) {
+        if (mesh.parts[mesh.indices[t]] != Part::Hidden && !lower_lashes[t / 3]) {
             drawn.insert(drawn.end(), mesh.indices.begin() + static_cast<std::ptrdiff_t>(t),
                          mesh.indices.begin() + static_cast<std::ptrdiff_t>(t + 3));
+            for (std::size_t k = 0; k < 3; ++k) {
+                vertex_drawn[mesh.indices[t + k]] = true;
+            }
+        }
+    }
+    for (std::size_t t = 0; t < lower_lashes.size(); ++t) {
+        for (std::size_t k = 0; lower_lashes[t] && k < 3; ++k) {
+            const std::uint32_t v = mesh.indices[3 * t + k];
+            if (!vertex_drawn[v]) {
+                mesh.parts[v] = Part::Hidden;
+            }
         }
     }
     mesh.indices = std::move(drawn);
@@ -474,8 +566,9 @@ MeshImport import_mesh(const fs::path& source, const MeshImportOptions& options)
             "a body: cut " + std::to_string(options.neck_cut_cm) + " cm below its top";
     }
     head.provenance["parts"] = "by connectivity (import mesh): the largest piece skin, a mirrored "
-                               "pair of spheres the eyes, pieces over them hidden, the rest "
-                               "inside the head by where it lies against the mouth";
+                               "pair of spheres the eyes, pieces over them hidden, lashes below "
+                               "the eyeball centre hidden (by sheet), the rest inside the head "
+                               "by where it lies against the mouth";
     return out;
 }
 
