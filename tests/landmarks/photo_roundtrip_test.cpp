@@ -32,7 +32,8 @@ namespace {
 using testing::deform_by_fdt;
 
 DetectedFace one_face(const ImageRGBA8& image, const std::string& what) {
-    const auto faces = shared_landmark_detector().detect(image);
+    // As fit --photos finds them: averaged over jittered boxes and the mirror image.
+    const auto faces = shared_landmark_detector().detect(image, 0, photo_landmark_averaging);
     EXPECT_EQ(faces.size(), 1u) << what;
     if (faces.empty()) {
         throw std::runtime_error(what + ": no face");
@@ -124,10 +125,11 @@ TEST(PhotoRoundTrip, IctSculptedExpressionsFromPhotosMatchTheMeshFits) {
         std::printf("round trip %-9s difference / displacement RMS = %.3f (landmarks fitted alone "
                     "%.3f; stable points %.4f ES0, displacement RMS %.4f ES0)\n",
                     name, ratio, sparse_ratio, pair.stable_rms, displacement_rms);
-        // The issue asks for <= 0.30; the photo fits are not there (docs/photos.md): 0.46-1.03
-        // at this size (sad and anger the worst; 0.51-1.21 fitting the landmarks alone, on ICT
-        // as import ict draws it since main 166689e, without the lower lash cards). The bound
-        // keeps them from getting worse; the dense fit must beat the landmarks' own on the whole.
+        // The issue asks for <= 0.30; the photo fits are not there (docs/photos.md): 0.44-1.06
+        // at this size (sad and anger the worst; 0.46-1.04 with one predictor run per photo
+        // instead of photo_landmark_averaging's mean). The bound keeps them from getting worse;
+        // the dense fit must beat the landmarks' own on the whole, and the averaged landmarks
+        // the single runs' mean of 0.80.
         EXPECT_LE(ratio, 1.1) << name;
         dense_sum += ratio;
         sparse_sum += sparse_ratio;
@@ -137,6 +139,7 @@ TEST(PhotoRoundTrip, IctSculptedExpressionsFromPhotosMatchTheMeshFits) {
     std::printf("round trip mean: dense %.3f, landmarks alone %.3f\n", dense_sum / 6.0,
                 sparse_sum / 6.0);
     EXPECT_LT(dense_sum, 0.9 * sparse_sum);
+    EXPECT_LT(dense_sum / 6.0, 0.76);
     std::filesystem::remove_all(cache);
 }
 

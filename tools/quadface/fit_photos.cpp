@@ -39,7 +39,7 @@ PhotoCorrespondences photo_correspondences(const std::vector<std::string>& photo
     std::vector<std::vector<glm::dvec2>> landmarks;
     PhotoCorrespondences out;
     for (std::size_t i = 0; i < photos.size(); ++i) {
-        const auto faces = detector.detect(images[i], upsample);
+        const auto faces = detector.detect(images[i], upsample, photo_landmark_averaging);
         const DetectedFace& face = single_face(faces, photos[i]);
         landmarks.emplace_back(face.points.begin(), face.points.end());
         const std::string key = "photo." + std::to_string(i) + ".";
@@ -50,6 +50,9 @@ PhotoCorrespondences photo_correspondences(const std::vector<std::string>& photo
         out.provenance[key + "landmarks"] = std::to_string(face.points.size());
         out.provenance[key + "detector_score"] = format_fixed(face.score);
     }
+    out.provenance["landmarks.averaging"] =
+        "the mean of 54 shape-predictor runs per face: the detector's box and boxes shifted and "
+        "scaled by 3 % of it (3 x 3 x 3), on the photo and its mirror image";
     out.set.source = "photos";
     for (std::size_t pair = 0; pair * 2 < photos.size(); ++pair) {
         const std::string& neutral = photos[2 * pair];

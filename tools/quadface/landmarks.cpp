@@ -41,8 +41,9 @@ int landmarks_of_photo(const Args& args, const std::string& path) {
     }
     const ImageRGBA8 image = read_photo(path);
     LandmarkDetector detector;
-    const auto faces =
-        detector.detect(image, static_cast<unsigned>(args.get_int("upsample", 0, 0, 2)));
+    // Averaged as fit --photos averages them, so a .pts written here fits as the photo does.
+    const auto faces = detector.detect(
+        image, static_cast<unsigned>(args.get_int("upsample", 0, 0, 2)), photo_landmark_averaging);
     const DetectedFace face = single_face(faces, path);
     if (output) {
         write_file_atomically(*output, pts_text(face));
@@ -173,12 +174,12 @@ int write_fdp_template(const Args& args, const std::string& out) {
         rp.push_back(&results[i]);
         names += (names.empty() ? "" : ", ") + heads[i].name;
     }
-    write_file_atomically(out, import::make_fdp_template(
-                                   hp, rp, options.tile,
-                                   "the hand-made FDPs (scenes/heads/*/fdp.json) of " + names +
-                                       " against the landmarks on their grey front renders "
-                                       "(quadface landmarks --fdp-template OUT --head DIR,... "
-                                       "on the heads quadface import writes)"));
+    write_file_atomically(
+        out, import::make_fdp_template(hp, rp, options.tile,
+                                       "the hand-made FDPs (scenes/heads/*/fdp.json) of " + names +
+                                           " against the landmarks on their grey front renders "
+                                           "(quadface landmarks --fdp-template OUT --head DIR,... "
+                                           "on the heads quadface import writes)"));
     if (!args.has("quiet")) {
         std::cerr << "FDP template of " << names << " -> " << out << "\n";
     }

@@ -27,6 +27,24 @@ struct DetectedFace {
     std::array<glm::dvec2, 68> points{};
 };
 
+/// How each face's 68 landmarks are found once the detector has its box. dlib's shape predictor
+/// starts from the box and rounds its points to whole pixels, so one run carries the box's
+/// placement and the rounding in every point; averaging runs from boxes jittered about the
+/// detector's (shifted and scaled by up to `jitter` of its size, on a 3 x 3 x 3 grid) and from
+/// the mirrored image (its points mirrored back) averages much of that away, as test-time
+/// augmentation does for a learnt detector. The default is one run from the detector's box.
+struct LandmarkAveraging {
+    double jitter = 0.0; ///< the largest shift or scale change, a fraction of the box's size
+    bool mirror = false; ///< also run on the mirrored image
+};
+
+/// What photos get (fit --photos, quadface landmarks PHOTO): on the round trip of
+/// tests/landmarks/photo_roundtrip_test.cpp, 0.03 with the mirror took the mean ratio from 0.80
+/// (one run) to 0.72; 0.06 gave 0.73, 0.1 0.91 (boxes that far off start the predictor on
+/// another face shape). The head renders of import mesh --auto-fdp keep one run: the FDP
+/// template was measured with it.
+inline constexpr LandmarkAveraging photo_landmark_averaging{0.03, true};
+
 class LandmarkDetector {
 public:
     /// Loads the shape predictor (about 1 s: load it once). Error(Runtime) naming the path and
@@ -39,7 +57,8 @@ public:
     /// Every face the detector finds in `image` (its RGB; alpha ignored), best score first, each
     /// with its 68 landmarks. `upsample` doubles the image that many times first (the detector
     /// finds faces of about 80 pixels and up). Not thread-safe (the detector keeps scratch).
-    std::vector<DetectedFace> detect(const ImageRGBA8& image, unsigned upsample = 0);
+    std::vector<DetectedFace> detect(const ImageRGBA8& image, unsigned upsample = 0,
+                                     const LandmarkAveraging& averaging = {});
 
 private:
     struct Impl;
