@@ -20,7 +20,6 @@
 #include <array>
 #include <cmath>
 #include <map>
-#include <set>
 #include <tuple>
 
 namespace quadface::import {
@@ -394,83 +393,6 @@ void weld_skin(Soup& soup, std::vector<MeshComponent>& components) {
         c.vertices = std::move(kept);
     }
     soup = std::move(out);
-}
-
-// A rig's lash cards come welded into one piece per eye where the cards of the upper and the lower
-// lid touch at the corners (ICT-FaceKit's OBJ: six cards per eye, one piece). Drawn without their
-// alpha texture the lower cards paint an opaque strip under the eye, a flat "bag" (import ict
-// hides them for the same reason), but a centre rule over the whole piece would take the upper
-// lashes with them. One lid's cards share edges along their roots, the two lids only corner
-// vertices, so the piece's edge-connected sheets are the lids': a sheet whose centre lies below
-// its eyeball's centre by more than a quarter of the eyeball's radius is the lower lid's (upper
-// lashes hang from a lid margin near the centre's height: ICT's sheets lie 0.03 radii above it,
-// its lower ones 0.52 below). Returns, per triangle, whether it is such a sheet's.
-std::vector<bool> lower_lash_triangles(const HeadMesh& mesh,
-                                       const std::vector<MeshComponent>& components) {
-    const std::size_t triangles = mesh.indices.size() / 3;
-    std::vector<bool> lower(triangles, false);
-    std::vector<const MeshComponent*> eyes;
-    for (const Part side : {Part::EyeLeft, Part::EyeRight}) {
-        // Components are sorted by size: the first of a side is its eyeball, not a cornea.
-        const auto it = std::find_if(components.begin(), components.end(),
-                                     [&](const MeshComponent& c) { return c.part == side; });
-        if (it != components.end()) {
-            eyes.push_back(&*it);
-        }
-    }
-    if (eyes.empty()) {
-        return lower;
-    }
-    const auto lash = [&](std::size_t t) {
-        return mesh.parts[mesh.indices[3 * t]] == Part::Eyelashes &&
-               mesh.parts[mesh.indices[3 * t + 1]] == Part::Eyelashes &&
-               mesh.parts[mesh.indices[3 * t + 2]] == Part::Eyelashes;
-    };
-    // Sheets: triangles joined where they share an edge (a triple per shared edge for
-    // connected_pieces, whose "vertices" here are triangles).
-    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> first_on_edge;
-    std::vector<std::uint32_t> joins;
-    for (std::size_t t = 0; t < triangles; ++t) {
-        if (!lash(t)) {
-            continue;
-        }
-        for (std::size_t k = 0; k < 3; ++k) {
-            const std::uint32_t a = mesh.indices[3 * t + k], b = mesh.indices[3 * t + (k + 1) % 3];
-            const auto [it, inserted] =
-                first_on_edge.emplace(std::minmax(a, b), static_cast<std::uint32_t>(t));
-            if (!inserted) {
-                joins.insert(joins.end(), {it->second, static_cast<std::uint32_t>(t),
-                                           static_cast<std::uint32_t>(t)});
-            }
-        }
-    }
-    const std::vector<std::uint32_t> sheet = connected_pieces(triangles, joins);
-    std::map<std::uint32_t, std::pair<glm::dvec3, double>> sums;
-    for (std::size_t t = 0; t < triangles; ++t) {
-        if (lash(t)) {
-            auto& sum_count = sums[sheet[t]];
-            for (std::size_t k = 0; k < 3; ++k) {
-                sum_count.first += glm::dvec3(mesh.positions[mesh.indices[3 * t + k]]);
-            }
-            sum_count.second += 3.0;
-        }
-    }
-    std::set<std::uint32_t> lower_sheets;
-    for (const auto& [root, sum_count] : sums) {
-        const glm::dvec3 centre = sum_count.first / sum_count.second;
-        const MeshComponent& eye = **std::min_element(
-            eyes.begin(), eyes.end(), [&](const MeshComponent* a, const MeshComponent* b) {
-                return glm::distance(a->sphere_centre, centre) <
-                       glm::distance(b->sphere_centre, centre);
-            });
-        if (centre.y < eye.sphere_centre.y - 0.25 * eye.radius) {
-            lower_sheets.insert(root);
-        }
-    }
-    for (std::size_t t = 0; t < triangles; ++t) {
-        lower[t] = lash(t) && lower_sheets.count(sheet[t]) != 0;
-    }
-    return lower;
 }
 
 } // namespace

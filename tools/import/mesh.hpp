@@ -49,6 +49,18 @@ struct MeshImport {
 /// label_mouth_parts() knows where the mouth is. Throws Error(Input) naming the file.
 MeshImport import_mesh(const std::filesystem::path& source, const MeshImportOptions& options);
 
+/// A rig's lash cards come welded into one piece per eye where the cards of the upper and the lower
+/// lid touch at the corners (ICT-FaceKit's OBJ: six cards per eye, one piece). Drawn without their
+/// alpha texture the lower cards paint an opaque strip under the eye, a flat "bag" (import ict
+/// hides them for the same reason), but a centre rule over the whole piece would take the upper
+/// lashes with them. One lid's cards share edges along their roots, the two lids only corner
+/// vertices, so the piece's edge-connected sheets are the lids': a sheet whose centre lies below
+/// its eyeball's centre by more than a quarter of the eyeball's radius is the lower lid's (upper
+/// lashes hang from a lid margin near the centre's height: ICT's sheets lie 0.03 radii above it,
+/// its lower ones 0.52 below). Returns, per triangle, whether it is such a sheet's.
+std::vector<bool> lower_lash_triangles(const HeadMesh& mesh,
+                                       const std::vector<MeshComponent>& components);
+
 /// With the feature points known: pieces behind the mouth become upper or lower teeth, a narrow
 /// midline piece below them the tongue, the rest the mouth socket. Returns whether the head has
 /// teeth of its own (when not, add_inner_mouth gives it a socket and teeth).
