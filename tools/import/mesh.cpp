@@ -454,12 +454,26 @@ MeshImport import_mesh(const fs::path& source, const MeshImportOptions& options)
             mesh.parts[v] = c.part;
         }
     }
-    // Hidden pieces are not drawn: their triangles go (the vertices stay, unused).
+    // Hidden pieces and lower lash sheets are not drawn: their triangles go (the vertices stay,
+    // unused; a lash vertex no drawn triangle keeps is hidden too).
+    const std::vector<bool> lower_lashes = lower_lash_triangles(mesh, out.components);
     std::vector<std::uint32_t> drawn;
+    std::vector<bool> vertex_drawn(mesh.positions.size(), false);
     for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-        if (mesh.parts[mesh.indices[t]] != Part::Hidden) {
+        if (mesh.parts[mesh.indices[t]] != Part::Hidden && !lower_lashes[t / 3]) {
             drawn.insert(drawn.end(), mesh.indices.begin() + static_cast<std::ptrdiff_t>(t),
                          mesh.indices.begin() + static_cast<std::ptrdiff_t>(t + 3));
+            for (std::size_t k = 0; k < 3; ++k) {
+                vertex_drawn[mesh.indices[t + k]] = true;
+            }
+        }
+    }
+    for (std::size_t t = 0; t < lower_lashes.size(); ++t) {
+        for (std::size_t k = 0; lower_lashes[t] && k < 3; ++k) {
+            const std::uint32_t v = mesh.indices[3 * t + k];
+            if (!vertex_drawn[v]) {
+                mesh.parts[v] = Part::Hidden;
+            }
         }
     }
     mesh.indices = std::move(drawn);
@@ -474,8 +488,9 @@ MeshImport import_mesh(const fs::path& source, const MeshImportOptions& options)
             "a body: cut " + std::to_string(options.neck_cut_cm) + " cm below its top";
     }
     head.provenance["parts"] = "by connectivity (import mesh): the largest piece skin, a mirrored "
-                               "pair of spheres the eyes, pieces over them hidden, the rest "
-                               "inside the head by where it lies against the mouth";
+                               "pair of spheres the eyes, pieces over them hidden, lashes below "
+                               "the eyeball centre hidden (by sheet), the rest inside the head "
+                               "by where it lies against the mouth";
     return out;
 }
 
