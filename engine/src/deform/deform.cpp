@@ -409,11 +409,15 @@ void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span
                 m[1] = (rel[0] * fr[8] + rel[1] * fr[9] + rel[2] * fr[10]) * inv_scale;
                 m[2] = m[0] * m[0], m[3] = m[0] * m[1], m[4] = m[1] * m[1];
             };
+            // Its face-frame depth, for the eyeball constraint.
+            auto depth_of = [&](const float* q) {
+                return ((q[0] - fr[0]) * fr[12] + (q[1] - fr[1]) * fr[13] +
+                        (q[2] - fr[2]) * fr[14]) *
+                       inv_scale;
+            };
             float own[5];
             monomials(neutral, own);
-            const float own_z = ((neutral[0] - fr[0]) * fr[12] + (neutral[1] - fr[1]) * fr[13] +
-                                 (neutral[2] - fr[2]) * fr[14]) *
-                                inv_scale;
+            const float own_z = depth_of(neutral);
             const deform_detail::GlobeContact globe =
                 deform_detail::globe_contact(mesh.globes.data(), own[0], own[1], own_z, part);
             for (std::size_t h = 0; h < heads; ++h) {
@@ -429,9 +433,7 @@ void deform_cpu(const DeformMesh& mesh, std::span<const float> params, std::span
                     deform_detail::identity_offset(mesh, v, hp, p0);
                     monomials(p0, person);
                     m = person;
-                    depth = ((p0[0] - fr[0]) * fr[12] + (p0[1] - fr[1]) * fr[13] +
-                             (p0[2] - fr[2]) * fr[14]) *
-                            inv_scale;
+                    depth = depth_of(p0);
                     contact =
                         deform_detail::globe_contact(mesh.globes.data(), m[0], m[1], depth, part);
                 }

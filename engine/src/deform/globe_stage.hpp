@@ -8,7 +8,7 @@
 // goes into the globe, which bulges forwards there. Sad moves MakeHuman's outer lid corners
 // 0.05-0.09 ES0 inwards: 33 skin vertices per eye ended up to 0.2 ES0 inside the sclera and white
 // eyeball showed through the lid above the corners (the default sheet, session 9); anger and
-// smile at t = 1.25 pushed 150 and 130 vertices in. Lids slide over the globe (the old Greta
+// smile at t = 1.25 pushed 153 and 128 vertices in. Lids slide over the globe (the old Greta
 // engine moved them on the eyeball sphere, reference/mpeg4.md §5.2), so the stage keeps each
 // skin vertex that starts outside an eyeball at least min(its neutral distance, radius +
 // globe_gap) from the eyeball's centre, by moving it forwards only: x and y stay what the maps
