@@ -146,23 +146,41 @@ TEST(Appearance, LashLineOnlyWhereTheMeshHasNoLashes) {
     if (const HeadAsset* h = ict()) {
         for (const FdpId lid : {FdpId{3, 1}, FdpId{3, 2}})
             EXPECT_NEAR(luminance(h->mesh.albedo[h->fdp_vertex.at(lid)]), luminance(skin), 1e-4f);
-        // Upper lash strips (above the pupils) are dark. The lower cards, opaque without their
-        // alpha texture, painted a flat band under each eye: the importer hides them.
-        int upper = 0, lower = 0;
+        // Upper lash strips (above the pupils) are dark at the lid margin and fade to the lid
+        // skin's colour towards their tips: opaque cards painted dark all over hung as a black
+        // band in front of a closed lid. The lower cards, opaque without their alpha texture,
+        // painted a flat band under each eye: the importer hides them.
+        std::vector<glm::dvec3> skin_near_eyes;
+        for (std::size_t v = 0; v < h->mesh.vertex_count(); ++v) {
+            const glm::dvec3 p = h->frame.to_face(glm::dvec3(h->mesh.positions[v]));
+            if (h->mesh.parts[v] == Part::Skin && std::abs(p.y) < 0.5 && p.z > -0.5)
+                skin_near_eyes.push_back(p);
+        }
+        int roots = 0, tips = 0, lower = 0;
         for (std::size_t v = 0; v < h->mesh.vertex_count(); ++v) {
             if (h->mesh.parts[v] != Part::Eyelashes)
                 continue;
             const glm::dvec3 p = h->frame.to_face(glm::dvec3(h->mesh.positions[v]));
             if (p.y > 0.05) {
-                EXPECT_LT(luminance(h->mesh.albedo[v]), 0.05f);
-                ++upper;
+                double from_skin = std::numeric_limits<double>::max();
+                for (const glm::dvec3& q : skin_near_eyes)
+                    from_skin = std::min(from_skin, glm::distance(p, q));
+                const float lum = luminance(h->mesh.albedo[v]);
+                if (from_skin < 0.01) {
+                    EXPECT_LT(lum, 0.05f) << "lash root " << v;
+                    ++roots;
+                } else if (from_skin > 0.1) {
+                    EXPECT_GT(lum, 0.8f * luminance(skin)) << "lash tip " << v;
+                    ++tips;
+                }
             }
             // Under the pupil, below the lower lid's midpoint, only a lower card can lie.
             const glm::dvec3 lower_lid = face(*h, p.x > 0.0 ? FdpId{3, 3} : FdpId{3, 4});
             if (std::abs(p.x - lower_lid.x) < 0.1 && p.y < lower_lid.y)
                 ++lower;
         }
-        EXPECT_GT(upper, 100);
+        EXPECT_GT(roots, 30);
+        EXPECT_GT(tips, 50);
         EXPECT_EQ(lower, 0);
     }
 }

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -305,6 +306,46 @@ glm::vec3 skin_colour(const FaceFeatures& features, const AppearanceOptions& opt
     return out;
 }
 
+// Hair cards drawn opaque paint their whole area in the lash colour, so a closed lid, where the
+// lid turn swings the cards down in front of the lower lid, showed a solid black band. Real lashes
+// are dense at the root and sparse towards the tips, where the skin behind shows through: the
+// upper cards fade from the lash colour at the lid margin to the colour of the lid skin they
+// grow from, by their distance from that skin.
+void fade_lash_tips(const HeadAsset& head, std::span<const glm::vec3> face_positions,
+                    std::span<const float> lid_y, std::vector<glm::vec3>& albedo) {
+    constexpr float lash_length = 0.12f; // ES0: ICT's upper cards reach 0.15 from the lid skin
+    constexpr float near_eye = 0.45f;    // ES0: skin beyond this from an eye grows no lashes
+    const HeadMesh& mesh = head.mesh;
+    std::array<glm::vec3, 2> eye{};
+    for (std::size_t side = 0; side < 2; ++side)
+        eye[side] = glm::vec3(head.frame.to_face(glm::dvec3(head.rigid.eye_centre[side])));
+    std::vector<std::uint32_t> lid_skin;
+    for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v) {
+        const glm::vec3& f = face_positions[v];
+        if (mesh.parts[v] == Part::Skin &&
+            std::min(glm::distance(f, eye[0]), glm::distance(f, eye[1])) < near_eye)
+            lid_skin.push_back(v);
+    }
+    if (lid_skin.empty())
+        return;
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+        const glm::vec3& f = face_positions[v];
+        if (mesh.parts[v] != Part::Eyelashes || f.y < lid_y[f.x > 0.0f ? 0 : 1])
+            continue;
+        float nearest = std::numeric_limits<float>::max();
+        std::uint32_t root = lid_skin.front();
+        for (std::uint32_t u : lid_skin) {
+            const float d = glm::distance(f, face_positions[u]);
+            if (d < nearest) {
+                nearest = d;
+                root = u;
+            }
+        }
+        const float tip = smoothstep(0.1f, 0.75f, nearest / lash_length);
+        albedo[v] = glm::mix(lashes, albedo[root], tip);
+    }
+}
+
 } // namespace
 
 void paint_albedo(HeadAsset& head, const AppearanceOptions& options, std::string_view source) {
@@ -321,11 +362,18 @@ void paint_albedo(HeadAsset& head, const AppearanceOptions& options, std::string
     const glm::vec3 forward = glm::normalize(glm::vec3(head.frame.z_axis));
     const std::array<glm::vec3, 2> eye_centre{head.rigid.eye_centre[0], head.rigid.eye_centre[1]};
 
+    std::vector<glm::vec3> face_positions(n);
+    for (std::size_t v = 0; v < n; ++v)
+        face_positions[v] = glm::vec3(head.frame.to_face(glm::dvec3(mesh.positions[v])));
+    std::array<float, 2> lid_y{};
+    for (std::size_t side = 0; side < 2; ++side)
+        lid_y[side] = 0.5f * (features.corner_y[side][0] + features.corner_y[side][1]);
+
     mesh.albedo.assign(n, skin);
     for (std::size_t v = 0; v < n; ++v) {
         const Part part = mesh.parts[v];
         glm::vec3& out = mesh.albedo[v];
-        const glm::vec3 f(head.frame.to_face(glm::dvec3(mesh.positions[v])));
+        const glm::vec3& f = face_positions[v];
         switch (part) {
         case Part::EyeLeft:
         case Part::EyeRight:
@@ -343,12 +391,10 @@ void paint_albedo(HeadAsset& head, const AppearanceOptions& options, std::string
             out = mouth;
             break;
         case Part::Eyelashes: {
-            // Lash strips are hair cards drawn opaque: the upper ones read as a lash line, the
-            // lower ones would be a heavy dark crescent under the eye, so they mostly take the
-            // skin's colour.
-            const std::size_t side = f.x > 0.0f ? 0 : 1;
-            const float lid_y = 0.5f * (features.corner_y[side][0] + features.corner_y[side][1]);
-            out = f.y >= lid_y ? lashes : glm::mix(skin, lashes, 0.35f);
+            // Lash strips are hair cards drawn opaque: the upper ones read as a lash line (their
+            // tips fade below), the lower ones would be a heavy dark crescent under the eye, so
+            // they mostly take the skin's colour.
+            out = f.y >= lid_y[f.x > 0.0f ? 0 : 1] ? lashes : glm::mix(skin, lashes, 0.35f);
             break;
         }
         case Part::Hidden:
@@ -358,6 +404,7 @@ void paint_albedo(HeadAsset& head, const AppearanceOptions& options, std::string
             break;
         }
     }
+    fade_lash_tips(head, face_positions, lid_y, mesh.albedo);
 }
 
 } // namespace quadface
