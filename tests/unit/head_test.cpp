@@ -166,6 +166,38 @@ float region_weight(const HeadAsset& h, std::size_t v, Region r) {
     return 0.0f;
 }
 
+// The skin under the painted brow follows the brow's map, not the upper lid's: with only the three
+// brow FDPs as seeds, the upper lid zone reached the brow line halfway between them (ICT: weight
+// 0.36 at x = 0.41 ES0), where the lid's map, extrapolated to brow height, lifted the brow 0.04 ES0
+// more than its neighbours: a peaked brow in surprise.
+TEST(Head, TheBrowLineTakesTheBrowsMapNotTheLids) {
+    for (const HeadAsset* h : heads()) {
+        SCOPED_TRACE(h->name);
+        for (const bool left : {true, false}) {
+            const auto face = [&](std::uint8_t i) {
+                return h->frame.to_face(
+                    h->fdp_positions.at({4, static_cast<std::uint8_t>(i + (left ? 0 : 1))}));
+            };
+            const glm::dvec3 inner = face(1), top = face(3), outer = face(5);
+            const Region lid = left ? Region::UpperEyelidLeft : Region::UpperEyelidRight;
+            std::size_t on_line = 0;
+            for (std::size_t v = 0; v < h->mesh.vertex_count(); ++v) {
+                const glm::dvec3 p = h->frame.to_face(glm::dvec3(h->mesh.positions[v]));
+                if (h->mesh.parts[v] != Part::Skin || p.z < top.z - 0.4 ||
+                    (p.x - inner.x) * (p.x - outer.x) > 0.0)
+                    continue;
+                const glm::dvec3& a = (p.x - top.x) * (inner.x - top.x) > 0.0 ? inner : outer;
+                const double brow_y = top.y + (a.y - top.y) * (p.x - top.x) / (a.x - top.x);
+                if (std::abs(p.y - brow_y) > 0.03)
+                    continue;
+                ++on_line;
+                EXPECT_LE(region_weight(*h, v, lid), 0.1f) << "vertex " << v << " x " << p.x;
+            }
+            EXPECT_GT(on_line, 1u);
+        }
+    }
+}
+
 TEST(Head, UpperLipFapsNeverMoveTheLowerLipAndTheReverse) {
     const int upper[] = {4, 8, 9, 17, 51, 55, 56};
     const int lower[] = {5, 10, 11, 16, 52, 57, 58};

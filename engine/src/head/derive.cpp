@@ -116,7 +116,8 @@ struct Context {
 glm::dvec3 mid(glm::dvec3 a, glm::dvec3 b) { return 0.5 * (a + b); }
 
 // Seeds of each zone: its FDPs (reference/expressions.md §1.3 table) plus a few points between
-// FDPs where the zone is much larger than its points (forehead, cheek, upper lip).
+// FDPs where the zone is much larger than its points (forehead, cheek, upper lip, and the brow:
+// halfway between its three FDPs the upper lid zone used to reach the brow line).
 std::array<std::vector<std::uint32_t>, zone_count> zone_seeds(const Context& c) {
     std::array<std::vector<std::uint32_t>, zone_count> s;
     auto v = [&](int g, int i) { return c.fdp_vertex(g, i); };
@@ -125,6 +126,10 @@ std::array<std::vector<std::uint32_t>, zone_count> zone_seeds(const Context& c) 
                    at(mid(c.fdp(4, 4), c.fdp(11, 2))),
                    at(mid(mid(c.fdp(4, 1), c.fdp(4, 2)), c.fdp(11, 1)))};
     s[Brow] = {v(4, 1), v(4, 2), v(4, 3), v(4, 4), v(4, 5), v(4, 6)};
+    for (int side = 0; side < 2; ++side) {
+        s[Brow].push_back(at(mid(c.fdp(4, 1 + side), c.fdp(4, 3 + side))));
+        s[Brow].push_back(at(mid(c.fdp(4, 3 + side), c.fdp(4, 5 + side))));
+    }
     s[UpperLid] = {v(3, 1), v(3, 2), v(3, 13), v(3, 14)};
     s[LowerLid] = {v(3, 3), v(3, 4), v(3, 9), v(3, 10), v(5, 3), v(5, 4)};
     s[Cheek] = {v(5, 1), v(5, 2), at(mid(c.fdp(5, 1), c.fdp(8, 3))),
