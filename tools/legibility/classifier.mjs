@@ -66,14 +66,18 @@ export async function loadClassifier(modules) {
   await human.load();
   const tf = human.tf;
 
-  // One PNG -> { face: bool, confidence, scores: {class: p}, top }.
-  // One decoded PNG ({ width, height, data: RGBA }) -> verdict; classify(file) reads it first.
-  async function classifyPixels(png) {
+  const rgbOf = (png) => {
     const rgb = new Uint8Array(png.width * png.height * 3);
     for (let i = 0, j = 0; i < png.data.length; i += 4, j += 3) {
       rgb[j] = png.data[i]; rgb[j + 1] = png.data[i + 1]; rgb[j + 2] = png.data[i + 2];
     }
-    const input = tf.tensor3d(rgb, [png.height, png.width, 3], 'int32');
+    return rgb;
+  };
+
+  // One PNG -> { face: bool, confidence, scores: {class: p}, top }.
+  // One decoded PNG ({ width, height, data: RGBA }) -> verdict; classify(file) reads it first.
+  async function classifyPixels(png) {
+    const input = tf.tensor3d(rgbOf(png), [png.height, png.width, 3], 'int32');
     let result;
     try {
       result = await human.detect(input);
@@ -87,6 +91,17 @@ export async function loadClassifier(modules) {
     const top = CLASSES.reduce((a, b) => (scores[b] > scores[a] ? b : a), CLASSES[0]);
     return { face: true, confidence: face.score, scores, top };
   }
+  // The facemesh's named landmark groups of the one face ({ lipsUpperOuter: [[x, y, z], ...] ...},
+  // in image pixels), or null: where the judge sees the brows, eyes, nose and mouth.
+  async function landmarks(png) {
+    const input = tf.tensor3d(rgbOf(png), [png.height, png.width, 3], 'int32');
+    try {
+      const result = await human.detect(input);
+      return result.face && result.face[0] ? result.face[0].annotations : null;
+    } finally {
+      tf.dispose(input);
+    }
+  }
   const classify = (file) => classifyPixels(PNG.sync.read(fs.readFileSync(file)));
-  return { classify, classifyPixels, readPng: (file) => PNG.sync.read(fs.readFileSync(file)), version: human.version, backend: () => tf.getBackend() };
+  return { classify, classifyPixels, landmarks, readPng: (file) => PNG.sync.read(fs.readFileSync(file)), version: human.version, backend: () => tf.getBackend() };
 }

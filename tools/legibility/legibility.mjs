@@ -12,10 +12,14 @@
 //   node legibility.mjs classify --modules DIR [--expect CLASS] [--average N] IMAGE.png ...
 //   node legibility.mjs stability --modules DIR [--copies N] [--amplitude A] [--seed S] IMAGE.png ...
 //        (how often the verdict survives noise of +-A/255 per channel, invisible at A = 2)
+//   node legibility.mjs areas --modules DIR --neutral N.png --out DIR [--average N] IMAGE.png ...
+//        (what the judge reads where: each expression image blended with the neutral one area
+//         at a time, areas.mjs; the blends are written to --out and classified)
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 import { createRequire } from 'node:module';
+import { AREAS, areaBlends, blendFile } from './areas.mjs';
 import { CLASSES, loadClassifier } from './classifier.mjs';
 
 const EXPRESSIONS = ['smile', 'sad', 'fear', 'surprise', 'anger', 'disgust'];
@@ -299,13 +303,46 @@ async function stability(o) {
   return 0;
 }
 
+// The judge on area blends (areas.mjs): one markdown row per image and blend, the image itself
+// first, then each area alone on the neutral face and the image without that area.
+async function areas(o) {
+  for (const k of ['modules', 'neutral', 'out']) if (!o[k]) fail(`areas needs --${k}`);
+  if (o.positional.length === 0) fail('areas needs IMAGE.png ...');
+  for (const f of [o.neutral, ...o.positional]) if (!fs.existsSync(f)) fail(`${f}: no such file`);
+  const average = o.average === undefined ? 4 : averageCount(o);
+  const classifier = await loadClassifier(o.modules);
+  const { PNG } = createRequire(path.join(path.resolve(o.modules), 'node_modules', 'x.js'))('pngjs');
+  fs.mkdirSync(o.out, { recursive: true });
+  const neutral = classifier.readPng(o.neutral);
+  const cell = (v) => `${v.top} | ${CLASSES.map((c) => (v.scores[c] ?? 0).toFixed(2)).join(' | ')}`;
+  let md = `| image | blend | read as | ${CLASSES.join(' | ')} |\n|---|---|---|${CLASSES.map(() => '---:|').join('')}\n`;
+  md += `| ${path.basename(o.neutral)} | as it is | ${cell(await classifyAveraged(classifier, o.neutral, average))} |\n`;
+  for (const f of o.positional) {
+    md += `| ${path.basename(f)} | as it is | ${cell(await classifyAveraged(classifier, f, average))} |\n`;
+    let blends;
+    try {
+      blends = await areaBlends(classifier, neutral, classifier.readPng(f));
+    } catch (e) {
+      fail(`${f} against ${o.neutral}: ${e.message}`);
+    }
+    for (const { name, png } of blends) {
+      const file = blendFile(o.out, f, name);
+      fs.writeFileSync(file, PNG.sync.write(png));
+      md += `| | ${name} | ${cell(await classifyAveraged(classifier, file, average))} |\n`;
+    }
+  }
+  process.stdout.write(`areas: ${AREAS.join(', ')}\n\n${md}`);
+  return 0;
+}
+
 const [command, ...rest] = process.argv.slice(2);
 const options = parseArgs(rest);
 try {
   if (command === 'run') await runCases(options);
   else if (command === 'classify') process.exitCode = await classifyFiles(options);
   else if (command === 'stability') process.exitCode = await stability(options);
-  else fail('usage: legibility.mjs run|classify|stability ... (see the header of this file)');
+  else if (command === 'areas') process.exitCode = await areas(options);
+  else fail('usage: legibility.mjs run|classify|stability|areas ... (see the header of this file)');
 } catch (e) {
   fail(e.message, 1);
 }

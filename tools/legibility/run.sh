@@ -9,7 +9,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 if [[ $# -lt 2 ]]; then
-  echo "usage: run.sh WORK_DIR run|classify|stability ..." >&2
+  echo "usage: run.sh WORK_DIR run|classify|stability|areas ..." >&2
   exit 2
 fi
 work=$1/npm
