@@ -312,20 +312,28 @@ async function areas(o) {
   const average = o.average === undefined ? 4 : averageCount(o);
   const classifier = await loadClassifier(o.modules);
   const { PNG } = createRequire(path.join(path.resolve(o.modules), 'node_modules', 'x.js'))('pngjs');
-  fs.mkdirSync(o.out, { recursive: true });
-  const neutral = classifier.readPng(o.neutral);
+  let neutral;
+  try {
+    neutral = classifier.readPng(o.neutral);
+  } catch (e) {
+    fail(`${o.neutral}: not a PNG the judge can read (${e.message})`);
+  }
   const cell = (v) => `${v.top} | ${CLASSES.map((c) => (v.scores[c] ?? 0).toFixed(2)).join(' | ')}`;
   let md = `| image | blend | read as | ${CLASSES.join(' | ')} |\n|---|---|---|${CLASSES.map(() => '---:|').join('')}\n`;
   md += `| ${path.basename(o.neutral)} | as it is | ${cell(await classifyAveraged(classifier, o.neutral, average))} |\n`;
+  // Every blend is made before any is written: an image that does not fit writes nothing.
+  const blendsOf = [];
   for (const f of o.positional) {
-    md += `| ${path.basename(f)} | as it is | ${cell(await classifyAveraged(classifier, f, average))} |\n`;
-    let blends;
     try {
-      blends = await areaBlends(classifier, neutral, classifier.readPng(f));
+      blendsOf.push(await areaBlends(classifier, neutral, classifier.readPng(f)));
     } catch (e) {
       fail(`${f} against ${o.neutral}: ${e.message}`);
     }
-    for (const { name, png } of blends) {
+  }
+  fs.mkdirSync(o.out, { recursive: true });
+  for (const [k, f] of o.positional.entries()) {
+    md += `| ${path.basename(f)} | as it is | ${cell(await classifyAveraged(classifier, f, average))} |\n`;
+    for (const { name, png } of blendsOf[k]) {
       const file = blendFile(o.out, f, name);
       fs.writeFileSync(file, PNG.sync.write(png));
       md += `| | ${name} | ${cell(await classifyAveraged(classifier, file, average))} |\n`;
