@@ -26,8 +26,7 @@ include(Shaders)
 target_link_libraries(quadface_engine PRIVATE Vulkan::Vulkan)
 quadface_embed_shaders(quadface_engine
     shaders/deform.comp shaders/normals.comp shaders/mesh.vert shaders/mesh.frag
-    shaders/edge_aa.comp # issue 16: edge antialiasing
-    shaders/faces.comp) # issue 16: the face normals
+    shaders/edge_aa.comp) # issue 16: edge antialiasing
 
 # The head-vectorised CPU deformer may fuse multiply-adds (its results are compared with the
 # reference within a tolerance); everything else keeps ISO C++'s -ffp-contract=off.

@@ -22,7 +22,6 @@
 // skipped work is the one large saving left.
 layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const uint HEADS_PER_INVOCATION = 8;
-layout(constant_id = 2) const bool FACE_GATHER = false; // EXPERIMENT
 const uint FAN_START = 0x80000000u;
 
 layout(set = 0, binding = 0, r32ui) uniform readonly uimageBuffer u_offsets;
@@ -31,19 +30,11 @@ layout(set = 0, binding = 2, rgba32f) uniform readonly imageBuffer u_deformed;
 layout(set = 0, binding = 3) writeonly buffer Normals { vec4 out_normal[]; };
 #include "compression.glsl" // issue 15 (wrinkles): bindings 4-6, the compression beside the normal
 layout(set = 0, binding = 7, rgba32f) uniform readonly imageBuffer u_still;
-layout(set = 0, binding = 8, r32ui) uniform readonly uimageBuffer u_vf_offsets;
-layout(set = 0, binding = 9, r32ui) uniform readonly uimageBuffer u_vf;
-layout(set = 0, binding = 10, rgba32f) uniform readonly imageBuffer u_faces;
-layout(set = 0, binding = 11, rgba32f) uniform readonly imageBuffer u_vf_coeff;
-const uint GATHER_FACE_MASK = (1u << 29) - 1u; // render/face_gather.hpp
-const uint GATHER_NO_NORMAL = 0x80000000u;
 
 layout(push_constant) uniform Push {
     uint vertex_count;
     uint head_count;
     uint still_fans; // 1: the batch runs the FDT stage alone
-    uint face_count;
-    uint rest_faces;
 } pc;
 
 void main() {
@@ -60,44 +51,6 @@ void main() {
             }
             return;
         }
-    }
-    if (FACE_GATHER) {
-        // The face gather (render/face_gather.hpp): each slot adds its face's normal (unless it
-        // only carries a neighbour's compression term) and its edge's compression term.
-        uint fb = imageLoad(u_vf_offsets, int(v)).x;
-        uint fe = imageLoad(u_vf_offsets, int(v) + 1).x;
-        vec3 fsum[HEADS_PER_INVOCATION];
-        vec3 fstrain[HEADS_PER_INVOCATION]; // wrinkles
-        for (uint i = 0u; i < HEADS_PER_INVOCATION; ++i) {
-            fsum[i] = vec3(0.0);
-            fstrain[i] = vec3(0.0);
-        }
-        for (uint k = fb; k < fe; ++k) {
-            uint word = imageLoad(u_vf, int(k)).x;
-            vec4 coeff = imageLoad(u_vf_coeff, int(k)); // wrinkles: g (xyz), rest L² (w)
-            uint f = word & GATHER_FACE_MASK;
-            uint edge = (word >> 29) & 3u;
-            float wn = (word & GATHER_NO_NORMAL) != 0u ? 0.0 : 1.0;
-            // A rest face of an FDT-only batch: its neutral data in front of the heads' faces.
-            bool at_rest = pc.still_fans != 0u && f < pc.rest_faces;
-            for (uint i = 0u; i < HEADS_PER_INVOCATION; ++i) {
-                uint h = min(first + i, pc.head_count - 1u); // a short chunk repeats its last head
-                uint index = 2u * (at_rest ? f : pc.rest_faces + h * pc.face_count + f);
-                vec4 face_normal = imageLoad(u_faces, int(index));
-                vec4 lengths = imageLoad(u_faces, int(index + 1u));
-                fsum[i] += wn * face_normal.xyz;
-                fstrain[i] += coeff.xyz * (lengths[edge] - coeff.w); // wrinkles
-            }
-        }
-        for (uint i = 0u; i < HEADS_PER_INVOCATION; ++i) {
-            if (i >= heads) break;
-            float len2 = dot(fsum[i], fsum[i]);
-            vec3 n = len2 > 1e-30 ? fsum[i] * (1.0 / sqrt(len2)) : vec3(0.0, 0.0, 1.0);
-            out_normal[(first + i) * pc.vertex_count + v] = vec4(n, 0.0);
-            out_compression[(first + i) * pc.vertex_count + v] =
-                compression_from_strain(fstrain[i], v);
-        }
-        return;
     }
     uint begin = imageLoad(u_offsets, int(v)).x;
     uint end = imageLoad(u_offsets, int(v) + 1).x;

@@ -4,7 +4,6 @@
 
 #include <array>
 #include <chrono>
-#include <cstdlib>
 #include <cstring>
 #include <unordered_map>
 
@@ -12,7 +11,6 @@ namespace quadface::render {
 namespace shaders {
 #include "deform.comp.h"
 #include "normals.comp.h"
-#include "faces.comp.h"
 } // namespace shaders
 
 namespace {
@@ -54,12 +52,7 @@ struct DeformPush {
 struct NormalsPush {
     std::uint32_t vertex_count, head_count;
     std::uint32_t still_fans; ///< 1: the batch runs the FDT stage alone (normals.comp)
-    std::uint32_t face_count, rest_faces;
 };
-struct FacesPush {
-    std::uint32_t vertex_count, head_count, face_count, face_first, rest_faces;
-};
-const bool face_gather = std::getenv("QF_FACE_GATHER") != nullptr; // EXPERIMENT
 static_assert(sizeof(DeformPush) <= 128, "push constants must fit the 128-byte minimum");
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
@@ -84,20 +77,7 @@ public:
             vk::binding(0, storage_texel, cs), vk::binding(1, storage_texel, cs),
             vk::binding(2, storage_texel, cs), vk::binding(3, storage, cs),
             vk::binding(4, storage_texel, cs), vk::binding(5, storage_texel, cs),
-            vk::binding(6, storage, cs),       vk::binding(7, storage_texel, cs), // 7: still fans
-            vk::binding(8, storage_texel, cs), vk::binding(9, storage_texel, cs),
-            vk::binding(10, storage_texel, cs), vk::binding(11, storage_texel, cs)};
-        const std::array faces_b{vk::binding(0, storage_texel, cs),
-                                 vk::binding(1, storage_texel, cs), vk::binding(2, storage, cs)};
-        faces_layout_ = ctx.set_layout(faces_b);
-        {
-            const VkDescriptorSetLayout fl = faces_layout_.get();
-            faces_pl_ = ctx.pipeline_layout({&fl, 1}, sizeof(FacesPush), cs);
-            auto module = ctx.shader(shaders::spv_faces_comp);
-            const std::array<std::uint32_t, 2> spec{compute_workgroup,
-                                                    normals_heads_per_invocation};
-            faces_pipe_ = ctx.compute_pipeline(faces_pl_.get(), module, spec);
-        }
+            vk::binding(6, storage, cs),       vk::binding(7, storage_texel, cs)}; // 7: still fans
         deform_layout_ = ctx.set_layout(deform_b);
         normals_layout_ = ctx.set_layout(normals_b);
         const VkDescriptorSetLayout dl = deform_layout_.get(), nl = normals_layout_.get();
@@ -106,17 +86,16 @@ public:
         deform_module_ = ctx.shader(shaders::spv_deform_comp);
         {
             auto module = ctx.shader(shaders::spv_normals_comp);
-            const std::array<std::uint32_t, 3> spec{compute_workgroup,
-                                                    normals_heads_per_invocation,
-                                                    face_gather ? 1u : 0u};
+            const std::array<std::uint32_t, 2> spec{compute_workgroup,
+                                                    normals_heads_per_invocation};
             normals_pipe_ = ctx.compute_pipeline(normals_pl_.get(), module, spec);
         }
         // Per slot's deform set: 4 uniform texel, 1 storage, 1 storage texel (the head blocks);
         // the normals set: 6 storage texel, 2 storage.
         const std::array<VkDescriptorPoolSize, 3> sizes{
-            VkDescriptorPoolSize{texel, 4 * slots}, VkDescriptorPoolSize{storage, slots + 3},
-            VkDescriptorPoolSize{storage_texel, slots + 12}};
-        descriptors_ = vk::DescriptorAllocator(ctx, sizes, slots + 2);
+            VkDescriptorPoolSize{texel, 4 * slots}, VkDescriptorPoolSize{storage, slots + 2},
+            VkDescriptorPoolSize{storage_texel, slots + 6}};
+        descriptors_ = vk::DescriptorAllocator(ctx, sizes, slots + 1);
         const VkDevice dev = ctx.device();
         for (std::uint32_t i = 0; i < slots; ++i) {
             Slot& s = slots_[i];
@@ -133,11 +112,6 @@ public:
         vk::write_texel(dev, normals_set_, 4, mesh.comp_entry_view.get(), st);   // wrinkles
         vk::write_texel(dev, normals_set_, 5, mesh.comp_tangent_view.get(), st); // wrinkles
         vk::write_texel(dev, normals_set_, 7, mesh.still_view.get(), st);
-        vk::write_texel(dev, normals_set_, 8, mesh.vf_offsets_view.get(), st);
-        vk::write_texel(dev, normals_set_, 9, mesh.vf_faces_view.get(), st);
-        vk::write_texel(dev, normals_set_, 11, mesh.vf_coeff_view.get(), st);
-        faces_set_ = descriptors_.allocate(faces_layout_.get());
-        vk::write_texel(dev, faces_set_, 0, mesh.tris_view.get(), st);
     }
 
     DeformBackend backend() const override { return DeformBackend::Gpu; }
@@ -172,19 +146,6 @@ public:
         vk::write_buffer(dev, normals_set_, 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, t.normals.get());
         vk::write_buffer(dev, normals_set_, 6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                          t.compression.get()); // wrinkles
-        faces_view_.reset();
-        faces_ = vk::Buffer(
-            ctx_, (VkDeviceSize{t.heads} * mesh_.face_count + mesh_.rest_faces) * 32,
-            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT,
-            vk::MemoryIntent::Device);
-        if (!mesh_.rest_face_data.empty()) // the rest faces' neutral data, never overwritten
-            ctx_.upload(faces_, mesh_.rest_face_data.data(), mesh_.rest_face_data.size() * 4);
-        faces_view_ = ctx_.texel_view(faces_, VK_FORMAT_R32G32B32A32_SFLOAT);
-        vk::write_texel(dev, faces_set_, 1, t.positions_view.get(),
-                        VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER);
-        vk::write_buffer(dev, faces_set_, 2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, faces_.get());
-        vk::write_texel(dev, normals_set_, 10, faces_view_.get(),
-                        VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER);
     }
 
     void record_deform(VkCommandBuffer cmd, std::uint32_t slot, std::uint32_t first,
@@ -264,27 +225,7 @@ public:
         std::uint8_t stages = 0;
         for (std::uint32_t i = first; i < first + count; ++i)
             stages |= slots_[slot].stages[i];
-        const bool still = (stages & ~stage_fdt) == 0;
-        NormalsPush np{mesh_.vertex_count, count, still ? 1u : 0u, mesh_.face_count,
-                       mesh_.rest_faces};
-        if (face_gather) {
-            const std::uint32_t face_first = still ? mesh_.rest_faces : 0u;
-            const FacesPush fp{mesh_.vertex_count, count, mesh_.face_count, face_first,
-                               mesh_.rest_faces};
-            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, faces_pipe_.get());
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, faces_pl_.get(), 0, 1,
-                                    &faces_set_, 0, nullptr);
-            vkCmdPushConstants(cmd, faces_pl_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(fp),
-                               &fp);
-            vkCmdDispatch(cmd,
-                          (mesh_.face_count - face_first + compute_workgroup - 1) /
-                              compute_workgroup,
-                          (count + normals_heads_per_invocation - 1) / normals_heads_per_invocation,
-                          1);
-            vk::memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                               VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                               VK_ACCESS_SHADER_READ_BIT);
-        }
+        NormalsPush np{mesh_.vertex_count, count, (stages & ~stage_fdt) == 0 ? 1u : 0u};
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, normals_pipe_.get());
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, normals_pl_.get(), 0, 1,
                                 &normals_set_, 0, nullptr);
@@ -338,12 +279,8 @@ private:
 
     const vk::Context& ctx_;
     const GpuMesh& mesh_;
-    vk::DescriptorSetLayout deform_layout_, normals_layout_, faces_layout_;
-    vk::PipelineLayout deform_pl_, normals_pl_, faces_pl_;
-    vk::Pipeline faces_pipe_;
-    VkDescriptorSet faces_set_ = VK_NULL_HANDLE;
-    vk::Buffer faces_;
-    vk::BufferViewHandle faces_view_;
+    vk::DescriptorSetLayout deform_layout_, normals_layout_;
+    vk::PipelineLayout deform_pl_, normals_pl_;
     vk::ShaderModule deform_module_;
     // By stage mask and slot counts, created on first use.
     std::unordered_map<std::uint32_t, vk::Pipeline> deform_pipes_;

@@ -2,7 +2,6 @@
 
 #include "head/wrinkle_sites.hpp"
 #include "quadface/error.hpp"
-#include "render/face_gather.hpp"
 #include "render/fan_adjacency.hpp"
 
 #include <algorithm>
@@ -188,23 +187,6 @@ GpuMesh upload_mesh(const vk::Context& ctx, const HeadAsset& head,
     }
     g.fan_offsets = fans.offsets;
     g.fan_entries = fans.entries;
-    {
-        // Issue 16: the face pass and its gather (render/face_gather.hpp).
-        const FaceGather gather = build_face_gather(triangles, g.mesh.positions, g.mesh.weights,
-                                                    fans.offsets, fans.entries, g.compression_rest);
-        const auto st = VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT;
-        g.face_count = gather.face_count;
-        g.rest_faces = gather.rest_faces;
-        g.rest_face_data = gather.rest_data;
-        g.tris = make_static(ctx, std::span<const std::uint32_t>(gather.tris), st);
-        g.vf_offsets = make_static(ctx, std::span<const std::uint32_t>(gather.offsets), st);
-        g.vf_faces = make_static(ctx, std::span<const std::uint32_t>(gather.slots), st);
-        g.vf_coeff = make_static(ctx, std::span<const float>(gather.coefficients), st);
-        g.tris_view = ctx.texel_view(g.tris, VK_FORMAT_R32G32B32A32_UINT);
-        g.vf_offsets_view = ctx.texel_view(g.vf_offsets, VK_FORMAT_R32_UINT);
-        g.vf_faces_view = ctx.texel_view(g.vf_faces, VK_FORMAT_R32_UINT);
-        g.vf_coeff_view = ctx.texel_view(g.vf_coeff, VK_FORMAT_R32G32B32A32_SFLOAT);
-    }
     // -1: no painted albedo (mesh.frag then shades by part).
     std::vector<float> albedo(std::size_t{g.vertex_count} * 4, -1.0f);
     if (g.has_albedo) {

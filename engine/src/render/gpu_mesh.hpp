@@ -61,13 +61,6 @@ struct GpuMesh {
     /// Issue 16: the neutral normal and the still-fan flag per vertex (still_fan_normals).
     vk::Buffer still;
     vk::BufferViewHandle still_view;
-    /// Issue 16, the face pass and its gather (render/face_gather.hpp FaceGather): the faces,
-    /// the per-vertex slots and their compression coefficients; the rest faces' neutral data is
-    /// uploaded in front of every per-head face buffer.
-    std::uint32_t face_count = 0, rest_faces = 0;
-    std::vector<float> rest_face_data;
-    vk::Buffer tris, vf_offsets, vf_faces, vf_coeff;
-    vk::BufferViewHandle tris_view, vf_offsets_view, vf_faces_view, vf_coeff_view;
 
     // Issue 15, wrinkles: the fans' neighbour list (the CPU backend's compression runs over it),
     // the compression measure's neutral data for the normals pass, and the wrinkle sites
