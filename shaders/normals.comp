@@ -12,14 +12,17 @@
 // deform.comp's head blocks); the fans still read each neighbour once.
 //   out_normal SSBO vec4, heads × N  unit normal, w = 0
 //   u_still    RGBA32F, N texels     the neutral normal, w = 1 where no vertex of the fan has a
-//                                    region weight (render/fan_adjacency.hpp still_fan_normals)
+//                                    region weight, 3 where none has a FAP, jaw or eyeball weight
+//                                    either (render/fan_adjacency.hpp still_fan_normals)
 // One invocation handles one vertex for HEADS_PER_INVOCATION heads (the renderer uses 4: the
 // adjacency read once for all four; within the noise of 1 at load 9, docs/performance.md).
-// Still fans (issue 16): in a batch that runs the FDT stage alone (pc.still_fans), a fan without
-// region weights is exactly at rest, so its normal is the neutral one and its compression 0; those
-// vertices (~40 % of MakeHuman, away from every region) store them and skip the fan. On lavapipe
-// the fan loop's arithmetic alone costs as much as all of deform.comp (docs/performance.md), so
-// skipped work is the one large saving left.
+// Still fans (issue 16): in a batch that runs the FDT stage alone (pc.still_fans = 1), a fan
+// without region weights is exactly at rest, so its normal is the neutral one and its compression
+// 0; those vertices (~40 % of MakeHuman, away from every region) store them and skip the fan. In a
+// batch without a head turn or identity (2), the same holds for fans without any region, FAP, jaw
+// or eyeball weight (12 % of MakeHuman: the scalp, neck and ears). On lavapipe the fan loop's
+// arithmetic alone costs as much as all of deform.comp (docs/performance.md), so skipped work is
+// the one large saving left; a face pass + gather measured slower (docs/performance.md).
 layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const uint HEADS_PER_INVOCATION = 8;
 const uint FAN_START = 0x80000000u;
@@ -34,7 +37,7 @@ layout(set = 0, binding = 7, rgba32f) uniform readonly imageBuffer u_still;
 layout(push_constant) uniform Push {
     uint vertex_count;
     uint head_count;
-    uint still_fans; // 1: the batch runs the FDT stage alone
+    uint still_fans; // 1: the batch runs the FDT stage alone; 2: no head turn or identity
 } pc;
 
 void main() {
@@ -44,7 +47,7 @@ void main() {
     uint heads = min(HEADS_PER_INVOCATION, pc.head_count - first);
     if (pc.still_fans != 0u) {
         vec4 still = imageLoad(u_still, int(v));
-        if (still.w != 0.0) {
+        if ((uint(still.w) & pc.still_fans) != 0u) {
             for (uint i = 0u; i < heads; ++i) {
                 out_normal[(first + i) * pc.vertex_count + v] = vec4(still.xyz, 0.0);
                 out_compression[(first + i) * pc.vertex_count + v] = vec4(0.0); // at rest

@@ -5,6 +5,8 @@
 #include "quadface/compression.hpp"
 #include "quadface/deform.hpp"
 #include "quadface/fdt.hpp"
+#include "quadface/fdt_to_fap.hpp"
+#include "quadface/head.hpp"
 #include "render/fan_adjacency.hpp"
 
 #include <algorithm>
@@ -64,6 +66,47 @@ TEST(NormalsGpu, StillAndMovingFansAreTheCpuTwinsNormalsOnTheDefaultHead) {
         for (std::size_t i = 0; i < n * 4; ++i)
             turned = std::max(turned, double(std::abs(got.normals[h * n * 4 + i] - got.normals[i])));
     EXPECT_GT(turned, 0.2);
+    EXPECT_EQ(r->validation_messages(), 0u);
+}
+
+// A FAP batch without a head turn takes the still path on fans without region, FAP, jaw or
+// eyeball weights (the scalp, neck, ears); one with a head turn gathers every fan. Both must be
+// the CPU twin's normals and compression.
+TEST(NormalsGpu, FapBatchesWithAndWithoutAHeadTurnAreTheCpuTwinsNormals) {
+    const qf::HeadAsset head = qf::load_head(QUADFACE_MAKEHUMAN_HEAD);
+    qf::RendererOptions o;
+    o.fap_axes = qf::standard_fap_axes(head.fapu);
+    QF_RENDERER(r, head, o);
+    const auto neutral = qf::make_neutral_face(head);
+    std::vector<qf::HeadInstance> heads(1);
+    for (const char* e : {"smile", "surprise", "anger"}) {
+        const auto fdts =
+            qf::read_fdt_file(std::string(QUADFACE_SOURCE_DIR) + "/scenes/fdt/" + e + ".json");
+        ASSERT_FALSE(fdts.empty()) << e;
+        heads.emplace_back().faps = qf::fdt_to_fap(qf::interpolate(fdts[0], 1.0), neutral);
+    }
+    const std::size_t n = head.mesh.vertex_count();
+    const auto adjacency = qf::build_adjacency(head.mesh.indices, n);
+    const auto still = qf::render::still_fan_normals(qf::make_deform_mesh(head), adjacency,
+                                                     qf::render::build_fans(adjacency, n));
+    std::size_t at_rest = 0;
+    for (std::size_t v = 0; v < n; ++v)
+        at_rest += still[v * 4 + 3] == qf::render::still_without_head_turn ? 1u : 0u;
+    EXPECT_GT(at_rest, n / 10); // the path runs
+    for (const double turn : {0.0, 12.0}) {
+        for (auto& h : heads)
+            h.faps.value[48] = turn * 1e5 * 3.14159265358979 / 180.0; // FAP 49, 1e-5 rad units
+        for (auto& h : heads)
+            h.faps.mask.set(48, turn != 0.0);
+        const auto got = r->deform(heads);
+        EXPECT_LE(max_diff(got.normals, cpu_normals(head, heads.size(), got.positions)), 2e-5)
+            << "turn " << turn;
+        // The expressions (and the turn) did turn normals: the comparison can fail.
+        double turned = 0.0;
+        for (std::size_t i = 0; i < n * 4; ++i)
+            turned = std::max(turned, double(std::abs(got.normals[n * 4 + i] - got.normals[i])));
+        EXPECT_GT(turned, 0.2) << "turn " << turn;
+    }
     EXPECT_EQ(r->validation_messages(), 0u);
 }
 

@@ -76,19 +76,34 @@ TEST(FanAdjacency, StillFansAreThoseWithoutARegionWeightAnywhereAndKeepTheNeutra
         mesh.positions[(1 + i) * 4 + 1] = static_cast<float>(std::sin(double(i) * 1.0471975512));
     }
     mesh.weights.assign(7 * 16, 0.0f);
+    mesh.indices.assign(7 * 4, 0);    // part 0: skin
     mesh.weights[1 * 16 + 2] = 0.25f; // any slot counts, not only the first
     const auto adj = qf::build_adjacency(hexagon, 7);
     const auto fans = qf::render::build_fans(adj, 7);
-    const auto still = qf::render::still_fan_normals(mesh, adj, fans);
+    auto still = qf::render::still_fan_normals(mesh, adj, fans);
     ASSERT_EQ(still.size(), 7u * 4);
     std::vector<float> normals(7 * 4);
     qf::compute_normals_cpu(adj, 7, 1, mesh.positions, normals, 1);
+    // Without FAP, jaw or eyeball weights, 3-5 are also still in a batch without a head turn.
     for (std::size_t v = 0; v < 7; ++v) {
-        EXPECT_EQ(still[v * 4 + 3], v >= 3 && v <= 5 ? 1.0f : 0.0f) << "vertex " << v;
+        EXPECT_EQ(still[v * 4 + 3],
+                  v >= 3 && v <= 5 ? qf::render::still_without_head_turn : 0.0f)
+            << "vertex " << v;
         for (std::size_t c = 0; c < 3; ++c)
             EXPECT_EQ(still[v * 4 + c], normals[v * 4 + c]) << "vertex " << v;
     }
     EXPECT_NEAR(still[2], 1.0f, 1e-6); // the flat hexagon faces +z
+    // A jaw weight on the centre, in every rim fan, leaves 3-5 still in FDT batches only; so does
+    // an eyeball vertex there.
+    mesh.weights[0 * 16 + 12] = 0.5f;
+    still = qf::render::still_fan_normals(mesh, adj, fans);
+    for (std::size_t v = 0; v < 7; ++v)
+        EXPECT_EQ(still[v * 4 + 3], v >= 3 && v <= 5 ? qf::render::still_in_fdt : 0.0f)
+            << "vertex " << v;
+    mesh.weights[0 * 16 + 12] = 0.0f;
+    mesh.indices[0 * 4 + 3] = static_cast<std::uint32_t>(qf::Part::EyeLeft);
+    still = qf::render::still_fan_normals(mesh, adj, fans);
+    EXPECT_EQ(still[4 * 4 + 3], qf::render::still_in_fdt);
 }
 
 } // namespace

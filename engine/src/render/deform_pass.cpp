@@ -23,6 +23,7 @@ constexpr std::uint32_t normals_heads_per_invocation = 4; // adjacency read once
 // whose parameters leave a stage exactly zero (or the identity) runs a pipeline without it.
 constexpr std::uint8_t stage_fdt = 1, stage_fap = 2, stage_rigid = 4;
 constexpr std::uint8_t stage_identity = 8; // issue 19: IDENTITY_SLOTS > 0
+constexpr std::uint8_t head_turn = 16; // the rigid stage's head rows are not the identity
 constexpr auto all_fap_slots =
     static_cast<std::uint32_t>(max_faps_per_vertex - 1); // deform.comp's whole FAP stage
 
@@ -37,7 +38,7 @@ std::uint8_t stages_used(std::span<const float> block) {
     for (std::size_t i = 0; i < 48; ++i) {
         const float identity = (i % 12) % 5 == 0 ? 1.0f : 0.0f;
         if (block[param_rigid_texel * 4 + i] != identity)
-            stages |= stage_rigid;
+            stages |= i >= 36 ? stage_rigid | head_turn : stage_rigid; // rows 9-11: the head
     }
     if (block[param_identity_texel * 4] != 0.0f)
         stages |= stage_identity;
@@ -51,7 +52,9 @@ struct DeformPush {
 };
 struct NormalsPush {
     std::uint32_t vertex_count, head_count;
-    std::uint32_t still_fans; ///< 1: the batch runs the FDT stage alone (normals.comp)
+    /// normals.comp's still-fan test (fan_adjacency.hpp still_fan_normals): 1 in a batch that runs
+    /// the FDT stage alone, 2 in one without a head turn or identity, 0 otherwise
+    std::uint32_t still_fans;
 };
 static_assert(sizeof(DeformPush) <= 128, "push constants must fit the 128-byte minimum");
 
@@ -221,11 +224,15 @@ public:
     void record_normals(VkCommandBuffer cmd, std::uint32_t slot, std::uint32_t first,
                         std::uint32_t count) override {
         // A batch that runs the FDT stage alone leaves every still fan at rest (a 0-slot vertex
-        // only stores its position): normals.comp writes their neutral normals.
+        // only stores its position), and one without a head turn or identity those without FAP,
+        // jaw or eyeball vertices: normals.comp writes their neutral normals.
         std::uint8_t stages = 0;
         for (std::uint32_t i = first; i < first + count; ++i)
             stages |= slots_[slot].stages[i];
-        NormalsPush np{mesh_.vertex_count, count, (stages & ~stage_fdt) == 0 ? 1u : 0u};
+        const std::uint32_t still = (stages & ~stage_fdt) == 0                     ? 1u
+                                    : (stages & (head_turn | stage_identity)) == 0 ? 2u
+                                                                                   : 0u;
+        NormalsPush np{mesh_.vertex_count, count, still};
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, normals_pipe_.get());
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, normals_pl_.get(), 0, 1,
                                 &normals_set_, 0, nullptr);

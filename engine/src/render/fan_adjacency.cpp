@@ -55,10 +55,21 @@ FanAdjacency build_fans(const VertexAdjacency& adjacency, std::size_t vertex_cou
     return out;
 }
 
+bool moves_without_head_turn(const DeformMesh& mesh, std::size_t v) {
+    const float* w = &mesh.weights[v * 16];
+    for (int k = 0; k < 13; ++k) // regions 0-3, FAP slots 4-11, the jaw 12
+        if (w[k] != 0.0f)
+            return true;
+    const std::uint32_t part = mesh.indices[v * 4 + 3];
+    return part == static_cast<std::uint32_t>(Part::EyeLeft) ||
+           part == static_cast<std::uint32_t>(Part::EyeRight);
+}
+
 std::vector<float> still_fan_normals(const DeformMesh& mesh, const VertexAdjacency& adjacency,
                                      const FanAdjacency& fans) {
     const std::size_t n = mesh.vertex_count;
-    if (fans.offsets.size() != n + 1 || mesh.weights.size() != n * 16)
+    if (fans.offsets.size() != n + 1 || mesh.weights.size() != n * 16 ||
+        mesh.indices.size() != n * 4)
         throw_usage("still_fan_normals: the fans or weights do not match the mesh");
     std::vector<float> out(n * 4);
     compute_normals_cpu(adjacency, n, 1, mesh.positions, out, 1);
@@ -67,10 +78,13 @@ std::vector<float> still_fan_normals(const DeformMesh& mesh, const VertexAdjacen
         return w[0] != 0.0f || w[1] != 0.0f || w[2] != 0.0f || w[3] != 0.0f;
     };
     for (std::size_t v = 0; v < n; ++v) {
-        bool still = !moves(v);
-        for (std::uint32_t e = fans.offsets[v]; still && e < fans.offsets[v + 1]; ++e)
-            still = !moves(fans.entries[e] & fan_index_mask);
-        out[v * 4 + 3] = still ? 1.0f : 0.0f;
+        bool still = !moves(v), at_rest = !moves_without_head_turn(mesh, v);
+        for (std::uint32_t e = fans.offsets[v]; still && e < fans.offsets[v + 1]; ++e) {
+            const std::uint32_t u = fans.entries[e] & fan_index_mask;
+            still = !moves(u);
+            at_rest = at_rest && !moves_without_head_turn(mesh, u);
+        }
+        out[v * 4 + 3] = !still ? 0.0f : at_rest ? still_without_head_turn : still_in_fdt;
     }
     return out;
 }

@@ -83,21 +83,30 @@ SlotOrder order_by_region_slots(DeformMesh& mesh, std::span<const std::uint32_t>
     for (std::size_t v = 0; v < n; ++v)
         count[v] = compact_regions(mesh, v);
     // Issue 16: a vertex on a triangle with a region weight is not still (fan_adjacency.hpp);
-    // the still ones go first within their group, so the normals pass skips whole subgroups.
+    // the still ones go first within their group, those also still without a head turn first
+    // of all, so the normals pass skips whole subgroups.
+    // Bit 0: moves in an FDT-only batch (a region weight); bit 1: without a head turn.
+    auto moves = [&](std::uint32_t u) {
+        return count[u] > 0 ? 3u : moves_without_head_turn(mesh, u) ? 2u : 0u;
+    };
     std::vector<std::uint32_t> moving(n, 0);
+    for (std::size_t v = 0; v < n; ++v)
+        moving[v] = moves(static_cast<std::uint32_t>(v));
     for (std::size_t t = 0; t + 2 < triangles.size(); t += 3) {
         const std::uint32_t a = triangles[t], b = triangles[t + 1], c = triangles[t + 2];
         if (a >= n || b >= n || c >= n)
             throw_input("a triangle's vertex index is out of range");
-        if (count[a] + count[b] + count[c] > 0)
-            moving[a] = moving[b] = moving[c] = 1;
+        const std::uint32_t m = moves(a) | moves(b) | moves(c);
+        moving[a] |= m;
+        moving[b] |= m;
+        moving[c] |= m;
     }
     for (std::size_t v = 0; v < n; ++v) {
         const std::uint32_t faps = fap_bucket(compact_faps(mesh, v));
         const bool last =
             mesh.weights[v * 16 + 11] != 0.0f && (mesh.indices[v * 4 + 2] >> 24) != 0xffu;
-        key[v] = ((count[v] * fap_counts + faps) * 2 + (last ? 1u : 0u)) * 2 +
-                 (moving[v] != 0 || count[v] > 0 ? 1u : 0u);
+        const std::uint32_t still_class = (moving[v] & 1u) ? 2u : (moving[v] & 2u) ? 1u : 0u;
+        key[v] = ((count[v] * fap_counts + faps) * 2 + (last ? 1u : 0u)) * 3 + still_class;
     }
     SlotOrder out;
     out.order.resize(n);
@@ -114,7 +123,7 @@ SlotOrder order_by_region_slots(DeformMesh& mesh, std::span<const std::uint32_t>
     for (std::size_t k = 0; k <= max_regions_per_vertex; ++k)
         out.group_begin[k + 1] = out.group_begin[k] + sizes[k];
     for (std::uint32_t i = 0; i < n; ++i) {
-        const std::uint32_t k = key[out.order[i]] / 2; // without the still bit
+        const std::uint32_t k = key[out.order[i]] / 3; // without the still class
         if (i == 0 || key[out.order[i - 1]] != key[out.order[i]]) {
             SlotGroup g;
             g.begin = i;

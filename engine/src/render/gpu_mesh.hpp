@@ -35,7 +35,8 @@ struct SlotOrder {
 /// order, so a sum over them is the same sum; slot 7 stays where the kernels turn a lid) and
 /// returns the order; `mesh` itself is not reordered.
 /// With `triangles` (the head's index list), the vertices on no triangle with a region weight
-/// (still fans, fan_adjacency.hpp) come first within their group (issue 16).
+/// (still fans, fan_adjacency.hpp) come first within their group (issue 16), those on no
+/// triangle that moves without a head turn (moves_without_head_turn) first of all.
 SlotOrder order_by_region_slots(DeformMesh& mesh, std::span<const std::uint32_t> triangles = {});
 /// `mesh` with its per-vertex arrays in `order`.
 DeformMesh permuted(const DeformMesh& mesh, std::span<const std::uint32_t> order);
