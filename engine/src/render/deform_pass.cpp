@@ -164,6 +164,7 @@ public:
         std::uint8_t stages = 0;
         for (std::uint32_t i = first; i < first + count; ++i)
             stages |= s.stages[i];
+        stages &= static_cast<std::uint8_t>(~head_turn); // the normals pass's, not a variant
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, deform_pl_.get(), 0, 1, &s.set,
                                 0, nullptr);
         const std::uint32_t groups_y = (count + heads_per_invocation - 1) / heads_per_invocation;
