@@ -64,7 +64,8 @@ TEST(NormalsGpu, StillAndMovingFansAreTheCpuTwinsNormalsOnTheDefaultHead) {
     double turned = 0.0;
     for (std::size_t h = 1; h < heads.size(); ++h)
         for (std::size_t i = 0; i < n * 4; ++i)
-            turned = std::max(turned, double(std::abs(got.normals[h * n * 4 + i] - got.normals[i])));
+            turned =
+                std::max(turned, double(std::abs(got.normals[h * n * 4 + i] - got.normals[i])));
     EXPECT_GT(turned, 0.2);
     EXPECT_EQ(r->validation_messages(), 0u);
 }
@@ -114,13 +115,14 @@ TEST(NormalsGpu, FapBatchesWithAndWithoutAHeadTurnAreTheCpuTwinsNormals) {
 // fans chained through them must give every vertex the normal and compression it has without
 // them, on the GPU as on the CPU.
 TEST(NormalsGpu, AZeroAreaTriangleChangesNoNormal) {
-    const auto head = qf::testing::make_synthetic_head(
-        {.rings = 16, .segments = 24, .seed = 3, .jitter = 0.15f});
+    const auto head =
+        qf::testing::make_synthetic_head({.rings = 16, .segments = 24, .seed = 3, .jitter = 0.15f});
     qf::HeadAsset degenerate = head;
     auto& idx = degenerate.mesh.indices;
     std::vector<std::uint32_t> touched;
     for (std::size_t t = 0; t < 12; ++t) {
-        const std::uint32_t a = head.mesh.indices[t * 37 * 3], b = head.mesh.indices[t * 37 * 3 + 1];
+        const std::uint32_t a = head.mesh.indices[t * 37 * 3],
+                            b = head.mesh.indices[t * 37 * 3 + 1];
         idx.insert(idx.end(), {a, a, b}); // b is a's neighbour: the ring's neighbours stay the same
         touched.push_back(a);
     }

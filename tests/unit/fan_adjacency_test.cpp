@@ -86,8 +86,7 @@ TEST(FanAdjacency, StillFansAreThoseWithoutARegionWeightAnywhereAndKeepTheNeutra
     qf::compute_normals_cpu(adj, 7, 1, mesh.positions, normals, 1);
     // Without FAP, jaw or eyeball weights, 3-5 are also still in a batch without a head turn.
     for (std::size_t v = 0; v < 7; ++v) {
-        EXPECT_EQ(still[v * 4 + 3],
-                  v >= 3 && v <= 5 ? qf::render::still_without_head_turn : 0.0f)
+        EXPECT_EQ(still[v * 4 + 3], v >= 3 && v <= 5 ? qf::render::still_without_head_turn : 0.0f)
             << "vertex " << v;
         for (std::size_t c = 0; c < 3; ++c)
             EXPECT_EQ(still[v * 4 + c], normals[v * 4 + c]) << "vertex " << v;

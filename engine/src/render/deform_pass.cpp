@@ -23,7 +23,7 @@ constexpr std::uint32_t normals_heads_per_invocation = 4; // adjacency read once
 // whose parameters leave a stage exactly zero (or the identity) runs a pipeline without it.
 constexpr std::uint8_t stage_fdt = 1, stage_fap = 2, stage_rigid = 4;
 constexpr std::uint8_t stage_identity = 8; // issue 19: IDENTITY_SLOTS > 0
-constexpr std::uint8_t head_turn = 16; // the rigid stage's head rows are not the identity
+constexpr std::uint8_t head_turn = 16;     // the rigid stage's head rows are not the identity
 constexpr auto all_fap_slots =
     static_cast<std::uint32_t>(max_faps_per_vertex - 1); // deform.comp's whole FAP stage
 
