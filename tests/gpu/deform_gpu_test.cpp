@@ -13,6 +13,7 @@
 
 namespace qf = quadface;
 using qf::testing::make_synthetic_head;
+using qf::testing::max_diff;
 
 namespace {
 
@@ -55,15 +56,6 @@ std::vector<float> cpu_positions(const qf::HeadAsset& head,
     std::vector<float> out(heads.size() * mesh.vertex_count * 4);
     qf::deform_cpu(mesh, params, out);
     return out;
-}
-
-// Max |gpu − cpu| over all components.
-double max_diff(const std::vector<float>& a, const std::vector<float>& b) {
-    EXPECT_EQ(a.size(), b.size());
-    double m = 0.0;
-    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
-        m = std::max(m, std::abs(double(a[i]) - double(b[i])));
-    return m;
 }
 
 void expect_match(const qf::HeadAsset& head, const std::vector<qf::HeadInstance>& heads,

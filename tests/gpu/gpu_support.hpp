@@ -7,15 +7,27 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <vector>
 
 namespace quadface::testing {
 
 inline bool allow_no_device() {
     const char* v = std::getenv("QUADFACE_ALLOW_NO_DEVICE");
     return v && std::strcmp(v, "1") == 0;
+}
+
+/// Max |a − b| over all components (a size mismatch fails the test).
+inline double max_diff(const std::vector<float>& a, const std::vector<float>& b) {
+    EXPECT_EQ(a.size(), b.size());
+    double m = 0.0;
+    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+        m = std::max(m, std::abs(double(a[i]) - double(b[i])));
+    return m;
 }
 
 } // namespace quadface::testing

@@ -18,12 +18,18 @@ namespace qf = quadface;
 
 namespace {
 
-double max_diff(const std::vector<float>& a, const std::vector<float>& b) {
-    EXPECT_EQ(a.size(), b.size());
-    double m = 0.0;
-    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
-        m = std::max(m, std::abs(double(a[i]) - double(b[i])));
-    return m;
+using qf::testing::max_diff;
+
+// How many vertices carry the still-fan flag `flag` (fan_adjacency.hpp still_fan_normals).
+std::size_t still_count(const qf::HeadAsset& head, float flag) {
+    const std::size_t n = head.mesh.vertex_count();
+    const auto adjacency = qf::build_adjacency(head.mesh.indices, n);
+    const auto still = qf::render::still_fan_normals(qf::make_deform_mesh(head), adjacency,
+                                                     qf::render::build_fans(adjacency, n));
+    std::size_t count = 0;
+    for (std::size_t v = 0; v < n; ++v)
+        count += still[v * 4 + 3] == flag ? 1u : 0u;
+    return count;
 }
 
 std::vector<float> cpu_normals(const qf::HeadAsset& head, std::size_t heads,
@@ -54,13 +60,9 @@ TEST(NormalsGpu, StillAndMovingFansAreTheCpuTwinsNormalsOnTheDefaultHead) {
     EXPECT_LE(max_diff(got.normals, cpu), 2e-5);
     // Still vertices exist (the path ran) and the expressions turned other normals.
     const std::size_t n = head.mesh.vertex_count();
-    const auto adjacency = qf::build_adjacency(head.mesh.indices, n);
-    const auto still = qf::render::still_fan_normals(qf::make_deform_mesh(head), adjacency,
-                                                     qf::render::build_fans(adjacency, n));
-    std::size_t still_count = 0;
-    for (std::size_t v = 0; v < n; ++v)
-        still_count += still[v * 4 + 3] != 0.0f ? 1u : 0u;
-    EXPECT_GT(still_count, n / 5);
+    EXPECT_GT(still_count(head, qf::render::still_in_fdt) +
+                  still_count(head, qf::render::still_without_head_turn),
+              n / 5);
     double turned = 0.0;
     for (std::size_t h = 1; h < heads.size(); ++h)
         for (std::size_t i = 0; i < n * 4; ++i)
@@ -87,13 +89,7 @@ TEST(NormalsGpu, FapBatchesWithAndWithoutAHeadTurnAreTheCpuTwinsNormals) {
         heads.emplace_back().faps = qf::fdt_to_fap(qf::interpolate(fdts[0], 1.0), neutral);
     }
     const std::size_t n = head.mesh.vertex_count();
-    const auto adjacency = qf::build_adjacency(head.mesh.indices, n);
-    const auto still = qf::render::still_fan_normals(qf::make_deform_mesh(head), adjacency,
-                                                     qf::render::build_fans(adjacency, n));
-    std::size_t at_rest = 0;
-    for (std::size_t v = 0; v < n; ++v)
-        at_rest += still[v * 4 + 3] == qf::render::still_without_head_turn ? 1u : 0u;
-    EXPECT_GT(at_rest, n / 10); // the path runs
+    EXPECT_GT(still_count(head, qf::render::still_without_head_turn), n / 10); // the path runs
     for (const double turn : {0.0, 12.0}) {
         for (auto& h : heads)
             h.faps.value[48] = turn * 1e5 * 3.14159265358979 / 180.0; // FAP 49, 1e-5 rad units
