@@ -13,6 +13,7 @@
 #include "quadface/facs_prototypes.hpp"
 #include "quadface/fdt_recipes.hpp"
 #include "quadface/fit.hpp"
+#include "quadface/landmarks.hpp"
 #include "quadface/photo_fit.hpp"
 #include "quadface/renderer.hpp"
 
@@ -68,7 +69,8 @@ TEST(PhotoRoundTrip, IctSculptedExpressionsFromPhotosMatchTheMeshFits) {
     HeadAsset sculpted = *ict;
 
     std::size_t checked = 0;
-    double dense_sum = 0.0, sparse_sum = 0.0;
+    double surface_sum = 0.0, dense_sum = 0.0, sparse_sum = 0.0;
+    double true_surface_sum = 0.0, true_spline_sum = 0.0;
     for (const char* name : {"smile", "sad", "fear", "surprise", "anger", "disgust"}) {
         const auto prototype = prototypes.find(name);
         ASSERT_NE(prototype, prototypes.end()) << name;
@@ -91,13 +93,44 @@ TEST(PhotoRoundTrip, IctSculptedExpressionsFromPhotosMatchTheMeshFits) {
             one_face(sculpted_renderer.render(std::span(&neutral_instance, 1), layout), name);
         const PhotoPairPoints pair =
             photo_pair_correspondences(neutral.points, expressive.points, "neutral", name);
-        // As fit --photos: the landmarks made dense on the head (a smoothing spline, the
-        // hairline held), then the mesh fit's per-region least squares. The landmarks' own
-        // per-region fit (the paper's, photo_options) was 0.61-1.50.
+        // As fit --photos did in sessions 9-10: the landmarks made dense on the head by a
+        // smoothing spline over the face frame's plane (the hairline held), then the mesh fit's
+        // per-region least squares. The landmarks' own per-region fit (the paper's,
+        // photo_options) was 0.61-1.50.
         const Fdt photo_fdt =
             fit_fdt(dense_photo_correspondences(pair.points, *ict, photo_smoothing), fit_options)
                 .fdt;
         const Fdt sparse_fdt = fit_fdt(pair.points, photo_options).fdt;
+        // What fit --photos does now: the motion spread over the skin surface.
+        const Fdt surface_fdt =
+            fit_fdt(surface_photo_correspondences(std::span(&pair, 1), *ict), fit_options).fdt;
+        // The densification alone, the detector out of the loop: each expressive landmark moved
+        // by the sculpt's own motion of the skin vertex under the neutral landmark (taken back
+        // into the photo's frame), all 68 pinned.
+        PhotoPairPoints true_pair = pair;
+        const LandmarksOnHead on_head = landmarks_on_head(pair.neutral, *ict);
+        const glm::dvec2 z = on_head.registration.rotation_scale;
+        for (std::size_t i = 0; i < true_pair.expressive.size(); ++i) {
+            const std::uint32_t v = on_head.vertex[i];
+            const glm::dvec3 m = ict->frame.to_face(glm::dvec3(deformed[v])) -
+                                 ict->frame.to_face(glm::dvec3(ict->mesh.positions[v]));
+            // z⁻¹ · m: the similarity's linear part undone
+            const glm::dvec2 back =
+                glm::dvec2{z.x * m.x + z.y * m.y, z.x * m.y - z.y * m.x} / glm::dot(z, z);
+            true_pair.expressive[i] = true_pair.neutral[i] + back;
+        }
+        SurfaceFieldOptions all_landmarks;
+        all_landmarks.reliable_only = false;
+        const Fdt true_surface_fdt =
+            fit_fdt(surface_photo_correspondences(std::span(&true_pair, 1), *ict, all_landmarks),
+                    fit_options)
+                .fdt;
+        const Fdt true_spline_fdt =
+            fit_fdt(dense_photo_correspondences(
+                        ibug_correspondences(true_pair.neutral, true_pair.expressive), *ict,
+                        photo_smoothing),
+                    fit_options)
+                .fdt;
 
         const auto base = deform_by_fdt(*ict, Fdt::neutral());
         const auto by_mesh = deform_by_fdt(*ict, mesh_fdt);
@@ -122,24 +155,36 @@ TEST(PhotoRoundTrip, IctSculptedExpressionsFromPhotosMatchTheMeshFits) {
         double displacement_rms = 0.0;
         const double ratio = ratio_of(photo_fdt, displacement_rms);
         const double sparse_ratio = ratio_of(sparse_fdt, displacement_rms);
-        std::printf("round trip %-9s difference / displacement RMS = %.3f (landmarks fitted alone "
-                    "%.3f; stable points %.4f ES0, displacement RMS %.4f ES0)\n",
-                    name, ratio, sparse_ratio, pair.stable_rms, displacement_rms);
-        // The issue asks for <= 0.30; the photo fits are not there (docs/photos.md): 0.44-1.06
-        // at this size (sad and anger the worst; 0.46-1.04 with one predictor run per photo
-        // instead of photo_landmark_averaging's mean). The bound keeps them from getting worse;
-        // the dense fit must beat the landmarks' own on the whole, and the averaged landmarks
-        // the single runs' mean of 0.80.
-        EXPECT_LE(ratio, 1.1) << name;
+        const double surface_ratio = ratio_of(surface_fdt, displacement_rms);
+        const double true_surface = ratio_of(true_surface_fdt, displacement_rms);
+        const double true_spline = ratio_of(true_spline_fdt, displacement_rms);
+        std::printf("round trip %-9s difference / displacement RMS = %.3f surface (plane spline "
+                    "%.3f, landmarks fitted alone %.3f); true landmarks: surface %.3f, plane "
+                    "spline %.3f; stable points %.4f ES0, displacement RMS %.4f ES0\n",
+                    name, surface_ratio, ratio, sparse_ratio, true_surface, true_spline,
+                    pair.stable_rms, displacement_rms);
+        // The issue asks for <= 0.30; the photo fits are not there (docs/photos.md): 0.43-1.01
+        // at this size, sad and anger the worst. The bound keeps them from getting worse.
+        EXPECT_LE(surface_ratio, 1.05) << name;
+        // The densification alone: 0.18-0.43 on the surface against the plane spline's 0.33-0.54.
+        EXPECT_LE(true_surface, 0.47) << name;
+        surface_sum += surface_ratio;
         dense_sum += ratio;
         sparse_sum += sparse_ratio;
+        true_surface_sum += true_surface;
+        true_spline_sum += true_spline;
         ++checked;
     }
     EXPECT_EQ(checked, 6u);
-    std::printf("round trip mean: dense %.3f, landmarks alone %.3f\n", dense_sum / 6.0,
-                sparse_sum / 6.0);
+    std::printf("round trip mean: surface %.3f, plane spline %.3f, landmarks alone %.3f; true "
+                "landmarks: surface %.3f, plane spline %.3f\n",
+                surface_sum / 6.0, dense_sum / 6.0, sparse_sum / 6.0, true_surface_sum / 6.0,
+                true_spline_sum / 6.0);
     EXPECT_LT(dense_sum, 0.9 * sparse_sum);
-    EXPECT_LT(dense_sum / 6.0, 0.76);
+    EXPECT_LT(surface_sum, 0.96 * dense_sum);
+    EXPECT_LT(surface_sum / 6.0, 0.70);
+    EXPECT_LT(true_surface_sum / 6.0, 0.31);
+    EXPECT_LT(true_surface_sum, 0.75 * true_spline_sum);
     std::filesystem::remove_all(cache);
 }
 

@@ -54,6 +54,7 @@ PhotoCorrespondences photo_correspondences(const std::vector<std::string>& photo
         "the mean of 54 shape-predictor runs per face: the detector's box and boxes shifted and "
         "scaled by 3 % of it (3 x 3 x 3), on the photo and its mirror image";
     out.set.source = "photos";
+    std::vector<PhotoPairPoints> pairs;
     for (std::size_t pair = 0; pair * 2 < photos.size(); ++pair) {
         const std::string& neutral = photos[2 * pair];
         const std::string& expressive = photos[2 * pair + 1];
@@ -79,15 +80,18 @@ PhotoCorrespondences photo_correspondences(const std::vector<std::string>& photo
         }
         out.set.source += (pair ? ", " : " ") + std::filesystem::path(neutral).filename().string() +
                           " -> " + std::filesystem::path(expressive).filename().string();
-        out.set.points.insert(out.set.points.end(), points.points.begin(), points.points.end());
+        pairs.push_back(std::move(points));
     }
-    const std::size_t landmarks_used = out.set.points.size();
-    out.set.points = dense_photo_correspondences(out.set.points, head, photo_smoothing);
+    SurfacePhotoReport surface;
+    out.set.points = surface_photo_correspondences(pairs, head, {}, &surface);
     out.provenance["photos.dense"] =
-        std::to_string(landmarks_used) + " landmark correspondences made dense on head '" +
-        head.name + "' (" + std::to_string(out.set.points.size()) +
-        " face vertices): a smoothing thin-plate spline (smoothing " +
-        format_fixed(photo_smoothing) + " ES0^2) with the hairline held";
+        "the landmarks' motion spread over the skin of head '" + head.name + "' (" +
+        std::to_string(surface.surface_vertices) + " welded vertices, " +
+        std::to_string(surface.constrained_vertices) +
+        " pinned by landmarks; not the jaw line or the inner lips): a biharmonic field with the "
+        "hairline held, evaluated at " +
+        std::to_string(out.set.points.size()) + " face vertices";
+    out.provenance["photos.registration_rms_es0"] = format_fixed(surface.registration_rms);
     out.provenance["photos.pairs"] = std::to_string(photos.size() / 2);
     out.provenance["photos.assumption"] =
         "frontal photos taken as orthographic; the FDT acts in the face frame's xy-plane and a "

@@ -13,6 +13,8 @@
 
 #include <glm/vec2.hpp>
 
+#include <array>
+#include <cstdint>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -45,6 +47,10 @@ struct PhotoPairPoints {
     /// RMS distance (face units, ES0) of the aligned stable landmarks: the shots' disagreement
     /// on what should not move; large for two people or a turned head.
     double stable_rms = 0.0;
+    /// All 68 landmarks of each shot in the neutral photo's face frame (the expressive ones
+    /// aligned), for surface_photo_correspondences.
+    std::vector<glm::dvec2> neutral;
+    std::vector<glm::dvec2> expressive;
 };
 /// One pair's correspondences. `neutral` and `expressive` are 68 image points each (x right,
 /// y down). Throws Error(Input) naming `neutral_source` for a degenerate or mirrored face.
@@ -76,5 +82,51 @@ std::vector<Correspondence> dense_photo_correspondences(std::span<const Correspo
 /// (tests/landmarks/photo_roundtrip_test.cpp) 0.01 and 0.1 gave the same error within 0.04 each
 /// (0.1 a little better on 4 of 6); 0 (interpolation) was worse on 5 of 6.
 inline constexpr double photo_smoothing = 0.1;
+
+/// A neutral photo's landmarks on a head: the similarity that registers them to the head's face
+/// frame, from the stable landmarks that stand for an FDP (the eye corners 3.7, 3.8, 3.11, 3.12
+/// and the nose tip 9.3), its residual (ES0), and the skin vertex under each registered landmark
+/// (the nearest in the face frame's plane, one nearer the camera winning near ties: the outer lip
+/// over the inner). Throws Error(Input) when fewer than 3 of those FDPs exist or there is no skin.
+struct LandmarksOnHead {
+    Similarity2 registration;
+    double registration_rms = 0.0;
+    std::array<std::uint32_t, 68> vertex{};
+};
+LandmarksOnHead landmarks_on_head(std::span<const glm::dvec2> neutral, const HeadAsset& head);
+
+struct SurfaceFieldOptions {
+    /// Pin only the landmarks the shape predictor places reliably on a photo: not the jaw line
+    /// (0-16, a silhouette in a frontal shot: where the cheek turns away, not a point of the
+    /// skin) nor the inner lips (60-67, a contour that vanishes when the lips touch). On the
+    /// round trip (tests/landmarks/photo_roundtrip_test.cpp) their detected moves differ from the
+    /// skin's under them by more than the skin moves in sad, anger and disgust; with the true
+    /// motion under all 68 landmarks, pinning them all is better (false).
+    bool reliable_only = true;
+};
+
+/// How surface_photo_correspondences took the pairs onto the head.
+struct SurfacePhotoReport {
+    std::size_t constrained_vertices = 0; ///< skin vertices the landmarks were pinned to
+    std::size_t surface_vertices = 0;     ///< welded skin vertices the field was solved on
+    double registration_rms = 0.0;        ///< ES0: the similarity's residual, mean over pairs
+};
+
+/// The photos' landmark motion spread over the head's skin surface instead of the face frame's
+/// plane (what fit --photos uses; dense_photo_correspondences was the first way). Per pair, the
+/// neutral landmarks are registered to the head (landmarks_on_head), so photo and head share the
+/// face frame and the displacements are in the head's ES0, and each landmark is pinned to the
+/// skin vertex under it. The displacement in
+/// the plane is then the biharmonic field on the welded skin mesh (min Σ|L d|², L the uniform
+/// graph Laplacian) that takes the landmarks' displacements, with the hairline (11.x) held still:
+/// upper and lower lip meet only at the mouth corners on the surface, so the field does not leak
+/// across the mouth as a plane spline does, nor from the nose onto the cheek. Several pairs pin
+/// the same vertices and are averaged by the least squares. Each skin face vertex becomes a
+/// correspondence with its region weights. Throws Error(Input) when fewer than 3 landmarks
+/// register or the head has no skin.
+std::vector<Correspondence> surface_photo_correspondences(std::span<const PhotoPairPoints> pairs,
+                                                          const HeadAsset& head,
+                                                          const SurfaceFieldOptions& options = {},
+                                                          SurfacePhotoReport* report = nullptr);
 
 } // namespace quadface

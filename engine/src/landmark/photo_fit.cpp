@@ -93,6 +93,8 @@ PhotoPairPoints photo_pair_correspondences(std::span<const glm::dvec2> neutral,
     }
     out.stable_rms = rms_distance(aligned, to);
     out.points = ibug_correspondences(face_neutral, face_expressive);
+    out.neutral = face_neutral;
+    out.expressive = face_expressive;
     for (auto& c : out.points) {
         c.label = std::string(label) + ": " + c.label;
     }
