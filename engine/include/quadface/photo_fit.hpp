@@ -67,8 +67,8 @@ inline constexpr double different_person_shape = 0.06;
 /// similarity from `b` to `a`. Two shots of one person's neutral face give a few hundredths.
 double landmark_shape_difference(std::span<const glm::dvec2> a, std::span<const glm::dvec2> b);
 
-/// The photo's few landmarks made dense, as a mesh fit's correspondences are: a smoothing
-/// thin-plate spline of the landmarks' displacement over the face frame's plane (Bookstein 1989;
+/// The photo's few landmarks made dense over the face frame's plane (what fit --photos did in
+/// sessions 9-10; surface_photo_correspondences replaced it): a smoothing thin-plate spline of the landmarks' displacement over the face frame's plane (Bookstein 1989;
 /// Wahba 1990 for the smoothing term: the spline's bending energy against its residuals,
 /// weighted by `smoothing`, in ES0²), evaluated at every face vertex of `head`'s neutral and
 /// given that vertex's region weights (correspondences_from_deformation's layout), with the
