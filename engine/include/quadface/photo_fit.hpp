@@ -68,13 +68,14 @@ inline constexpr double different_person_shape = 0.06;
 double landmark_shape_difference(std::span<const glm::dvec2> a, std::span<const glm::dvec2> b);
 
 /// The photo's few landmarks made dense over the face frame's plane (what fit --photos did in
-/// sessions 9-10; surface_photo_correspondences replaced it): a smoothing thin-plate spline of the landmarks' displacement over the face frame's plane (Bookstein 1989;
-/// Wahba 1990 for the smoothing term: the spline's bending energy against its residuals,
-/// weighted by `smoothing`, in ES0²), evaluated at every face vertex of `head`'s neutral and
-/// given that vertex's region weights (correspondences_from_deformation's layout), with the
-/// head's hairline (11.x) held still. Every region gets points, neighbours see one smooth field,
-/// and each region's quadratic is fitted from hundreds of points instead of four to six, so the
-/// default min_rcond suits it. Throws Error(Input) for fewer than 3 points or collinear ones.
+/// sessions 9-10; surface_photo_correspondences replaced it): a smoothing thin-plate spline of the
+/// landmarks' displacement over the face frame's plane (Bookstein 1989; Wahba 1990 for the
+/// smoothing term: the spline's bending energy against its residuals, weighted by `smoothing`, in
+/// ES0²), evaluated at every face vertex of `head`'s neutral and given that vertex's region weights
+/// (correspondences_from_deformation's layout), with the head's hairline (11.x) held still. Every
+/// region gets points, neighbours see one smooth field, and each region's quadratic is fitted from
+/// hundreds of points instead of four to six, so the default min_rcond suits it. Throws
+/// Error(Input) for fewer than 3 points or collinear ones.
 std::vector<Correspondence> dense_photo_correspondences(std::span<const Correspondence> sparse,
                                                         const HeadAsset& head, double smoothing);
 
