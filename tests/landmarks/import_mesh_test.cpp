@@ -108,8 +108,8 @@ void expect_fdps_near(const Annotated& a, const HeadAsset& given, glm::dvec3 shi
 // except rules that head decides by a hair (the feature points differ by up to 0.1-0.2 ES0, and
 // the region weights under them with them): measured, 2 flip on ICT (smile's 2.2y, which the
 // hand-made head fails by 0.095 ES0 and the auto head passes, see below; sad's 4.6y, decided by
-// 0.0002) and 1 on MakeHuman (disgust's 2.4y, decided by 0.014). Each expression renders as a change of the
-// face.
+// 0.0002) and 1 on MakeHuman (disgust's 2.4y, decided by 0.014). Each expression renders as a
+// change of the face.
 void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, const char* what) {
     const NeutralFace auto_face = make_neutral_face(head), hand_face = make_neutral_face(given);
     std::vector<HeadInstance> instances(1);
@@ -253,8 +253,9 @@ TEST(ImportMesh, IctObjAutoFdpsLandOnTheHandMadeOnes) {
             << "no " << part_name(p) << " found by connectivity";
     }
     // Its 32 single teeth are found as ICT-FaceKit's README ranges have them (upper 2208
-    // vertices, lower 2204), none taken for a tongue.
-    for (const Part p : {Part::Teeth, Part::TeethLower}) {
+    // vertices, lower 2204), none taken for a tongue; the tongue, welded to the gums in one
+    // piece, is split off by its UV islands as import ict splits it (1190 vertices).
+    for (const Part p : {Part::Teeth, Part::TeethLower, Part::Tongue}) {
         EXPECT_EQ(std::count(parts.begin(), parts.end(), p),
                   std::count(ict->mesh.parts.begin(), ict->mesh.parts.end(), p))
             << part_name(p);

@@ -49,6 +49,7 @@ struct Soup {
     std::vector<glm::dvec3> positions;
     std::vector<glm::vec2> uvs;
     std::vector<std::uint32_t> indices;
+    std::vector<std::uint32_t> island; ///< per triangle: its piece before the weld (a UV island)
 };
 
 // Every mesh of the scene in world space (assimp applies the node transforms), each welded by
@@ -78,6 +79,7 @@ Soup read_soup(const fs::path& source, double& file_cm_per_unit) {
         }
     }
     Soup soup;
+    std::uint32_t islands_before = 0;
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
         std::map<std::tuple<float, float, float>, std::uint32_t> seen;
         const aiMesh& mesh = *scene->mMeshes[m];
@@ -85,6 +87,31 @@ Soup read_soup(const fs::path& source, double& file_cm_per_unit) {
             continue; // points and lines
         }
         std::vector<std::uint32_t> remap(mesh.mNumVertices);
+        // Welded by position and texture coordinates instead, the pieces are the UV islands
+        // (a file splits a vertex where its texture coordinates do; assimp gives every face
+        // corner its own): import mesh splits a tongue welded to the gums by them.
+        std::map<std::tuple<float, float, float, float, float>, std::uint32_t> textured;
+        std::vector<std::uint32_t> textured_id(mesh.mNumVertices);
+        for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
+            const aiVector3D& p = mesh.mVertices[i];
+            const aiVector3D t =
+                mesh.HasTextureCoords(0) ? mesh.mTextureCoords[0][i] : aiVector3D();
+            textured_id[i] = textured
+                                 .emplace(std::make_tuple(p.x, p.y, p.z, t.x, t.y),
+                                          static_cast<std::uint32_t>(textured.size()))
+                                 .first->second;
+        }
+        std::vector<std::uint32_t> raw;
+        for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+            if (mesh.mFaces[f].mNumIndices == 3) {
+                for (unsigned k = 0; k < 3; ++k) {
+                    raw.push_back(textured_id[mesh.mFaces[f].mIndices[k]]);
+                }
+            }
+        }
+        const std::vector<std::uint32_t> raw_piece = connected_pieces(textured.size(), raw);
+        const std::uint32_t island_base = islands_before;
+        islands_before += static_cast<std::uint32_t>(textured.size());
         for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
             const aiVector3D& p = mesh.mVertices[i];
             const auto [it, inserted] = seen.emplace(
@@ -106,6 +133,7 @@ Soup read_soup(const fs::path& source, double& file_cm_per_unit) {
                                 c = remap[face.mIndices[2]];
             if (a != b && b != c && a != c) {
                 soup.indices.insert(soup.indices.end(), {a, b, c});
+                soup.island.push_back(island_base + raw_piece[textured_id[face.mIndices[0]]]);
             }
         }
     }
@@ -149,16 +177,17 @@ double guess_cm_per_unit(glm::dvec3 extent, std::string& reason) {
 // drawn from the front).
 void cut_below(Soup& soup, double cut) {
     std::vector<std::uint32_t> kept;
+    Soup out;
     for (std::size_t t = 0; t + 2 < soup.indices.size(); t += 3) {
         if (soup.positions[soup.indices[t]].y >= cut &&
             soup.positions[soup.indices[t + 1]].y >= cut &&
             soup.positions[soup.indices[t + 2]].y >= cut) {
             kept.insert(kept.end(), soup.indices.begin() + static_cast<std::ptrdiff_t>(t),
                         soup.indices.begin() + static_cast<std::ptrdiff_t>(t + 3));
+            out.island.push_back(soup.island[t / 3]);
         }
     }
     std::vector<std::uint32_t> remap(soup.positions.size(), UINT32_MAX);
-    Soup out;
     for (auto& v : kept) {
         if (remap[v] == UINT32_MAX) {
             remap[v] = static_cast<std::uint32_t>(out.positions.size());
@@ -383,6 +412,7 @@ void weld_skin(Soup& soup, std::vector<MeshComponent>& components) {
     for (auto v : soup.indices) {
         out.indices.push_back(index[target[v]]);
     }
+    out.island = soup.island;
     for (auto& c : components) {
         std::vector<std::uint32_t> kept;
         for (auto v : c.vertices) {
@@ -448,6 +478,15 @@ MeshImport import_mesh(const fs::path& source, const MeshImportOptions& options)
     }
     mesh.uvs = soup.uvs;
     mesh.indices = soup.indices;
+    out.islands.resize(mesh.positions.size());
+    for (std::size_t t = 0; t < soup.island.size(); ++t) {
+        for (std::size_t k = 0; k < 3; ++k) {
+            auto& list = out.islands[soup.indices[3 * t + k]];
+            if (std::find(list.begin(), list.end(), soup.island[t]) == list.end()) {
+                list.push_back(soup.island[t]);
+            }
+        }
+    }
     mesh.parts.assign(mesh.positions.size(), Part::Skin);
     for (const auto& c : out.components) {
         for (auto v : c.vertices) {
@@ -490,7 +529,8 @@ MeshImport import_mesh(const fs::path& source, const MeshImportOptions& options)
     head.provenance["parts"] = "by connectivity (import mesh): the largest piece skin, a mirrored "
                                "pair of spheres the eyes, pieces over them hidden, lashes below "
                                "the eyeball centre hidden (by sheet), the rest inside the head "
-                               "by where it lies against the mouth";
+                               "by where it lies against the mouth, a tongue welded to the "
+                               "gums split off by its UV islands";
     return out;
 }
 
@@ -532,6 +572,9 @@ bool label_mouth_parts(MeshImport& imported) {
         }
         for (auto v : c.vertices) {
             head.mesh.parts[v] = c.part;
+        }
+        if (c.part == Part::MouthSocket) {
+            split_tongue_islands(imported, c, mouth, es0);
         }
     }
     return teeth;

@@ -41,6 +41,8 @@ struct MeshImport {
     bool body_cut = false;
     /// Model space = the source turned into y up / +z front, times cm_per_unit, minus this.
     glm::dvec3 centre{0.0};
+    /// Per vertex of head.mesh: the source's pieces before the weld (UV islands) it lies on.
+    std::vector<std::vector<std::uint32_t>> islands;
 };
 
 /// Reads the mesh, welds it by position, turns it into model space and labels each connected
@@ -65,6 +67,13 @@ std::vector<bool> lower_lash_triangles(const HeadMesh& mesh,
 /// midline piece below them the tongue, the rest the mouth socket. Returns whether the head has
 /// teeth of its own (when not, add_inner_mouth gives it a socket and teeth).
 bool label_mouth_parts(MeshImport& imported);
+
+/// A tongue welded to the gums (ICT-FaceKit's gums-and-tongue piece) split off by its UV islands
+/// (tools/import/mesh_tongue.cpp): the islands of `socket` that cross the midline, stay within
+/// 0.43 ES0 of it and reach back more than 1.05 ES0 behind `mouth` (the inner lips' midpoint)
+/// become Part::Tongue. Returns how many vertices did.
+std::size_t split_tongue_islands(MeshImport& imported, const MeshComponent& socket,
+                                 glm::dvec3 mouth, double es0);
 /// Whether the mesh has pieces of its own inside the head (a mouth socket, teeth, a tongue):
 /// a head without gets add_inner_mouth's.
 bool has_mouth_inside(const MeshImport& imported);
