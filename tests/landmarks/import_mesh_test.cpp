@@ -260,6 +260,20 @@ TEST(ImportMesh, IctObjAutoFdpsLandOnTheHandMadeOnes) {
                   std::count(ict->mesh.parts.begin(), ict->mesh.parts.end(), p))
             << part_name(p);
     }
+    // The tongue FAPs (43-46) reach it as on import ict: its points 6.1 / 6.2 come from the
+    // tongue's own shape (fap_fields.cpp), so the head files carry no tongue FDPs.
+    const auto tongue_fap_vertices = [](const HeadAsset& head) {
+        constexpr std::uint8_t raise_tongue = 46 - 1; // stored 0-based
+        std::size_t n = 0;
+        for (std::size_t v = 0; v < head.influences.size(); ++v) {
+            const auto& f = head.influences[v].fap;
+            const bool raised = std::find(f.begin(), f.end(), raise_tongue) != f.end();
+            n += head.mesh.parts[v] == Part::Tongue && raised ? 1 : 0;
+        }
+        return n;
+    };
+    EXPECT_GT(tongue_fap_vertices(*ict), 100u);
+    EXPECT_EQ(tongue_fap_vertices(a.imported.head), tongue_fap_vertices(*ict));
     // ICT's lashes are six cards per eye welded into one piece: the three along the lower lid,
     // opaque without their alpha texture, would paint a band under the eye (import ict hides
     // them). Only the upper cards are drawn, as on the ICT head, and none under a pupil below
