@@ -108,8 +108,8 @@ void expect_fdps_near(const Annotated& a, const HeadAsset& given, glm::dvec3 shi
 // except rules that head decides by a hair (the feature points differ by up to 0.1-0.2 ES0, and
 // the region weights under them with them): measured, 2 flip on ICT (smile's 2.2y, which the
 // hand-made head fails by 0.095 ES0 and the auto head passes, see below; sad's 4.6y, decided by
-// 0.0002) and 1 on MakeHuman (disgust's 2.4y, decided by 0.014). Each expression renders as a change of the
-// face.
+// 0.0002) and 1 on MakeHuman (disgust's 2.4y, decided by 0.014). Each expression renders as a
+// change of the face.
 void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, const char* what) {
     const NeutralFace auto_face = make_neutral_face(head), hand_face = make_neutral_face(given);
     std::vector<HeadInstance> instances(1);
@@ -253,12 +253,27 @@ TEST(ImportMesh, IctObjAutoFdpsLandOnTheHandMadeOnes) {
             << "no " << part_name(p) << " found by connectivity";
     }
     // Its 32 single teeth are found as ICT-FaceKit's README ranges have them (upper 2208
-    // vertices, lower 2204), none taken for a tongue.
-    for (const Part p : {Part::Teeth, Part::TeethLower}) {
+    // vertices, lower 2204), none taken for a tongue; the tongue, welded to the gums in one
+    // piece, is split off by its UV islands as import ict splits it (1190 vertices).
+    for (const Part p : {Part::Teeth, Part::TeethLower, Part::Tongue}) {
         EXPECT_EQ(std::count(parts.begin(), parts.end(), p),
                   std::count(ict->mesh.parts.begin(), ict->mesh.parts.end(), p))
             << part_name(p);
     }
+    // The tongue FAPs (43-46) reach it as on import ict: its points 6.1 / 6.2 come from the
+    // tongue's own shape (fap_fields.cpp), so the head files carry no tongue FDPs.
+    const auto tongue_fap_vertices = [](const HeadAsset& head) {
+        constexpr std::uint8_t raise_tongue = 46 - 1; // stored 0-based
+        std::size_t n = 0;
+        for (std::size_t v = 0; v < head.influences.size(); ++v) {
+            const auto& f = head.influences[v].fap;
+            const bool raised = std::find(f.begin(), f.end(), raise_tongue) != f.end();
+            n += head.mesh.parts[v] == Part::Tongue && raised ? 1 : 0;
+        }
+        return n;
+    };
+    EXPECT_GT(tongue_fap_vertices(*ict), 100u);
+    EXPECT_EQ(tongue_fap_vertices(a.imported.head), tongue_fap_vertices(*ict));
     // ICT's lashes are six cards per eye welded into one piece: the three along the lower lid,
     // opaque without their alpha texture, would paint a band under the eye (import ict hides
     // them). Only the upper cards are drawn, as on the ICT head, and none under a pupil below
