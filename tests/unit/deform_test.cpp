@@ -127,14 +127,29 @@ TEST(Deform, LidFapsTurnAboutTheEyeCentre) {
     }
 }
 
-TEST(Deform, JawOpensDownAboutItsPivot) {
+// open_jaw turns the mandible about its pivot (by value × MNS / |pivot → 2.1|) and glides it
+// forward and down (the condyles run down the eminence) by half of what would bring the chin
+// (2.1) straight below itself; every fully weighted vertex moves by that one rigid motion. A turn
+// alone swung the chin back by 0.1-0.2 ES0 at surprise's jaw drop, where the FDT path drops it
+// straight down.
+TEST(Deform, JawOpensAsATurnAndAGlide) {
     const auto head = make_synthetic_head();
     const auto mesh = qf::make_deform_mesh(head);
     qf::FapFrame faps;
     set_fap(faps, 3, 400.0);
     const auto out = run(mesh, qf::Fdt::neutral(), faps);
+    const double drop = 400.0 * head.fapu.mns0 / 1024;
+    const double angle = drop / mesh.jaw_radius;
+    const double c = std::cos(angle), s = std::sin(angle);
     const glm::dvec3 pivot = head.rigid.jaw_pivot;
-    const double angle = 400.0 * head.fapu.mns0 / 1024 / mesh.jaw_radius;
+    // The turn about +x (the synthetic head's face frame is the model's): chin down and back.
+    auto hinge = [&](const glm::dvec3& p) {
+        const glm::dvec3 a = p - pivot;
+        return pivot + glm::dvec3(a.x, c * a.y - s * a.z, s * a.y + c * a.z);
+    };
+    const glm::dvec3 chin = head.fdp_positions.at(qf::FdpId{2, 1});
+    const glm::dvec3 glide = 0.5 * (chin - glm::dvec3(0.0, drop, 0.0) - hinge(chin));
+    EXPECT_GT(glide.z, 0.0); // forwards
     int full = 0;
     for (std::size_t v = 0; v < mesh.vertex_count; ++v) {
         const glm::dvec3 p(head.mesh.positions[v]);
@@ -143,12 +158,7 @@ TEST(Deform, JawOpensDownAboutItsPivot) {
             ASSERT_EQ(at(out, v), p);
         } else if (w == 1.0) {
             ++full;
-            const glm::dvec3 q = at(out, v);
-            EXPECT_NEAR(glm::length(q - pivot), glm::length(p - pivot), 1e-5);
-            const glm::dvec2 a(p.y - pivot.y, p.z - pivot.z), b(q.y - pivot.y, q.z - pivot.z);
-            const double turned = std::atan2(a.x * b.y - a.y * b.x, glm::dot(a, b));
-            EXPECT_NEAR(turned, angle, 1e-5); // +angle about +x swings the chin down and back
-            EXPECT_LT(q.y, p.y);
+            EXPECT_NEAR(glm::distance(at(out, v), hinge(p) + glide), 0.0, 1e-5) << v;
         }
     }
     EXPECT_GT(full, 5);

@@ -450,6 +450,8 @@ double fdt_fap_disagreement(const HeadAsset& h, const Fdt& fdt, bool print) {
     std::size_t count = 0;
     std::array<double, region_count> by_region{};
     glm::dvec3 by_axis{0.0};
+    // Per region and face axis: sums of FDT², FAP² and FDT·FAP displacement (face units).
+    std::array<glm::dvec3, region_count> ff{}, pp{}, fp{};
     for (std::size_t v = 0; v < mesh.vertex_count; ++v) {
         if (h.mesh.parts[v] != Part::Skin || !is_face_vertex(h.regions[v])) {
             continue;
@@ -475,6 +477,15 @@ double fdt_fap_disagreement(const HeadAsset& h, const Fdt& fdt, bool print) {
         by_region[rw.region[main]] += d2;
         const glm::dvec3 f = h.frame.to_face(d) - h.frame.to_face(glm::dvec3(0.0));
         by_axis += f * f;
+        auto face_disp = [&](const std::vector<float>& q) {
+            return h.frame.to_face(glm::dvec3(q[v * 4], q[v * 4 + 1], q[v * 4 + 2])) -
+                   h.frame.to_face(glm::dvec3(mesh.positions[v * 4], mesh.positions[v * 4 + 1],
+                                              mesh.positions[v * 4 + 2]));
+        };
+        const glm::dvec3 da = face_disp(pa), db = face_disp(pb);
+        ff[rw.region[main]] += da * da;
+        pp[rw.region[main]] += db * db;
+        fp[rw.region[main]] += da * db;
     }
     const double ratio =
         std::sqrt(diff / static_cast<double>(count)) / std::sqrt(own / static_cast<double>(count));
@@ -492,6 +503,25 @@ double fdt_fap_disagreement(const HeadAsset& h, const Fdt& fdt, bool print) {
         std::printf("[fdt-vs-fap]   of the squared difference:%s; x %.0f%% y %.0f%% z %.0f%%\n",
                     where.c_str(), 100.0 * by_axis.x / sum, 100.0 * by_axis.y / sum,
                     100.0 * by_axis.z / sum);
+        // Where a region's FAP motion is too small (FAP/FDT < 1) or points elsewhere (the
+        // FDT·FAP share of |FDT|·|FAP| well under 1), per axis.
+        for (std::size_t r = 0; r < region_count; ++r) {
+            if (by_region[r] <= 0.03 * diff) {
+                continue;
+            }
+            std::string row;
+            for (int ax = 0; ax < 3; ++ax) {
+                const double sf = ff[r][ax], sp = pp[r][ax], sx = fp[r][ax];
+                char buf[96];
+                std::snprintf(buf, sizeof buf, " %c: fdt %.3f fap/fdt %.2f cos %.2f",
+                              "xyz"[ax], std::sqrt(sf / static_cast<double>(count)),
+                              sf > 0.0 ? std::sqrt(sp / sf) : 0.0,
+                              sf > 0.0 && sp > 0.0 ? sx / std::sqrt(sf * sp) : 0.0);
+                row += buf;
+            }
+            std::printf("[fdt-vs-fap]     %s:%s\n", std::string(region_name(region_at(r))).c_str(),
+                        row.c_str());
+        }
     }
     return ratio;
 }

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <string>
 
+
 namespace quadface {
 
 namespace {
@@ -225,6 +226,7 @@ DeformMesh make_deform_mesh(const HeadAsset& head) {
         // The chin's distance from the vertical axis through the joints, in the face frame.
         const double ahead = glm::dot(arm, f.z_axis), across = glm::dot(arm, f.x_axis);
         out.jaw_reach = std::sqrt(ahead * ahead + across * across);
+        out.jaw_arm = {glm::dot(arm, f.x_axis), glm::dot(arm, f.y_axis), ahead};
         if (!(out.jaw_reach > 0.0)) out.jaw_radius = 0.0;
     }
     fill_identity(head, out); // issue 19
@@ -335,7 +337,21 @@ void pack_head_params(const DeformMesh& mesh, const Fdt& fdt, const FapFrame& fa
         // + shift_jaw moves the chin to the face's right (−x): a turn about +y by −angle.
         const double swing = -shift * mesh.mw_unit / mesh.jaw_reach;
         write_rigid(frame, rot_y(swing) * rot_x(open), mesh.jaw_pivot, rigid);
-        const glm::dvec3 forward = frame.z_axis * (thrust * mesh.mns_unit);
+        // The condyles glide forward down the eminence as the jaw opens (the mandible turns and
+        // translates), by half of what would bring the chin straight down by value × MNS. A turn
+        // alone swung the chin back: depth was about half of surprise's difference from the FDT
+        // path, whose chin map drops the chin straight down; with the glide surprise is 47-49 %
+        // off instead of 59-62 % (docs/fdt.md). The full glide (a chin exactly below itself)
+        // took it to 51 / 59 % and stretched the cheek behind the jaw's weight fade further
+        // (open_jaw 1080 alone 3.39x, surprise at t = 1 3.24x, against 2.80x and 2.86x).
+        constexpr double glide_share = 0.5;
+        const glm::dvec3 arm = mesh.jaw_arm;
+        const glm::dvec3 glide_face =
+            glide_share * (arm + glm::dvec3(0.0, -jaw * mesh.mns_unit, 0.0) - rot_x(open) * arm);
+        const glm::dvec3 glide = rot_y(swing) * glide_face;
+        const glm::dvec3 forward = frame.z_axis * (thrust * mesh.mns_unit) +
+                                   frame.x_axis * glide.x + frame.y_axis * glide.y +
+                                   frame.z_axis * glide.z;
         for (int row = 0; row < 3; ++row) rigid[row * 4 + 3] += static_cast<float>(forward[row]);
     } else {
         write_identity_rows(rigid);

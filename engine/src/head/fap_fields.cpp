@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 
+
 namespace quadface::head_detail {
 
 namespace fap_fields_impl {
@@ -157,8 +158,10 @@ void brows(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
         const auto allowed = brow_allowed(c, sides, side);
         const Line line = h.trace(knots, allowed);
         // Sized to the brows' range (500 ENS moves 0.4 ES0): over 0.7 ES0 a raised brow crushed
-        // the forehead above it.
-        const double above = 1.1 * c.es0;
+        // the forehead above it. Over 1.1 ES0 the forehead rose 1.5-2x as far as the FDT's
+        // forehead maps move it under fear and surprise; over 0.8 the brow sweep holds as before
+        // (one case fewer fails) and fear on ICT is 5 points nearer the FDT path.
+        const double above = 0.8 * c.es0;
         const FdpId lid = left ? id(3, 1) : id(3, 2);
         const double below =
             0.9 * (h.face(h.vertex(knots[1])).y - h.face(h.vertex(lid)).y) * c.head.frame.scale;
