@@ -132,8 +132,9 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
     }
 }
 
-// 155 of its cases fail (session 10: raise_nose below; 154 in session 9, after the lid unfolding
-// and the lip blend; 162 in session 8:
+// 151 of its cases fail (session 11: the lower lids opened by 1024 pass with their wider fade,
+// open_jaw 1080 fails on both heads with the jaw's glide; 155 in session 10: raise_nose below;
+// 154 in session 9, after the lid unfolding and the lip blend; 162 in session 8:
 // MakeHuman 77, ICT 85; 251 in session 7, before the lip
 // profiles by x, the fades sized to the range, the wider jaw split band and lower-lid fade).
 // Causes, found by printing the flipped triangles and the worst edges with their vertices' weights
@@ -145,21 +146,23 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
 // - brows 31-38 at -500 / 500 ENS (0.40 ES0 of motion: the brow passes the lid margin at -500):
 //   crushed or flipped skin below the brow, into the orbit. The squeezes 37/38 at ±250 ES move
 //   each inner brow 0.24 ES0: past the midline inwards, a 3x stretch of the glabella outwards.
-// - jaw 3 at 1080 on ICT (the commissure inside the mouth; MakeHuman passes since the lip-split
-//   band of the jaw weight is 0.3 ES0 instead of 0.2), 14 at 600 and 15 at any value: 15 at 1080
-//   MW shifts the chin 0.8 ES0 sideways.
+// - jaw 3 at 1080 (an edge stretched 2.56x / 2.93x since session 11's glide, which moves the
+//   jaw forward where its weight fades; ICT's 2.80x before), 14 at 600 and 15 at any value:
+//   15 at 1080 MW shifts the chin 0.8 ES0 sideways.
 // - lids: 19/20 at -1024 (the upper lid turned up by 90°), 19/20 at 1024 on ICT (1 triangle per
 //   eye at the inner corner, where skin fills the opening between the margins and the closed lid
 //   squeezes an edge to 0.22; 8 per eye and MakeHuman's 3 per eye before session 9's unfolding);
-//   the lower lids 21/22 at ±1024 (past their standard range of ±600; MakeHuman's closed lower
-//   lid folds 3 per eye, was 8), and at 512 on MakeHuman.
+//   the lower lids 21/22 at 1024 (past their standard range of ±600; MakeHuman's closed lower
+//   lid folds 3 per eye, was 8), and at 512 on MakeHuman; at -1024 they pass since session 11.
 // - cheeks 39/40 and 41/42 at 900, nose 61-64: single-point raised cosines of 0.3-0.55 ES0 moving
 //   0.25-0.9 ES0. Sizing their radius to 2.5x the motion (up to 1 ES0) was tried in session 8
 //   and reverted: the wide fields filled the lip vertices' 8 FAP slots, so lip FAPs lost their
 //   weight at the corners (8 = 500 folded), and 41 = 450 folded the skin under the lids again.
-// - raise_nose 63 at ±340 and ±680 since session 10's nose-wide field (fap_fields.cpp
-//   raise_nose): pulled down, the nose base folds the skin above the upper lip (0.28 ES0 of
-//   motion over the 0.3 ES0 from 9.15 to 8.1).
+// - raise_nose 63 at ±340 and ±680 since session 10's nose-wide field (fap_fields_nose.cpp):
+//   pulled down, the nose base folded the skin above the upper lip (0.28 ES0 of motion over the
+//   0.3 ES0 from 9.15 to 8.1: 82 / 297 triangles at -340). Since session 11 the field falls
+//   linearly across the upper lip's red: at -340 6 / 0 triangles, an edge still crushed to
+//   0.14 / 0.18.
 // (Session 7: smoothing every field, 30 Jacobi rounds, cut the count only by lowering the weight
 // at the FDP itself; the fades were too narrow for these ranges, not noisy.)
 TEST(FapGates, DISABLED_EveryFapAloneKeepsTheMeshWhole) {
@@ -378,10 +381,11 @@ TEST(FapGates, TheTongueFollowsItsFapsOnAHeadWithATongue) {
     EXPECT_LT(moved(body, tip).y, 0.5 * most);
 }
 
-// 19 of its 24 cases fail (session 8: MakeHuman 7, ICT 12; 22 in session 7): shape 3 pulls the
-// corners in by 500 MW (0.38 ES0 each, the mouth's half width: 156-720 flipped triangles at the
-// corners), the others stretch the mouth corners' skin 2.5-3.5x where the jaw's lip-split band
-// (0.2 ES0) and the corner FAPs' fields meet, and shape 2 crushes the skin under the nose.
+// 18 of its 24 cases fail (sessions 9-11; 19 in session 8: MakeHuman 7, ICT 12; 22 in session 7):
+// shape 3 pulls the corners in by 500 MW (0.38 ES0 each, the mouth's half width: 156-720 flipped
+// triangles at the corners), the others stretch the mouth corners' skin 2.5-3.5x where the jaw's
+// lip-split band (0.2 ES0) and the corner FAPs' fields meet, and shape 2 crushes the skin under the
+// nose.
 TEST(FapGates, DISABLED_SpeechFramesOfJawAndLips) {
     for (const HeadAsset* h : test::both_heads()) {
         SCOPED_TRACE(h->name);
@@ -431,7 +435,7 @@ TEST(FapGates, DISABLED_TheSixExpressionsThroughFaps) {
     }
 }
 
-// All 12 fail (session 10: 39-68 %, in docs/fdt.md; what limits it is written there).
+// All 12 fail (session 11: 39-68 %, mean 53.5 %, in docs/fdt.md; what limits it is written there).
 // Deliver 8's measure for one expression at t = 1 on one head: the per-vertex RMS distance
 // between the FDT render's mesh and the FDT -> FAP -> FAP-deformation mesh over face vertices, as
 // a share of the FDT displacement's RMS. `print` adds where the difference lies: the share of the
@@ -513,8 +517,8 @@ double fdt_fap_disagreement(const HeadAsset& h, const Fdt& fdt, bool print) {
             for (int ax = 0; ax < 3; ++ax) {
                 const double sf = ff[r][ax], sp = pp[r][ax], sx = fp[r][ax];
                 char buf[96];
-                std::snprintf(buf, sizeof buf, " %c: fdt %.3f fap/fdt %.2f cos %.2f",
-                              "xyz"[ax], std::sqrt(sf / static_cast<double>(count)),
+                std::snprintf(buf, sizeof buf, " %c: fdt %.3f fap/fdt %.2f cos %.2f", "xyz"[ax],
+                              std::sqrt(sf / static_cast<double>(count)),
                               sf > 0.0 ? std::sqrt(sp / sf) : 0.0,
                               sf > 0.0 && sp > 0.0 ? sx / std::sqrt(sf * sp) : 0.0);
                 row += buf;

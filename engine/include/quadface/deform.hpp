@@ -90,7 +90,8 @@ struct DeformMesh {
     double mns_unit = 0.0;   ///< model units per MNS (MNS0 / 1024)
     double mw_unit = 0.0;    ///< model units per MW (MW0 / 1024)
     double jaw_reach = 0.0;  ///< 2.1's distance from the vertical axis through the jaw pivot
-    glm::dvec3 jaw_arm{0.0}; ///< 2.1 − jaw pivot in the face frame (model units), for open_jaw's glide
+    /// 2.1 − jaw pivot in the face frame (model units): open_jaw's glide (deform.cpp)
+    glm::dvec3 jaw_arm{0.0};
     /// Issue 19: the identity basis, identity_slots texels (xyz0) per vertex, vertex-major:
     /// [v·S + 0] the mean offset, [v·S + k] component k (zero past the head's components).
     /// Empty when the head has no basis.

@@ -16,7 +16,6 @@
 #include <cmath>
 #include <string>
 
-
 namespace quadface {
 
 namespace {

@@ -12,7 +12,6 @@
 #include <array>
 #include <cmath>
 
-
 namespace quadface::head_detail {
 
 namespace fap_fields_impl {

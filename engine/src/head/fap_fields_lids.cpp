@@ -9,7 +9,6 @@
 #include <cmath>
 #include <limits>
 
-
 namespace quadface::head_detail::fap_fields_impl {
 
 namespace {

@@ -173,7 +173,8 @@ DeformMesh person_constants(const DeformMesh& mesh, const PersonShape& person) {
         const double across = glm::dot(arm, person.frame.x_axis);
         out.jaw_reach = std::sqrt(ahead * ahead + across * across);
         out.jaw_radius = out.jaw_reach > 0.0 ? glm::length(arm) : 0.0;
-        out.jaw_arm = {glm::dot(arm, person.frame.x_axis), glm::dot(arm, person.frame.y_axis), ahead};
+        out.jaw_arm = {glm::dot(arm, person.frame.x_axis), glm::dot(arm, person.frame.y_axis),
+                       ahead};
     }
     return out;
 }
