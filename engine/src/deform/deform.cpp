@@ -339,8 +339,8 @@ void pack_head_params(const DeformMesh& mesh, const Fdt& fdt, const FapFrame& fa
         // The condyles glide forward down the eminence as the jaw opens (the mandible turns and
         // translates), by half of what would bring the chin straight down by value × MNS. A turn
         // alone swung the chin back: depth was about half of surprise's difference from the FDT
-        // path, whose chin map drops the chin straight down; with the glide surprise is 47-49 %
-        // off instead of 59-62 % (docs/fdt.md). The full glide (a chin exactly below itself)
+        // path, whose chin map drops the chin straight down; with the glide alone surprise is
+        // 46.6 / 52.2 % off instead of 58.9 / 62.2 % (docs/fdt.md). The full glide (a chin below)
         // took it to 51 / 59 % and stretched the cheek behind the jaw's weight fade further
         // (open_jaw 1080 alone 3.39x, surprise at t = 1 3.24x, against 2.80x and 2.86x).
         constexpr double glide_share = 0.5;
