@@ -435,7 +435,7 @@ TEST(FapGates, DISABLED_TheSixExpressionsThroughFaps) {
     }
 }
 
-// All 12 fail (session 11: 39-68 %, mean 53.5 %, in docs/fdt.md; what limits it is written there).
+// All 12 fail (session 11: 39-68 %, mean 53.7 %, in docs/fdt.md; what limits it is written there).
 // Deliver 8's measure for one expression at t = 1 on one head: the per-vertex RMS distance
 // between the FDT render's mesh and the FDT -> FAP -> FAP-deformation mesh over face vertices, as
 // a share of the FDT displacement's RMS. `print` adds where the difference lies: the share of the
