@@ -16,8 +16,8 @@
 //          lid's eyeball centre c around the face frame's x axis by w_7 · a_h (lid_turn)
 //   lid_turn: q = p − c; (qy, qz) = q in the face frame's y, z; p += Δy·y_axis + Δz·z_axis with
 //          Δy = qy (cos α − 1) − qz sin α, Δz = qy sin α + qz (cos α − 1): exactly p at α = 0
-//   p2   = p1 + jaw_w · (J_h p1 − p1)          jaw: turn about the jaw pivot (FAPs 3, 15) and
-//                                               forward slide (FAP 14)
+//   p2   = p1 + jaw_w · (J_h p1 − p1)          jaw: turn about the jaw pivot (FAPs 3, 15), the
+//                                               condyles' glide as it opens, forward slide (14)
 //   p3   = E_h p2 for eyeball vertices         eyes: yaw/pitch about the eye centre (FAPs 23-26)
 //   p4   = p3 + head_w · (H_h p3 − p3)         head: pitch/yaw/roll about 7.1 (FAPs 48-50)
 // The rotations are 3×4 affine matrices built on the host (pack_head_params).
