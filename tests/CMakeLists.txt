@@ -99,7 +99,9 @@ set_tests_properties(legibility_smoke PROPERTIES LABELS "e2e;vulkan" TIMEOUT 300
 add_test(NAME slurm_local_cluster
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/run.sh $<TARGET_FILE:quadface>
         ${PROJECT_BINARY_DIR}/slurm-test ${PROJECT_SOURCE_DIR})
-set_tests_properties(slurm_local_cluster PROPERTIES LABELS "slurm;vulkan" TIMEOUT 600)
+# COST (seconds under the sanitizer build, session 11: 51): a fresh clone has no CTest cost data
+# and would start the suite's long poles last, leaving one core idle at the end of the run.
+set_tests_properties(slurm_local_cluster PROPERTIES LABELS "slurm;vulkan" TIMEOUT 600 COST 60)
 
 # Issue 21: landmarks (dlib) on the heads' renders and on photos made from them. One ctest entry
 # runs the whole executable, so the 68-point shape predictor loads once.
@@ -113,4 +115,7 @@ target_compile_definitions(quadface_landmark_tests PRIVATE
     QUADFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 quadface_warnings(quadface_landmark_tests)
 add_test(NAME landmarks_auto_fdp_and_photos COMMAND quadface_landmark_tests)
-set_tests_properties(landmarks_auto_fdp_and_photos PROPERTIES LABELS "vulkan;landmarks" TIMEOUT 300)
+# 14 s in the normal build, 136 s under ASan (session 11): the longest test, so it starts first
+# (COST, as slurm_local_cluster's) and its timeout leaves room for a slower CI machine.
+set_tests_properties(landmarks_auto_fdp_and_photos PROPERTIES LABELS "vulkan;landmarks"
+    TIMEOUT 600 COST 140)
