@@ -86,11 +86,8 @@ TEST(CompressionGpu, NormalsPassMatchesTheCpuTwinOnBothBackends) {
 TEST(CompressionGpu, AngerFurrowsTheGlabellaAcrossOnTheDefaultHead) {
     const qf::HeadAsset head = qf::load_head(QUADFACE_MAKEHUMAN_HEAD);
     QF_RENDERER(r, head, qf::RendererOptions{});
-    const auto fdts =
-        qf::read_fdt_file(std::string(QUADFACE_SOURCE_DIR) + "/scenes/fdt/anger.json");
-    ASSERT_FALSE(fdts.empty());
     std::vector<qf::HeadInstance> heads(2);
-    heads[1].fdt = qf::interpolate(fdts[0], 1.0);
+    heads[1].fdt = qf::interpolate(qf::testing::default_fdt("anger"), 1.0);
     const auto got = r->deform(heads);
     const std::size_t n = head.mesh.vertex_count();
     const auto site = qf::wrinkle_site_of(head);
@@ -127,14 +124,13 @@ TEST(CompressionGpu, ZeroIntensityRendersExactlyTheNeutral) {
         const std::vector<qf::HeadInstance> neutral(1);
         const auto reference = r->render(neutral, {256, 256, 1});
         for (const char* e : {"anger", "disgust", "fear", "sad", "smile", "surprise"}) {
-            const auto fdts =
-                qf::read_fdt_file(std::string(QUADFACE_SOURCE_DIR) + "/scenes/fdt/" + e + ".json");
+            const qf::Fdt fdt = qf::testing::default_fdt(e);
             std::vector<qf::HeadInstance> heads(1);
-            heads[0].fdt = qf::interpolate(fdts[0], 0.0);
+            heads[0].fdt = qf::interpolate(fdt, 0.0);
             const auto image = r->render(heads, {256, 256, 1});
             EXPECT_TRUE(image.pixels == reference.pixels) << e;
             // ... and at t = 1 the face does change (the comparison can fail).
-            heads[0].fdt = qf::interpolate(fdts[0], 1.0);
+            heads[0].fdt = qf::interpolate(fdt, 1.0);
             EXPECT_FALSE(r->render(heads, {256, 256, 1}).pixels == reference.pixels) << e;
         }
         EXPECT_EQ(r->validation_messages(), 0u);

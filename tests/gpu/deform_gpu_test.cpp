@@ -256,12 +256,10 @@ TEST(DeformGpu, IdentityStageMatchesCpuReference) {
 TEST(DeformGpu, LidsGoOverTheEyeballsAsOnTheCpu) {
     const qf::HeadAsset head = qf::load_head(QUADFACE_MAKEHUMAN_HEAD);
     QF_RENDERER(r, head, qf::RendererOptions{});
-    const auto fdts =
-        qf::read_fdt_file(std::string(QUADFACE_SOURCE_DIR) + "/scenes/fdt/anger.json");
-    ASSERT_FALSE(fdts.empty());
+    const qf::Fdt anger = qf::testing::default_fdt("anger");
     std::vector<qf::HeadInstance> heads(3);
-    heads[1].fdt = qf::interpolate(fdts[0], 1.25);
-    heads[2].fdt = qf::interpolate(fdts[0], 0.6);
+    heads[1].fdt = qf::interpolate(anger, 1.25);
+    heads[2].fdt = qf::interpolate(anger, 0.6);
     const auto gpu = r->deform(heads);
     expect_match(head, heads, gpu, {});
     // Without the eyeballs the reference puts the same lid skin elsewhere: the lift happened.

@@ -2,6 +2,7 @@
 // Shared by the GPU tests: a renderer with validation on, and the no-device policy (a missing
 // device fails the test unless QUADFACE_ALLOW_NO_DEVICE=1).
 #include "quadface/error.hpp"
+#include "quadface/fdt.hpp"
 #include "quadface/renderer.hpp"
 #include "support/synthetic_head.hpp"
 
@@ -12,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace quadface::testing {
@@ -28,6 +30,17 @@ inline double max_diff(const std::vector<float>& a, const std::vector<float>& b)
     for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
         m = std::max(m, std::abs(double(a[i]) - double(b[i])));
     return m;
+}
+
+/// The default library's FDT of `expression` (scenes/fdt/EXPRESSION.json); Error(Input) naming the
+/// file when it holds none.
+inline Fdt default_fdt(const std::string& expression) {
+    const std::string path =
+        std::string(QUADFACE_SOURCE_DIR) + "/scenes/fdt/" + expression + ".json";
+    std::vector<Fdt> fdts = read_fdt_file(path);
+    if (fdts.empty())
+        throw_input(path + ": no FDT");
+    return fdts.front();
 }
 
 } // namespace quadface::testing

@@ -49,12 +49,8 @@ TEST(NormalsGpu, StillAndMovingFansAreTheCpuTwinsNormalsOnTheDefaultHead) {
     const qf::HeadAsset head = qf::load_head(QUADFACE_MAKEHUMAN_HEAD);
     QF_RENDERER(r, head, qf::RendererOptions{});
     std::vector<qf::HeadInstance> heads(1); // neutral first
-    for (const char* e : {"anger", "smile", "surprise"}) {
-        const auto fdts =
-            qf::read_fdt_file(std::string(QUADFACE_SOURCE_DIR) + "/scenes/fdt/" + e + ".json");
-        ASSERT_FALSE(fdts.empty()) << e;
-        heads.emplace_back().fdt = qf::interpolate(fdts[0], 1.25);
-    }
+    for (const char* e : {"anger", "smile", "surprise"})
+        heads.emplace_back().fdt = qf::interpolate(qf::testing::default_fdt(e), 1.25);
     const auto got = r->deform(heads);
     const auto cpu = cpu_normals(head, heads.size(), got.positions);
     EXPECT_LE(max_diff(got.normals, cpu), 2e-5);
@@ -82,12 +78,9 @@ TEST(NormalsGpu, FapBatchesWithAndWithoutAHeadTurnAreTheCpuTwinsNormals) {
     QF_RENDERER(r, head, o);
     const auto neutral = qf::make_neutral_face(head);
     std::vector<qf::HeadInstance> heads(1);
-    for (const char* e : {"smile", "surprise", "anger"}) {
-        const auto fdts =
-            qf::read_fdt_file(std::string(QUADFACE_SOURCE_DIR) + "/scenes/fdt/" + e + ".json");
-        ASSERT_FALSE(fdts.empty()) << e;
-        heads.emplace_back().faps = qf::fdt_to_fap(qf::interpolate(fdts[0], 1.0), neutral);
-    }
+    for (const char* e : {"smile", "surprise", "anger"})
+        heads.emplace_back().faps =
+            qf::fdt_to_fap(qf::interpolate(qf::testing::default_fdt(e), 1.0), neutral);
     const std::size_t n = head.mesh.vertex_count();
     EXPECT_GT(still_count(head, qf::render::still_without_head_turn), n / 10); // the path runs
     for (const double turn : {0.0, 12.0}) {
