@@ -11,10 +11,29 @@ target_include_directories(quadface_engine
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 find_package(TinyGLTF REQUIRED)
 find_package(meshoptimizer REQUIRED) # issue 16: levels of detail, vertex cache and fetch order
+# Issue 16: PNG and label text without OpenImageIO's start-up (io/png_writer.hpp, text_raster.hpp).
+find_package(PNG REQUIRED)
+find_package(Freetype REQUIRED)
 target_link_libraries(quadface_engine
     PUBLIC glm::glm
-    PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-        OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer)
+    PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads PNG::PNG Freetype::Freetype
+        ${CMAKE_DL_LIBS}
+        TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer)
+
+# OpenImageIO is a module the engine loads on first use (src/io/oiio_module.hpp): linked, its
+# ~240 shared libraries cost every process ~0.35 s of CPU before main(). It lands beside the
+# quadface executable; the engine also knows its path in the build tree (the test executables).
+add_library(quadface_oiio MODULE ${CMAKE_CURRENT_SOURCE_DIR}/oiio/oiio_module.cpp)
+target_include_directories(quadface_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
+    ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(quadface_oiio PRIVATE OpenImageIO::OpenImageIO)
+set_target_properties(quadface_oiio PROPERTIES PREFIX "lib" OUTPUT_NAME quadface_oiio
+    LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR} CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+quadface_warnings(quadface_oiio)
+add_dependencies(quadface_engine quadface_oiio)
+target_compile_definitions(quadface_engine PRIVATE
+    QUADFACE_OIIO_MODULE="$<TARGET_FILE:quadface_oiio>")
 target_compile_definitions(quadface_engine PRIVATE
     QUADFACE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/scenes")
 quadface_warnings(quadface_engine)

@@ -20,7 +20,7 @@ file(GLOB QUADFACE_SERVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/s
 add_library(quadface_serve STATIC ${QUADFACE_SERVE_SOURCES})
 target_include_directories(quadface_serve PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/serve)
 target_link_libraries(quadface_serve PUBLIC quadface_app nlohmann_json::nlohmann_json
-    PkgConfig::HTTPLIB PRIVATE OpenImageIO::OpenImageIO)
+    PkgConfig::HTTPLIB)
 quadface_warnings(quadface_serve)
 set_target_properties(quadface_serve PROPERTIES UNITY_BUILD ${QUADFACE_UNITY_BUILD})
 
@@ -28,7 +28,7 @@ set_target_properties(quadface_serve PROPERTIES UNITY_BUILD ${QUADFACE_UNITY_BUI
 file(GLOB QUADFACE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/quadface/*.cpp)
 add_executable(quadface ${QUADFACE_CLI_SOURCES})
 target_link_libraries(quadface PRIVATE quadface_app quadface_import quadface_serve
-    nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
+    nlohmann_json::nlohmann_json)
 # libtinygltf must be loaded before libdraco (which assimp pulls in): draco carries a tinygltf of
 # its own with another layout, and the first library in load order wins the symbols at run time;
 # with draco's, load_head fails ("FS callback not set") or crashes. Link options come before the

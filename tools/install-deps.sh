@@ -17,6 +17,8 @@ packages=(
   # maths, formats, images, video
   libglm-dev libeigen3-dev nlohmann-json3-dev libtinygltf-dev
   libopenimageio-dev openimageio-tools ffmpeg fonts-dejavu-core
+  # PNG and label text without loading OpenImageIO (issue 16: its libraries cost 0.35 s a start)
+  libpng-dev libfreetype-dev
   # meshes: simplified LODs and vertex-cache order (issue 16), the OBJ reader of the ICT importer
   # (issue 17)
   libmeshoptimizer-dev libtinyobjloader-dev

@@ -7,12 +7,11 @@
 #include "cli.hpp"
 #include "scene.hpp"
 
+#include "quadface/compose.hpp"
 #include "quadface/error.hpp"
 #include "quadface/head.hpp"
 #include "quadface/image_io.hpp"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
@@ -120,9 +119,8 @@ void render_view(const HeadAsset& head, const View& view, ImageRGBA8& image, int
         }
     }
     // Feature points: red dots with labels, only those on the viewer's side in the profile.
-    OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
-    OIIO::ImageBuf buf(spec, image.pixels.data());
-    const float text_colour[4] = {1.0f, 1.0f, 0.3f, 1.0f};
+    TextStyle point_style{11,         {255, 255, 77, 255},  TextAlign::Left,
+                          label_font, TextAnchor::Baseline, 1};
     for (const auto& [id, vertex] : head.fdp_vertex) {
         const glm::vec3 p = mesh.positions[vertex];
         const glm::vec3 q = project(p);
@@ -144,13 +142,11 @@ void render_view(const HeadAsset& head, const View& view, ImageRGBA8& image, int
                 }
             }
         }
-        OIIO::ImageBufAlgo::render_text(buf, cx + 5, cy - 3, id.to_string(), 11, label_font,
-                                        text_colour, OIIO::ImageBufAlgo::TextAlignX::Left,
-                                        OIIO::ImageBufAlgo::TextAlignY::Baseline, 1);
+        draw_text(image, cx + 5, cy - 3, id.to_string(), point_style);
     }
-    const float title_colour[4] = {1.0f, 1.0f, 1.0f, 1.0f};
-    OIIO::ImageBufAlgo::render_text(buf, x0 + 10, 24, std::string(head.name) + " " + view.title,
-                                    18, label_font, title_colour);
+    const TextStyle title_style{18,         {255, 255, 255, 255}, TextAlign::Left,
+                                label_font, TextAnchor::Baseline, 0};
+    draw_text(image, x0 + 10, 24, std::string(head.name) + " " + view.title, title_style);
 }
 
 void write_overlay(const HeadAsset& head, const std::string& path, int size) {

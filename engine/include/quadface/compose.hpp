@@ -17,19 +17,24 @@ inline constexpr const char* default_font_path = "/usr/share/fonts/truetype/deja
 using Rgba = std::array<std::uint8_t, 4>;
 
 enum class TextAlign { Left, Centre, Right };
+/// What `y` of draw_text marks: the text's top edge, or its baseline.
+enum class TextAnchor { Top, Baseline };
 
 struct TextStyle {
     int size = 20;                       ///< nominal height in pixels
     Rgba colour{235, 235, 235, 255};
     TextAlign align = TextAlign::Left;
     std::string font = default_font_path;
+    TextAnchor anchor = TextAnchor::Top;
+    int shadow = 0; ///< a dark outline this many pixels wide (OpenImageIO's text shadow)
 };
 
 /// Width and height in pixels of `text` (one line) in `style`. Error(Input) when the font cannot
 /// be loaded ("install fonts-dejavu-core").
 std::array<int, 2> text_extent(const std::string& text, const TextStyle& style);
 
-/// Draws `text` with its top edge at `y`, anchored at `x` by style.align, blending over the image.
+/// Draws `text` with its top edge (or baseline, by style.anchor) at `y`, anchored at `x` by
+/// style.align, blending over the image.
 void draw_text(ImageRGBA8& image, int x, int y, const std::string& text, const TextStyle& style);
 
 struct SheetLayout {
@@ -37,7 +42,8 @@ struct SheetLayout {
     Rgba background{32, 32, 36, 255};
     TextStyle label;                       ///< row and column labels
     std::string title;                     ///< optional line above the column labels
-    TextStyle title_style{28, {250, 250, 250, 255}, TextAlign::Left, default_font_path};
+    TextStyle title_style{
+        28, {250, 250, 250, 255}, TextAlign::Left, default_font_path, TextAnchor::Top, 0};
 };
 
 /// Lays out rows x columns tiles (row-major in `tiles`, all the same size) with column labels

@@ -2,10 +2,11 @@
 
 #include "quadface/error.hpp"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
+#include "oiio_module.hpp"
+#include "text_raster.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 
 namespace quadface {
@@ -22,6 +23,29 @@ void check_font(const TextStyle& style) {
     }
 }
 
+/// A font named by its file is drawn by FreeType here; a font name is looked up by OpenImageIO
+/// in its font folders (the module).
+bool font_is_file(const TextStyle& style) {
+    return style.font.find('/') != std::string::npos;
+}
+
+detail::TextRequest text_request(const std::string& text, const TextStyle& style) {
+    detail::TextRequest request;
+    request.text = text;
+    request.font = style.font;
+    request.size = style.size;
+    for (int c = 0; c < 4; ++c) {
+        request.colour[c] = style.colour[static_cast<std::size_t>(c)] / 255.0f;
+    }
+    request.anchor_x = style.align == TextAlign::Left     ? detail::TextAnchorX::Left
+                       : style.align == TextAlign::Centre ? detail::TextAnchorX::Centre
+                                                          : detail::TextAnchorX::Right;
+    request.anchor_y =
+        style.anchor == TextAnchor::Top ? detail::TextAnchorY::Top : detail::TextAnchorY::Baseline;
+    request.shadow = style.shadow;
+    return request;
+}
+
 } // namespace
 
 std::array<int, 2> text_extent(const std::string& text, const TextStyle& style) {
@@ -29,11 +53,16 @@ std::array<int, 2> text_extent(const std::string& text, const TextStyle& style) 
     if (text.empty()) {
         return {0, 0};
     }
-    const OIIO::ROI roi = OIIO::ImageBufAlgo::text_size(text, style.size, style.font);
-    if (!roi.defined()) {
-        throw_input("cannot load font " + style.font + ": " + OIIO::geterror());
+    int width = 0;
+    int height = 0;
+    const detail::TextRequest request = text_request(text, style);
+    const std::string error = font_is_file(style)
+                                  ? detail::freetype_text_size(request, width, height)
+                                  : detail::oiio().text_size(request, width, height);
+    if (!error.empty()) {
+        throw_input("cannot load font " + style.font + ": " + error);
     }
-    return {roi.width(), roi.height()};
+    return {width, height};
 }
 
 void draw_text(ImageRGBA8& image, int x, int y, const std::string& text, const TextStyle& style) {
@@ -41,31 +70,14 @@ void draw_text(ImageRGBA8& image, int x, int y, const std::string& text, const T
     if (text.empty() || image.width <= 0 || image.height <= 0) {
         return;
     }
-    // Wrap the caller's pixels; render_text composites "over" them in place.
-    OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
-    spec.alpha_channel = 3;
-    OIIO::ImageBuf buf(spec, image.pixels.data());
-    const float colour[4] = {style.colour[0] / 255.0f, style.colour[1] / 255.0f,
-                             style.colour[2] / 255.0f, style.colour[3] / 255.0f};
-    const auto align = style.align == TextAlign::Left     ? OIIO::ImageBufAlgo::TextAlignX::Left
-                       : style.align == TextAlign::Centre ? OIIO::ImageBufAlgo::TextAlignX::Center
-                                                          : OIIO::ImageBufAlgo::TextAlignX::Right;
-    if (!OIIO::ImageBufAlgo::render_text(buf, x, y, text, style.size, style.font, colour, align,
-                                         OIIO::ImageBufAlgo::TextAlignY::Top)) {
-        throw_input("cannot draw text with font " + style.font + ": " + buf.geterror());
+    const detail::TextRequest request = text_request(text, style);
+    const std::string error = font_is_file(style)
+                                  ? detail::freetype_render_text(image, x, y, request)
+                                  : detail::oiio().render_text(image, x, y, request);
+    if (!error.empty()) {
+        throw_input("cannot draw text with font " + style.font + ": " + error);
     }
 }
-
-namespace {
-
-/// The image's pixels as an OpenImageIO buffer (no copy).
-OIIO::ImageBuf wrap(const ImageRGBA8& image) {
-    OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
-    spec.alpha_channel = 3;
-    return OIIO::ImageBuf(spec, const_cast<std::uint8_t*>(image.pixels.data()));
-}
-
-} // namespace
 
 void blit(ImageRGBA8& dst, const ImageRGBA8& src, int x, int y) {
     const int x0 = std::max(0, x);
@@ -75,12 +87,10 @@ void blit(ImageRGBA8& dst, const ImageRGBA8& src, int x, int y) {
     if (x1 <= x0 || y1 <= y0) {
         return;
     }
-    // Source (0, 0) lands on (x, y); the source region is clipped to dst first, as a wrapped
-    // buffer cannot grow (paste would grow one of its own).
-    OIIO::ImageBuf to = wrap(dst);
-    if (!OIIO::ImageBufAlgo::paste(to, x, y, 0, 0, wrap(src),
-                                   OIIO::ROI(x0 - x, x1 - x, y0 - y, y1 - y, 0, 1, 0, 4))) {
-        throw Error(ErrorKind::Runtime, "blit: " + to.geterror());
+    // Source (0, 0) lands on (x, y): row by row, the part of each row that lies inside dst.
+    const auto bytes = static_cast<std::size_t>(x1 - x0) * 4;
+    for (int row = y0; row < y1; ++row) {
+        std::memcpy(dst.pixel(x0, row), src.pixel(x0 - x, row - y), bytes);
     }
 }
 
@@ -91,9 +101,9 @@ ImageRGBA8 crop(const ImageRGBA8& image, int x, int y, int w, int h) {
                                             std::to_string(y) + " is outside the image");
     }
     ImageRGBA8 out(w, h);
-    if (!wrap(image).get_pixels(OIIO::ROI(x, x + w, y, y + h, 0, 1, 0, 4), OIIO::TypeDesc::UINT8,
-                                out.pixels.data())) {
-        throw Error(ErrorKind::Runtime, "crop failed");
+    const auto bytes = static_cast<std::size_t>(w) * 4;
+    for (int row = 0; row < h; ++row) {
+        std::memcpy(out.pixel(0, row), image.pixel(x, y + row), bytes);
     }
     return out;
 }

@@ -2,16 +2,14 @@
 
 #include "concurrency/thread_pool.hpp"
 
+#include "extension.hpp"
+#include "oiio_module.hpp"
+#include "png_writer.hpp"
 #include "quadface/atomic_file.hpp"
 #include "quadface/error.hpp"
-#include "extension.hpp"
-
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -53,85 +51,6 @@ Format format_of(const fs::path& path) {
                 "' (use .png, .exr, .tif or .jpg)");
 }
 
-// EXR holds linear light; our pixels are sRGB-encoded 8-bit (what the raster pass writes).
-float srgb_to_linear(std::uint8_t v) {
-    const float c = static_cast<float>(v) / 255.0f;
-    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
-
-// PNG at the options' zlib level. At the fast levels libpng's adaptive filter choice (all five
-// filters tried on every row) costs more than the compression: no filter writes a 2048² sheet
-// 2.1-2.4x faster for 2 % more bytes ("Up": 1.7-1.9x, same size; docs/performance.md).
-void set_png_attributes(OIIO::ImageSpec& spec, const ImageWriteOptions& options) {
-    spec.attribute("png:compressionLevel", std::clamp(options.png_compression, 0, 9));
-    // 0x08 is PNG_FILTER_NONE in libpng's png.h.
-    if (options.png_compression <= 3) spec.attribute("png:filter", 0x08);
-    spec.attribute("oiio:ColorSpace", "sRGB");
-}
-
-void write_with_oiio(const fs::path& final_path, const fs::path& temp, const ImageRGBA8& image,
-                     const ImageWriteOptions& options) {
-    const Format format = format_of(final_path);
-    // OpenImageIO picks the writer from the name it is given; the temp name has no image
-    // extension, so create from the final name and open the temp file.
-    auto out = OIIO::ImageOutput::create(final_path.string());
-    if (!out) {
-        throw Error(ErrorKind::Output,
-                    final_path.string() + ": no image writer: " + OIIO::geterror());
-    }
-    const int channels = format == Format::Jpeg ? 3 : 4;
-    OIIO::ImageSpec spec(image.width, image.height, channels,
-                         format == Format::Exr ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
-    if (channels == 4) {
-        spec.alpha_channel = 3;
-    }
-    switch (format) {
-    case Format::Png:
-        set_png_attributes(spec, options);
-        break;
-    case Format::Jpeg:
-        spec.attribute("Compression", "jpeg:" + std::to_string(options.jpeg_quality));
-        spec.attribute("oiio:ColorSpace", "sRGB");
-        break;
-    case Format::Tiff:
-        // Uncompressed: 15x faster than zip at similar sizes for the renderer's frames.
-        spec.attribute("compression", "none");
-        spec.attribute("oiio:ColorSpace", "sRGB");
-        break;
-    case Format::Exr:
-        spec.attribute("compression", "zip");
-        spec.attribute("oiio:ColorSpace", "Linear");
-        break;
-    }
-    if (!out->open(temp.string(), spec)) {
-        throw Error(ErrorKind::Output, final_path.string() + ": cannot write: " + out->geterror());
-    }
-    bool ok = false;
-    const auto w = static_cast<std::size_t>(image.width);
-    const auto h = static_cast<std::size_t>(image.height);
-    if (format == Format::Exr) {
-        std::vector<float> linear(w * h * 4);
-        for (std::size_t i = 0; i < linear.size(); ++i) {
-            linear[i] = (i % 4 == 3) ? static_cast<float>(image.pixels[i]) / 255.0f
-                                     : srgb_to_linear(image.pixels[i]);
-        }
-        ok = out->write_image(OIIO::TypeDesc::FLOAT, linear.data());
-    } else if (channels == 3) {
-        std::vector<std::uint8_t> rgb(w * h * 3);
-        for (std::size_t p = 0; p < w * h; ++p) {
-            std::copy_n(image.pixels.data() + p * 4, 3, rgb.data() + p * 3);
-        }
-        ok = out->write_image(OIIO::TypeDesc::UINT8, rgb.data());
-    } else {
-        ok = out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data());
-    }
-    const std::string write_error = ok ? std::string() : out->geterror();
-    if (!out->close() || !ok) {
-        throw Error(ErrorKind::Output, final_path.string() + ": write failed: " +
-                                           (ok ? out->geterror() : write_error));
-    }
-}
-
 } // namespace
 
 void check_image_extension(const fs::path& path) { (void)format_of(path); }
@@ -145,8 +64,17 @@ void write_image(const fs::path& path, const ImageRGBA8& image, const ImageWrite
                     std::to_string(image.height) + " with " + std::to_string(image.pixels.size()) +
                     " bytes; expected width*height*4 > 0");
     }
-    write_atomically_via(path,
-                         [&](const fs::path& temp) { write_with_oiio(path, temp, image, options); });
+    if (format_of(path) == Format::Png) {
+        write_file_atomically(path, detail::png_bytes(image, options));
+        return;
+    }
+    const detail::OiioApi& oiio = detail::oiio();
+    write_atomically_via(path, [&](const fs::path& temp) {
+        const std::string error = oiio.write_image(path.string(), temp.string(), image, options);
+        if (!error.empty()) {
+            throw Error(ErrorKind::Output, error);
+        }
+    });
 }
 
 std::string encode_png(const ImageRGBA8& image, const ImageWriteOptions& options) {
@@ -155,44 +83,22 @@ std::string encode_png(const ImageRGBA8& image, const ImageWriteOptions& options
     if (image.width <= 0 || image.height <= 0 || image.pixels.size() != expected) {
         throw Error(ErrorKind::Runtime, "encode_png: inconsistent image");
     }
-    std::vector<unsigned char> bytes;
-    OIIO::Filesystem::IOVecOutput proxy(bytes);
-    auto out = OIIO::ImageOutput::create("frame.png");
-    if (!out) {
-        throw Error(ErrorKind::Runtime, "OpenImageIO has no PNG writer");
-    }
-    OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
-    spec.alpha_channel = 3;
-    set_png_attributes(spec, options);
-    if (!out->set_ioproxy(&proxy) || !out->open("frame.png", spec) ||
-        !out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) || !out->close()) {
-        throw Error(ErrorKind::Runtime, "PNG encoding failed: " + out->geterror());
-    }
-    return std::string(bytes.begin(), bytes.end());
+    return detail::png_bytes(image, options);
 }
 
 ImageRGBA8 read_image(const fs::path& path) {
-    auto in = OIIO::ImageInput::open(path.string());
-    if (!in) {
-        throw_input(path.string() + ": cannot read image: " + OIIO::geterror());
-    }
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels < 1) {
+    ImageRGBA8 image;
+    const detail::ReadResult read = detail::oiio().read_image(path.string(), 1, UINT64_MAX, image);
+    switch (read.status) {
+    case detail::ReadStatus::Ok:
+        return image;
+    case detail::ReadStatus::Rejected:
         throw_input(path.string() + ": image has no pixels");
+    case detail::ReadStatus::CannotOpen:
+    case detail::ReadStatus::CannotDecode:
+        break;
     }
-    ImageRGBA8 image(spec.width, spec.height, {0, 0, 0, 255});
-    const int channels = std::min(spec.nchannels, 4);
-    // Read straight into the RGBA layout; channels the file lacks keep their fill (alpha 255).
-    const auto stride = static_cast<OIIO::stride_t>(4);
-    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, image.pixels.data(), stride)) {
-        throw_input(path.string() + ": cannot read image: " + in->geterror());
-    }
-    if (channels < 3) {
-        for (std::size_t i = 0; i < image.pixels.size(); i += 4) {
-            image.pixels[i + 1] = image.pixels[i + 2] = image.pixels[i];
-        }
-    }
-    return image;
+    throw_input(path.string() + ": cannot read image: " + read.message);
 }
 
 struct ImageWritePool::State {

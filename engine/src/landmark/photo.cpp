@@ -4,9 +4,7 @@
 
 #include "quadface/error.hpp"
 
-#include <OpenImageIO/imageio.h>
-
-#include <algorithm>
+#include "io/oiio_module.hpp"
 
 namespace quadface {
 
@@ -16,33 +14,26 @@ ImageRGBA8 read_photo(const std::filesystem::path& path, std::uint64_t max_pixel
     if (!std::filesystem::is_regular_file(path, ec)) {
         throw_input(name + ": no such file");
     }
-    auto in = OIIO::ImageInput::open(name);
-    if (!in) {
-        OIIO::geterror(); // clear OIIO's message: "not an image" says what the user needs
+    ImageRGBA8 image;
+    const detail::ReadResult read = detail::oiio().read_image(name, 16, max_pixels, image);
+    switch (read.status) {
+    case detail::ReadStatus::Ok:
+        break;
+    case detail::ReadStatus::CannotOpen:
+        // OpenImageIO's own message is dropped: "not an image" says what the user needs.
         throw_input(name + ": not an image OpenImageIO can read");
-    }
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width < 16 || spec.height < 16 || spec.nchannels < 1) {
-        throw_input(name + ": image is " + std::to_string(spec.width) + "x" +
-                    std::to_string(spec.height) + " pixels, too small to hold a face");
-    }
-    const auto pixels =
-        static_cast<std::uint64_t>(spec.width) * static_cast<std::uint64_t>(spec.height);
-    if (pixels > max_pixels) {
-        throw_input(name + ": image is " + std::to_string(spec.width) + "x" +
-                    std::to_string(spec.height) + " pixels, over the " +
-                    std::to_string(max_pixels / 1'000'000) + " Mpx a photo may have");
-    }
-    ImageRGBA8 image(spec.width, spec.height, {0, 0, 0, 255});
-    const int channels = std::min(spec.nchannels, 4);
-    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, image.pixels.data(),
-                        static_cast<OIIO::stride_t>(4))) {
-        throw_input(name + ": cannot decode the image: " + in->geterror());
-    }
-    if (channels < 3) {
-        for (std::size_t i = 0; i < image.pixels.size(); i += 4) {
-            image.pixels[i + 1] = image.pixels[i + 2] = image.pixels[i];
+    case detail::ReadStatus::Rejected:
+        if (read.width < 16 || read.height < 16 ||
+            static_cast<std::uint64_t>(read.width) * static_cast<std::uint64_t>(read.height) <=
+                max_pixels) { // a header without channels says the same
+            throw_input(name + ": image is " + std::to_string(read.width) + "x" +
+                        std::to_string(read.height) + " pixels, too small to hold a face");
         }
+        throw_input(name + ": image is " + std::to_string(read.width) + "x" +
+                    std::to_string(read.height) + " pixels, over the " +
+                    std::to_string(max_pixels / 1'000'000) + " Mpx a photo may have");
+    case detail::ReadStatus::CannotDecode:
+        throw_input(name + ": cannot decode the image: " + read.message);
     }
     return image;
 }
