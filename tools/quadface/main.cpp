@@ -7,6 +7,7 @@
 #include "quadface/interrupt.hpp"
 
 #include <cstdio>
+#include <malloc.h>
 #include <exception>
 #include <iostream>
 #include <new>
@@ -60,9 +61,21 @@ std::string one_line(std::string_view message) {
     return out;
 }
 
+/// Keeps freed memory in the process for the next frame instead of handing it back. lavapipe and
+/// the renderer allocate and free buffers of 0.1-30 MB every frame and band; under glibc's default
+/// policy (such blocks mapped and unmapped, the heap trimmed at 128 KiB free) every one of their
+/// pages faults in again: `crowd --count 256 --tile 128` took 106k page faults and 0.56 s of
+/// system time, with these settings 71k and 0.39 s, for 4 % more peak memory (docs/performance.md
+/// "Start-up and page faults").
+void keep_freed_memory() {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
+    keep_freed_memory();
     std::ios::sync_with_stdio(true);
     if (argc < 2) {
         print_overview();
