@@ -129,8 +129,12 @@ TEST(RenderCli, RunsAJobFile) {
                        << "\",\n  \"rows\": [\"neutral\", \"smile\"],\n  \"t\": [1.0],\n"
                           "  \"tile\": 64,\n  \"head\": \""
                        << head << "\",\n  \"quiet\": true\n}\n";
-    const Result r = run(job.string());
+    // LD_DEBUG=files: the dynamic loader names every library the process opens. Issue 16: a
+    // sheet (PNG, labels) must not load OpenImageIO, whose ~240 libraries cost ~0.35 s a start.
+    const Result r = quadface::cli_test::run_quadface("render " + job.string(), "LD_DEBUG=files");
     ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_EQ(r.out.find("libOpenImageIO"), std::string::npos) << "the sheet loaded OpenImageIO";
+    EXPECT_NE(r.out.find("file=libvulkan"), std::string::npos) << "LD_DEBUG names no library";
     // The job's options hold: two rows of one 64-pixel column, composed with labels and padding.
     const qf::ImageRGBA8 composed = qf::read_image(sheet);
     EXPECT_GT(composed.height, 2 * 64);

@@ -2,10 +2,10 @@
 // OpenImageIO as a module loaded on first use (engine/oiio/oiio_module.cpp, libquadface_oiio.so).
 // Linked into the process, libOpenImageIO pulls in ~240 shared libraries (FFmpeg, GDAL, OpenCV,
 // OpenVDB, GStreamer, ...) whose loading and relocation cost every process ~0.35 s of CPU before
-// main() (docs/performance.md "Start-up"); the commands that only render and write PNG
-// (crowd, render, play, turntable, dataset, serve, most tests) never need it. PNG is written
-// through libpng directly (png_writer.hpp); reading images, the other formats and text go through
-// this module.
+// main() (docs/performance.md, "Start-up and page faults"); the commands that render and write
+// PNG (crowd, sheet, render, play, turntable, dataset, serve) never need it. PNG is written
+// through libpng (png_writer.hpp) and labels through FreeType (text_raster.hpp) directly; reading
+// images, EXR, TIFF and JPEG, and fonts given by name go through this module.
 //
 // The module and the engine are built together by the same compiler, so the table passes C++
 // types; no exception crosses it: a function reports failure as a non-empty message.
