@@ -55,6 +55,32 @@ TEST(ImageIo, PngRoundTripIsExact) {
     fs::remove_all(dir);
 }
 
+// Pixels are held premultiplied by alpha (OpenImageIO's convention, which read_image keeps); a PNG
+// stores straight alpha, so the writer divides alpha out and the reader multiplies it back. A
+// translucent pixel (the head overlay's text shadows) must come back as it was, not darkened.
+TEST(ImageIo, TranslucentPngReadsBackAsWritten) {
+    const auto dir = fresh_dir("png_alpha");
+    ImageRGBA8 image(5, 2);
+    const std::uint8_t alphas[5] = {255, 200, 118, 30, 0};
+    for (int x = 0; x < 5; ++x) {
+        const std::uint8_t a = alphas[x];
+        for (int y = 0; y < 2; ++y) {
+            std::uint8_t* p = image.pixel(x, y);
+            p[0] = a;
+            p[1] = static_cast<std::uint8_t>(a / 2);
+            p[2] = static_cast<std::uint8_t>(a / 7);
+            p[3] = a;
+        }
+    }
+    quadface::write_image(dir / "t.png", image);
+    const ImageRGBA8 back = quadface::read_image(dir / "t.png");
+    ASSERT_EQ(back.pixels.size(), image.pixels.size());
+    for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+        EXPECT_NEAR(back.pixels[i], image.pixels[i], 2) << "byte " << i;
+    }
+    fs::remove_all(dir);
+}
+
 TEST(ImageIo, OtherFormatsByExtension) {
     const auto dir = fresh_dir("formats");
     const ImageRGBA8 image = gradient(16, 8);

@@ -8,6 +8,7 @@
 #include <csetjmp>
 #include <cstring>
 #include <new>
+#include <vector>
 
 namespace quadface::detail {
 namespace {
@@ -42,7 +43,33 @@ void sink_warning(png_structp, png_const_charp) {}
 
 // Everything libpng may longjmp out of: plain data only, so that nothing with a destructor is
 // skipped.
-void write_png_rows(png_structp png, png_infop info, const ImageRGBA8& image, int level) {
+bool translucent(const std::uint8_t* row, std::size_t bytes) {
+    for (std::size_t i = 3; i < bytes; i += 4) {
+        if (row[i] != 255) {
+            return true;
+        }
+    }
+    return false;
+}
+
+// OpenImageIO holds colour premultiplied by alpha and its PNG writer divides it out (PNG's alpha is
+// unassociated), as f * 255 / alpha in integers; its reader multiplies it back. Rows with
+// translucent pixels (text shadows on the head overlay) are written the same way, so that files
+// and read_image round trips stay as they were.
+const std::uint8_t* unassociated(const std::uint8_t* row, std::size_t bytes, std::uint8_t* out) {
+    for (std::size_t i = 0; i < bytes; i += 4) {
+        const unsigned a = row[i + 3];
+        for (std::size_t c = 0; c < 3; ++c) {
+            out[i + c] = a == 0 ? row[i + c]
+                                : static_cast<std::uint8_t>(std::min(255u, row[i + c] * 255u / a));
+        }
+        out[i + 3] = row[i + 3];
+    }
+    return out;
+}
+
+void write_png_rows(png_structp png, png_infop info, const ImageRGBA8& image, int level,
+                    std::uint8_t* scratch) {
     png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
                  static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
@@ -66,16 +93,18 @@ void write_png_rows(png_structp png, png_infop info, const ImageRGBA8& image, in
     png_write_info(png, info);
     const std::size_t stride = static_cast<std::size_t>(image.width) * 4;
     for (int y = 0; y < image.height; ++y) {
-        png_write_row(png, image.pixels.data() + static_cast<std::size_t>(y) * stride);
+        const std::uint8_t* row = image.pixels.data() + static_cast<std::size_t>(y) * stride;
+        png_write_row(png, translucent(row, stride) ? unassociated(row, stride, scratch) : row);
     }
     png_write_end(png, info);
 }
 
-bool encode_png_guarded(png_structp png, png_infop info, const ImageRGBA8& image, int level) {
+bool encode_png_guarded(png_structp png, png_infop info, const ImageRGBA8& image, int level,
+                        std::uint8_t* scratch) {
     if (setjmp(png_jmpbuf(png))) {
         return false;
     }
-    write_png_rows(png, info, image, level);
+    write_png_rows(png, info, image, level, scratch);
     return true;
 }
 
@@ -95,7 +124,9 @@ std::string png_bytes(const ImageRGBA8& image, const ImageWriteOptions& options)
         throw Error(ErrorKind::Runtime, "PNG encoding failed: libpng could not start");
     }
     png_set_write_fn(png, &sink, sink_append, sink_flush);
-    const bool ok = encode_png_guarded(png, info, image, std::clamp(options.png_compression, 0, 9));
+    std::vector<std::uint8_t> scratch(static_cast<std::size_t>(image.width) * 4);
+    const bool ok = encode_png_guarded(png, info, image, std::clamp(options.png_compression, 0, 9),
+                                       scratch.data());
     png_destroy_write_struct(&png, &info);
     if (sink.out_of_memory) {
         throw std::bad_alloc();
