@@ -231,16 +231,20 @@ void lips(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
         const std::array<FdpId, 5> outer_knots =
             upper ? std::array{id(8, 4), id(8, 6), id(8, 1), id(8, 5), id(8, 3)}
                   : std::array{id(8, 4), id(8, 8), id(8, 2), id(8, 7), id(8, 3)};
-        const std::vector<LineFap> inner_faps{
-            {7, {1, 0, 0, 0, 0}},           {13, {1, 0, 0, 0, 0}},
-            {upper ? 9 : 11, {0, 1, 0, 0, 0}}, {upper ? 4 : 5, {0, 0, 1, 0, 0}},
-            {upper ? 8 : 10, {0, 0, 0, 1, 0}}, {6, {0, 0, 0, 0, 1}},
-            {12, {0, 0, 0, 0, 1}}};
-        const std::vector<LineFap> outer_faps{
-            {54, {1, 0, 0, 0, 0}},            {60, {1, 0, 0, 0, 0}},
-            {upper ? 56 : 58, {0, 1, 0, 0, 0}}, {upper ? 51 : 52, {0, 0, 1, 0, 0}},
-            {upper ? 55 : 57, {0, 0, 0, 1, 0}}, {53, {0, 0, 0, 0, 1}},
-            {59, {0, 0, 0, 0, 1}}};
+        std::vector<LineFap> inner_faps{{7, {1, 0, 0, 0, 0}},
+                                        {13, {1, 0, 0, 0, 0}},
+                                        {upper ? 9 : 11, {0, 1, 0, 0, 0}},
+                                        {upper ? 4 : 5, {0, 0, 1, 0, 0}},
+                                        {upper ? 8 : 10, {0, 0, 0, 1, 0}},
+                                        {6, {0, 0, 0, 0, 1}},
+                                        {12, {0, 0, 0, 0, 1}}};
+        std::vector<LineFap> outer_faps{{54, {1, 0, 0, 0, 0}},
+                                        {60, {1, 0, 0, 0, 0}},
+                                        {upper ? 56 : 58, {0, 1, 0, 0, 0}},
+                                        {upper ? 51 : 52, {0, 0, 1, 0, 0}},
+                                        {upper ? 55 : 57, {0, 0, 0, 1, 0}},
+                                        {53, {0, 0, 0, 0, 1}},
+                                        {59, {0, 0, 0, 0, 1}}};
         const Line inner = h.trace(inner_knots, allowed);
         const Line outer = h.trace(outer_knots, allowed);
         // Lower: the chin has FAP 18 of its own.
@@ -271,6 +275,23 @@ void lips(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
             inner_x[k] = h.face(h.vertex(inner_knots[k])).x;
             outer_x[k] = h.face(h.vertex(outer_knots[k])).x;
         }
+        // A corner's stretch (6/7, 53/54) moves the whole half lip sideways, in proportion to
+        // x from the midline, so a narrowing mouth compresses the red evenly from the corner to
+        // the middle. Held at the mid-lip point (2.6/2.7), 6 = -250 squeezed the quarter lip
+        // between it and the corner to 0.26 (MakeHuman) and 0.19 (ICT) and folded it. No FAP
+        // moves 2.6/2.7 sideways, so every FDP the standard places stays exact.
+        auto spread = [](std::vector<LineFap>& faps, const std::array<double, 5>& x, int right,
+                         int left) {
+            for (LineFap& lf : faps) {
+                if (lf.fap == right) {
+                    lf.coef[1] = std::clamp((x[1] - x[2]) / (x[0] - x[2]), 0.0, 1.0);
+                } else if (lf.fap == left) {
+                    lf.coef[3] = std::clamp((x[3] - x[2]) / (x[4] - x[2]), 0.0, 1.0);
+                }
+            }
+        };
+        spread(inner_faps, inner_x, 7, 6);
+        spread(outer_faps, outer_x, 54, 53);
         // Into the mouth the lining behind the red moves with the lip: on ICT it runs back almost
         // parallel to the lip's motion, and a fade over 0.25 ES0 there folded it at 250 MNS.
         const double r_in = 0.6 * c.es0;
