@@ -275,23 +275,6 @@ void lips(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
             inner_x[k] = h.face(h.vertex(inner_knots[k])).x;
             outer_x[k] = h.face(h.vertex(outer_knots[k])).x;
         }
-        // A corner's stretch (6/7, 53/54) moves the whole half lip sideways, in proportion to
-        // x from the midline, so a narrowing mouth compresses the red evenly from the corner to
-        // the middle. Held at the mid-lip point (2.6/2.7), 6 = -250 squeezed the quarter lip
-        // between it and the corner to 0.26 (MakeHuman) and 0.19 (ICT) and folded it. No FAP
-        // moves 2.6/2.7 sideways, so every FDP the standard places stays exact.
-        auto spread = [](std::vector<LineFap>& faps, const std::array<double, 5>& x, int right,
-                         int left) {
-            for (LineFap& lf : faps) {
-                if (lf.fap == right) {
-                    lf.coef[1] = std::clamp((x[1] - x[2]) / (x[0] - x[2]), 0.0, 1.0);
-                } else if (lf.fap == left) {
-                    lf.coef[3] = std::clamp((x[3] - x[2]) / (x[4] - x[2]), 0.0, 1.0);
-                }
-            }
-        };
-        spread(inner_faps, inner_x, 7, 6);
-        spread(outer_faps, outer_x, 54, 53);
         // Into the mouth the lining behind the red moves with the lip: on ICT it runs back almost
         // parallel to the lip's motion, and a fade over 0.25 ES0 there folded it at 250 MNS.
         const double r_in = 0.6 * c.es0;
@@ -330,17 +313,33 @@ void lips(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
             for (std::size_t k = 0; k < knot_x.size(); ++k) {
                 knot_x[k] = inner_x[k] + b * (outer_x[k] - inner_x[k]);
             }
+            // A corner's stretch (6/7, 53/54) moves the whole half lip sideways in proportion to
+            // x from the midline (2.2 / 8.1), so the red widens or narrows evenly from the
+            // corner to the middle: 500 MW doubles the mouth's width, 2x on every edge. Held at
+            // the mid-lip point (2.6/2.7), as the other FAPs of the lip are, 6 = -250 crushed the
+            // quarter lip between it and the corner to 0.26 (MakeHuman) and 0.19 (ICT) and folded
+            // it, and 6 = 500 stretched it 3.1x / 3.4x. No FAP moves 2.6/2.7 sideways, so every
+            // displacement the standard gives an FDP stays exact.
+            auto weight_of = [&](const LineFap& lf) {
+                if (lf.fap == 6 || lf.fap == 7 || lf.fap == 53 || lf.fap == 54) {
+                    const double corner = knot_x[lf.fap == 6 || lf.fap == 53 ? 4 : 0];
+                    return corner != knot_x[2]
+                               ? std::clamp((x - knot_x[2]) / (corner - knot_x[2]), 0.0, 1.0)
+                               : 0.0;
+                }
+                return profile_at(knot_x, lf.coef, x);
+            };
             if (has_i && b < 1.0) {
                 const double off = t <= 0.0 ? fall(fi.d[v] / r_in) : 1.0;
                 for (const LineFap& lf : inner_faps) {
-                    acc.add(v, lf.fap, share * (1.0 - b) * off * profile_at(knot_x, lf.coef, x));
+                    acc.add(v, lf.fap, share * (1.0 - b) * off * weight_of(lf));
                 }
             }
             if (has_o && b > 0.0) {
                 const double s = outer.arc[fo.nearest[v]];
                 const double off = t >= 1.0 ? fall(fo.d[v] / r_out_at(s)) : 1.0;
                 for (const LineFap& lf : outer_faps) {
-                    acc.add(v, lf.fap, share * b * off * profile_at(knot_x, lf.coef, x));
+                    acc.add(v, lf.fap, share * b * off * weight_of(lf));
                 }
             }
         }
