@@ -21,8 +21,10 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 
 namespace {
@@ -599,6 +601,73 @@ TEST(FapGates, ABrowSqueezeMovesTheWholeBrowSideways) {
             for (std::uint8_t i : {std::uint8_t(inner + 2), std::uint8_t(inner + 4)}) {
                 EXPECT_GT(towards_midline(FdpId{4, i}), 0.9 * at_inner) << "4." << int(i);
             }
+        }
+    }
+}
+
+// SCRATCH probe (not committed): FAP_PROBE="fap=value,fap=value;head" prints worst edges.
+TEST(FapGates, DISABLED_ScratchProbe) {
+    const char* spec = std::getenv("FAP_PROBE");
+    if (!spec)
+        return;
+    std::string s = spec;
+    const std::string head = s.substr(s.find(';') + 1);
+    s = s.substr(0, s.find(';'));
+    const HeadAsset* h = head == "ict" ? test::ict_head() : &test::makehuman_head();
+    FapFrame frame;
+    std::size_t pos = 0;
+    while (pos < s.size()) {
+        const auto comma = s.find(',', pos);
+        const std::string item =
+            s.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+        frame.set(std::stoi(item.substr(0, item.find('='))),
+                  std::stod(item.substr(item.find('=') + 1)));
+        if (comma == std::string::npos)
+            break;
+        pos = comma + 1;
+    }
+    const auto& p = probe(*h);
+    const auto d = p.deform(frame);
+    const auto q = p.measure(frame, d);
+    std::printf("%s\n", describe(q).c_str());
+    struct E {
+        double r;
+        std::uint32_t a, b;
+    };
+    std::vector<E> es;
+    const auto& idx = h->mesh.indices;
+    std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
+    for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
+        for (int e = 0; e < 3; ++e) {
+            std::uint32_t a = idx[t + e], b = idx[t + (e + 1) % 3];
+            if (a > b)
+                std::swap(a, b);
+            if (h->mesh.parts[a] != Part::Skin || h->mesh.parts[b] != Part::Skin ||
+                !is_face_vertex(h->regions[a]) || !is_face_vertex(h->regions[b]) ||
+                !seen.insert({a, b}).second)
+                continue;
+            const double l0 = glm::distance(h->mesh.positions[a], h->mesh.positions[b]);
+            const glm::vec3 pa(d[a * 4], d[a * 4 + 1], d[a * 4 + 2]),
+                pb(d[b * 4], d[b * 4 + 1], d[b * 4 + 2]);
+            if (l0 > 0)
+                es.push_back({glm::distance(pa, pb) / l0, a, b});
+        }
+    }
+    std::sort(es.begin(), es.end(), [](const E& x, const E& y) {
+        return std::abs(std::log(x.r)) > std::abs(std::log(y.r));
+    });
+    for (std::size_t i = 0; i < std::min<std::size_t>(es.size(), 6); ++i) {
+        std::printf("edge %.2f\n", es[i].r);
+        for (std::uint32_t v : {es[i].a, es[i].b}) {
+            const glm::dvec3 f = h->frame.to_face(glm::dvec3(h->mesh.positions[v]));
+            const glm::dvec3 g = h->frame.to_face(glm::dvec3(d[v * 4], d[v * 4 + 1], d[v * 4 + 2]));
+            std::printf("  v%u face (%.3f %.3f %.3f) -> d (%.3f %.3f %.3f) faps:", v, f.x, f.y, f.z,
+                        g.x - f.x, g.y - f.y, g.z - f.z);
+            for (std::size_t k = 0; k < max_faps_per_vertex; ++k)
+                if (h->influences[v].fap[k] != no_fap)
+                    std::printf(" %d:%.2f", h->influences[v].fap[k] + 1,
+                                h->influences[v].weight[k]);
+            std::printf("\n");
         }
     }
 }

@@ -24,7 +24,18 @@ double fall(double t) {
     if (t >= 1.0) {
         return 0.0;
     }
-    return 0.5 * (1.0 + std::cos(3.141592653589793 * t));
+    // A C1 ramp whose slope rises linearly over the first quarter, holds, and falls over the
+    // last: its steepest slope is 4/3 over the fade's length, against pi/2 for a raised cosine,
+    // and a field that moves a vertex m over a fade r crushes or stretches its steepest edge by
+    // that slope times m / r.
+    constexpr double a = 0.25, v = 1.0 / (1.0 - a);
+    if (t < a) {
+        return 1.0 - v * t * t / (2.0 * a);
+    }
+    if (t > 1.0 - a) {
+        return v * (1.0 - t) * (1.0 - t) / (2.0 * a);
+    }
+    return 1.0 - v * (0.5 * a + (t - a));
 }
 double smooth(double t) {
     t = std::clamp(t, 0.0, 1.0);
