@@ -268,7 +268,7 @@ void lips(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
         // stretched by 500 MW tore the cheek (3.8x) over 0.35. The upper lip's fade reaches into
         // the nose base, which a raised upper lip lifts (levator labii).
         const double r_mid =
-            upper ? std::max(0.30 * c.es0, 1.2 * h.fdp_distance(id(8, 1), id(9, 15)))
+            upper ? std::max(0.36 * c.es0, 1.2 * h.fdp_distance(id(8, 1), id(9, 15)))
                   : 0.55 * c.es0;
         const double r_corner = 0.6 * c.es0;
         auto r_out_at = [&](double s) {
