@@ -172,9 +172,14 @@ void brows(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
         // forehead maps move it under fear and surprise; over 0.8 the brow sweep holds as before
         // (one case fewer fails) and fear on ICT is 5 points nearer the FDT path.
         const double above = 0.8 * c.es0;
+        // Below the brow the fade ends at the height of the upper lid's top (3.1/3.2), so the
+        // skin between brow and lid follows the brow as the FDT's brow maps carry it: over 0.9
+        // of that height every expression was 0.4-1.2 points further off the FDT path (mean
+        // 52.8 %, now 52.1 %). Further down (1.15) the brow moves the lid margin itself and a
+        // blink with the brows folds MakeHuman's lid corner.
         const FdpId lid = left ? id(3, 1) : id(3, 2);
         const double below =
-            0.9 * (h.face(h.vertex(knots[1])).y - h.face(h.vertex(lid)).y) * c.head.frame.scale;
+            1.0 * (h.face(h.vertex(knots[1])).y - h.face(h.vertex(lid)).y) * c.head.frame.scale;
         const LineField f = line_field(h, line, allowed, std::max(above, below));
         // The field ends at the lower lid's skin near the eye (brow_allowed). Where a raised
         // brow's skin meets it, beside the outer corner, the weight must already be 0 there:
