@@ -244,13 +244,15 @@ void lids(const Helper& h, const FeatureSides& sides, Accumulator& acc,
             // over 1.4 × the same blink stretches it at most 2.19 / 2.30 (xface_blink.fap) and
             // the lids still meet.
             const double flat = (m == 0 ? 0.45 : 0.3) * (m == 0 ? upper_fold : lower_fold);
-            // The lower lid fades over 2.5 x its fold distance: over 0.9 x a lower lid opened by
+            // The lower lid fades over 3.0 x its fold distance: over 0.9 x a lower lid opened by
             // 512 (21 = -512) crushed the skin below it to 0.25 and folded 12 triangles on
             // MakeHuman, and closed by 512 stretched it 2.58x on ICT; over 1.8 x, opened by 1024
             // it folded 14 (MakeHuman) and 4 (ICT) triangles near 3.9/3.10, and the skin under a
             // lifted lid stayed where the FDT's lower lid maps lift it with the cheek (smile 0.5-1
-            // point further off the FDT path). Over 3.5 x the agreement gains 0.3 more.
-            const double fade = (m == 0 ? 1.4 : 2.5) * (m == 0 ? upper_fold : lower_fold);
+            // point further off the FDT path). Since fall() is a ramp rather than a raised
+            // cosine, over 2.5 x the lid opened by 1024 crushed an edge below it to 0.25 on
+            // MakeHuman; over 3.0 x none is past the limit, and the agreement gains 0.1.
+            const double fade = (m == 0 ? 1.4 : 3.0) * (m == 0 ? upper_fold : lower_fold);
             const LineField f = line_field(h, own.line, allowed[m], flat + fade);
             const int fap = m == 0 ? (left ? 19 : 20) : (left ? 21 : 22);
             if (m == 1) {
