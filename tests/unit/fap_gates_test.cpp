@@ -21,10 +21,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <memory>
-#include <set>
 #include <string>
 
 namespace {
@@ -134,7 +132,10 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
     }
 }
 
-// 151 of its cases fail (session 11: the lower lids opened by 1024 pass with their wider fade,
+// 141 of its cases fail (session 12: MakeHuman 70, ICT 71; the corner stretches 6/7/53/54 at
+// 500 on ICT and 4/51 at -500 pass since the stretch goes linearly from the midline to the
+// corner, fall() is a ramp and the upper lip's fade is 0.36 ES0; 151 in session 11: the lower
+// lids opened by 1024 pass with their wider fade,
 // open_jaw 1080 fails on both heads with the jaw's glide; 155 in session 10: raise_nose below;
 // 154 in session 9, after the lid unfolding and the lip blend; 162 in session 8:
 // MakeHuman 77, ICT 85; 251 in session 7, before the lip
@@ -142,9 +143,9 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
 // Causes, found by printing the flipped triangles and the worst edges with their vertices' weights
 // (session 7 and 8):
 // - the corner FAPs 6/7/53/54 move a corner 0.35-0.38 ES0 at 500 MW: at -500 both corners meet
-//   half way to the midline (the lips between must fold), at 500 the cheek beyond tears (3.8x
-//   over a 0.35 ES0 fade; 0.6 now); 12/13/59/60 on ICT at ±500. The upper lip at 4/51 = -500 (up
-//   0.135 ES0) crushes the skin under the nose; ICT's 8/9/55/56 at 500.
+//   near the midline (the lips between must fold: 500 MW is nearly half the mouth's width); at
+//   -250 one triangle still flips at each corner, at 500 MakeHuman's lip edges reach 2.50x (a
+//   uniform stretch from the midline doubles them); 12/13/59/60 on ICT at ±500.
 // - brows 31-38 at -500 / 500 ENS (0.40 ES0 of motion: the brow passes the lid margin at -500):
 //   crushed or flipped skin below the brow, into the orbit. The squeezes 37/38 at ±250 ES move
 //   each inner brow 0.24 ES0: past the midline inwards, a 3x stretch of the glabella outwards.
@@ -383,11 +384,13 @@ TEST(FapGates, TheTongueFollowsItsFapsOnAHeadWithATongue) {
     EXPECT_LT(moved(body, tip).y, 0.5 * most);
 }
 
-// 18 of its 24 cases fail (sessions 9-11; 19 in session 8: MakeHuman 7, ICT 12; 22 in session 7):
-// shape 3 pulls the corners in by 500 MW (0.38 ES0 each, the mouth's half width: 156-720 flipped
-// triangles at the corners), the others stretch the mouth corners' skin 2.5-3.5x where the jaw's
-// lip-split band (0.2 ES0) and the corner FAPs' fields meet, and shape 2 crushes the skin under the
-// nose.
+// 14 of its 24 cases fail (session 12: MakeHuman 5, ICT 9; 18 in sessions 9-11; 19 in session 8;
+// 22 in session 7). Shape 2 (the upper lip up by 500) passes at jaw 0 on both heads and at 540
+// on MakeHuman since the upper lip's fade is 0.36 ES0, ICT's shape 1 at jaw 0 with the corners'
+// linear stretch. What fails: shape 3 pulls the corners in by 500 MW (0.38 ES0 each, the
+// mouth's half width: 116-754 flipped triangles at the corners), the others stretch the mouth
+// corners' skin 2.5-3.5x where the jaw's lip-split band (0.2 ES0) and the corner FAPs' fields
+// meet.
 TEST(FapGates, DISABLED_SpeechFramesOfJawAndLips) {
     for (const HeadAsset* h : test::both_heads()) {
         SCOPED_TRACE(h->name);
@@ -417,7 +420,8 @@ TEST(FapGates, DISABLED_SpeechFramesOfJawAndLips) {
     }
 }
 
-// 17 of its 36 cases fail (session 10; 19 in sessions 8-9, 22 in session 7), mostly at t = 1.5:
+// 16 of its 36 cases fail (session 12: MakeHuman 7, ICT 9; 17 in sessions 10-11, 19 in sessions
+// 8-9, 22 in session 7), mostly at t = 1.5:
 // disgust's upper-lip raise (flips under the nose, 9.15), smile's corner pull with the cheek
 // (5.1/5.2), surprise's jaw at the corners (2.4/2.5), anger at 1.5 (4.1/4.2 and the lids), and
 // stretches of 2.5-3.4x. Anger and sad at t = 1 no longer fold the brows (the gate above).
@@ -437,7 +441,8 @@ TEST(FapGates, DISABLED_TheSixExpressionsThroughFaps) {
     }
 }
 
-// All 12 fail (session 11: 39-68 %, mean 53.7 %, in docs/fdt.md; what limits it is written there).
+// All 12 fail (session 12: 36-67 %, mean 52.0 %; session 11: 39-68 %, mean 53.7 %; in
+// docs/fdt.md, with what limits it).
 // Deliver 8's measure for one expression at t = 1 on one head: the per-vertex RMS distance
 // between the FDT render's mesh and the FDT -> FAP -> FAP-deformation mesh over face vertices, as
 // a share of the FDT displacement's RMS. `print` adds where the difference lies: the share of the
@@ -601,73 +606,6 @@ TEST(FapGates, ABrowSqueezeMovesTheWholeBrowSideways) {
             for (std::uint8_t i : {std::uint8_t(inner + 2), std::uint8_t(inner + 4)}) {
                 EXPECT_GT(towards_midline(FdpId{4, i}), 0.9 * at_inner) << "4." << int(i);
             }
-        }
-    }
-}
-
-// SCRATCH probe (not committed): FAP_PROBE="fap=value,fap=value;head" prints worst edges.
-TEST(FapGates, DISABLED_ScratchProbe) {
-    const char* spec = std::getenv("FAP_PROBE");
-    if (!spec)
-        return;
-    std::string s = spec;
-    const std::string head = s.substr(s.find(';') + 1);
-    s = s.substr(0, s.find(';'));
-    const HeadAsset* h = head == "ict" ? test::ict_head() : &test::makehuman_head();
-    FapFrame frame;
-    std::size_t pos = 0;
-    while (pos < s.size()) {
-        const auto comma = s.find(',', pos);
-        const std::string item =
-            s.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-        frame.set(std::stoi(item.substr(0, item.find('='))),
-                  std::stod(item.substr(item.find('=') + 1)));
-        if (comma == std::string::npos)
-            break;
-        pos = comma + 1;
-    }
-    const auto& p = probe(*h);
-    const auto d = p.deform(frame);
-    const auto q = p.measure(frame, d);
-    std::printf("%s\n", describe(q).c_str());
-    struct E {
-        double r;
-        std::uint32_t a, b;
-    };
-    std::vector<E> es;
-    const auto& idx = h->mesh.indices;
-    std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
-    for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
-        for (int e = 0; e < 3; ++e) {
-            std::uint32_t a = idx[t + e], b = idx[t + (e + 1) % 3];
-            if (a > b)
-                std::swap(a, b);
-            if (h->mesh.parts[a] != Part::Skin || h->mesh.parts[b] != Part::Skin ||
-                !is_face_vertex(h->regions[a]) || !is_face_vertex(h->regions[b]) ||
-                !seen.insert({a, b}).second)
-                continue;
-            const double l0 = glm::distance(h->mesh.positions[a], h->mesh.positions[b]);
-            const glm::vec3 pa(d[a * 4], d[a * 4 + 1], d[a * 4 + 2]),
-                pb(d[b * 4], d[b * 4 + 1], d[b * 4 + 2]);
-            if (l0 > 0)
-                es.push_back({glm::distance(pa, pb) / l0, a, b});
-        }
-    }
-    std::sort(es.begin(), es.end(), [](const E& x, const E& y) {
-        return std::abs(std::log(x.r)) > std::abs(std::log(y.r));
-    });
-    for (std::size_t i = 0; i < std::min<std::size_t>(es.size(), 6); ++i) {
-        std::printf("edge %.2f\n", es[i].r);
-        for (std::uint32_t v : {es[i].a, es[i].b}) {
-            const glm::dvec3 f = h->frame.to_face(glm::dvec3(h->mesh.positions[v]));
-            const glm::dvec3 g = h->frame.to_face(glm::dvec3(d[v * 4], d[v * 4 + 1], d[v * 4 + 2]));
-            std::printf("  v%u face (%.3f %.3f %.3f) -> d (%.3f %.3f %.3f) faps:", v, f.x, f.y, f.z,
-                        g.x - f.x, g.y - f.y, g.z - f.z);
-            for (std::size_t k = 0; k < max_faps_per_vertex; ++k)
-                if (h->influences[v].fap[k] != no_fap)
-                    std::printf(" %d:%.2f", h->influences[v].fap[k] + 1,
-                                h->influences[v].weight[k]);
-            std::printf("\n");
         }
     }
 }
