@@ -267,14 +267,15 @@ void lips(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
         // Beyond the corners (the cheek) both lips reach as far, so the skin beside the mouth
         // moves alike above and below the split.
         // The fades are sized to the range streams use (issue 14: ±500 MNS / MW, 0.13-0.38 ES0 of
-        // motion): a raised cosine over r moved by m crushes its steepest edge to 1 - m·π/(2r).
+        // motion): a fade over r moved by m crushes its steepest edge to 1 - m·(4/3)/r (fall()).
         // Over 0.30-0.35 ES0 lowering the lower lip (5 = -500) crushed the chin to 0.30 and
-        // raising the upper one (4 = -500) crushed the skin below the nose to 0.26; a corner
-        // stretched by 500 MW tore the cheek (3.8x) over 0.35. The upper lip's fade reaches into
-        // the nose base, which a raised upper lip lifts (levator labii).
-        const double r_mid =
-            upper ? std::max(0.36 * c.es0, 1.2 * h.fdp_distance(id(8, 1), id(9, 15)))
-                  : 0.55 * c.es0;
+        // raising the upper one (4 = -500) crushed the skin below the nose to 0.26 (ICT: 0.29
+        // with the ramp over 0.30, none past the limit over 0.36); a corner stretched by 500 MW
+        // tore the cheek (3.8x) over 0.35. The upper lip's fade reaches into the nose base,
+        // which a raised upper lip lifts (levator labii).
+        const double r_mid = upper
+                                 ? std::max(0.36 * c.es0, 1.2 * h.fdp_distance(id(8, 1), id(9, 15)))
+                                 : 0.55 * c.es0;
         const double r_corner = 0.6 * c.es0;
         auto r_out_at = [&](double s) {
             const double e = std::abs(2.0 * s / outer.arc.back() - 1.0);
