@@ -16,7 +16,7 @@ namespace quadface::head_detail {
 
 namespace fap_fields_impl {
 
-// 1 at t <= 0, 0 at t >= 1, a raised cosine between (C1 at both ends).
+// 1 at t <= 0, 0 at t >= 1, a C1 ramp between: quadratic ends, linear middle.
 double fall(double t) {
     if (t <= 0.0) {
         return 1.0;
@@ -363,7 +363,7 @@ void lips(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
     }
 }
 
-// FAPs of single points: a raised cosine of geodesic distance from the point, on its own side
+// FAPs of single points: a fall() of geodesic distance from the point, on its own side
 // of the mouth, and on its own side of the face for the bilateral ones.
 struct PointFap {
     int fap;

@@ -15,7 +15,7 @@
 
 namespace quadface::head_detail::fap_fields_impl {
 
-/// 1 at t <= 0, 0 at t >= 1, a raised cosine between (C1 at both ends).
+/// 1 at t <= 0, 0 at t >= 1, a C1 ramp between (steepest slope 4/3, see fap_fields.cpp).
 double fall(double t);
 /// 0 at t <= 0, 1 at t >= 1, a smoothstep between.
 double smooth(double t);
