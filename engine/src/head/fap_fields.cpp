@@ -16,7 +16,7 @@ namespace quadface::head_detail {
 
 namespace fap_fields_impl {
 
-// 1 at t <= 0, 0 at t >= 1, a raised cosine between (C1 at both ends).
+// 1 at t <= 0, 0 at t >= 1, a C1 ramp between: quadratic ends, linear middle.
 double fall(double t) {
     if (t <= 0.0) {
         return 1.0;
@@ -24,7 +24,18 @@ double fall(double t) {
     if (t >= 1.0) {
         return 0.0;
     }
-    return 0.5 * (1.0 + std::cos(3.141592653589793 * t));
+    // A C1 ramp whose slope rises linearly over the first quarter, holds, and falls over the
+    // last: its steepest slope is 4/3 over the fade's length, against pi/2 for a raised cosine,
+    // and a field that moves a vertex m over a fade r crushes or stretches its steepest edge by
+    // that slope times m / r.
+    constexpr double a = 0.25, v = 1.0 / (1.0 - a);
+    if (t < a) {
+        return 1.0 - v * t * t / (2.0 * a);
+    }
+    if (t > 1.0 - a) {
+        return v * (1.0 - t) * (1.0 - t) / (2.0 * a);
+    }
+    return 1.0 - v * (0.5 * a + (t - a));
 }
 double smooth(double t) {
     t = std::clamp(t, 0.0, 1.0);
@@ -161,9 +172,14 @@ void brows(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
         // forehead maps move it under fear and surprise; over 0.8 the brow sweep holds as before
         // (one case fewer fails) and fear on ICT is 5 points nearer the FDT path.
         const double above = 0.8 * c.es0;
+        // Below the brow the fade ends at the height of the upper lid's top (3.1/3.2), so the
+        // skin between brow and lid follows the brow as the FDT's brow maps carry it: over 0.9
+        // of that height every expression was 0.4-1.2 points further off the FDT path (mean
+        // 52.8 %, now 52.1 %). Further down (1.15) the brow moves the lid margin itself and a
+        // blink with the brows folds MakeHuman's lid corner.
         const FdpId lid = left ? id(3, 1) : id(3, 2);
         const double below =
-            0.9 * (h.face(h.vertex(knots[1])).y - h.face(h.vertex(lid)).y) * c.head.frame.scale;
+            1.0 * (h.face(h.vertex(knots[1])).y - h.face(h.vertex(lid)).y) * c.head.frame.scale;
         const LineField f = line_field(h, line, allowed, std::max(above, below));
         // The field ends at the lower lid's skin near the eye (brow_allowed). Where a raised
         // brow's skin meets it, beside the outer corner, the weight must already be 0 there:
@@ -231,30 +247,35 @@ void lips(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
         const std::array<FdpId, 5> outer_knots =
             upper ? std::array{id(8, 4), id(8, 6), id(8, 1), id(8, 5), id(8, 3)}
                   : std::array{id(8, 4), id(8, 8), id(8, 2), id(8, 7), id(8, 3)};
-        const std::vector<LineFap> inner_faps{
-            {7, {1, 0, 0, 0, 0}},           {13, {1, 0, 0, 0, 0}},
-            {upper ? 9 : 11, {0, 1, 0, 0, 0}}, {upper ? 4 : 5, {0, 0, 1, 0, 0}},
-            {upper ? 8 : 10, {0, 0, 0, 1, 0}}, {6, {0, 0, 0, 0, 1}},
-            {12, {0, 0, 0, 0, 1}}};
-        const std::vector<LineFap> outer_faps{
-            {54, {1, 0, 0, 0, 0}},            {60, {1, 0, 0, 0, 0}},
-            {upper ? 56 : 58, {0, 1, 0, 0, 0}}, {upper ? 51 : 52, {0, 0, 1, 0, 0}},
-            {upper ? 55 : 57, {0, 0, 0, 1, 0}}, {53, {0, 0, 0, 0, 1}},
-            {59, {0, 0, 0, 0, 1}}};
+        std::vector<LineFap> inner_faps{{7, {1, 0, 0, 0, 0}},
+                                        {13, {1, 0, 0, 0, 0}},
+                                        {upper ? 9 : 11, {0, 1, 0, 0, 0}},
+                                        {upper ? 4 : 5, {0, 0, 1, 0, 0}},
+                                        {upper ? 8 : 10, {0, 0, 0, 1, 0}},
+                                        {6, {0, 0, 0, 0, 1}},
+                                        {12, {0, 0, 0, 0, 1}}};
+        std::vector<LineFap> outer_faps{{54, {1, 0, 0, 0, 0}},
+                                        {60, {1, 0, 0, 0, 0}},
+                                        {upper ? 56 : 58, {0, 1, 0, 0, 0}},
+                                        {upper ? 51 : 52, {0, 0, 1, 0, 0}},
+                                        {upper ? 55 : 57, {0, 0, 0, 1, 0}},
+                                        {53, {0, 0, 0, 0, 1}},
+                                        {59, {0, 0, 0, 0, 1}}};
         const Line inner = h.trace(inner_knots, allowed);
         const Line outer = h.trace(outer_knots, allowed);
         // Lower: the chin has FAP 18 of its own.
         // Beyond the corners (the cheek) both lips reach as far, so the skin beside the mouth
         // moves alike above and below the split.
         // The fades are sized to the range streams use (issue 14: ±500 MNS / MW, 0.13-0.38 ES0 of
-        // motion): a raised cosine over r moved by m crushes its steepest edge to 1 - m·π/(2r).
+        // motion): a fade over r moved by m crushes its steepest edge to 1 - m·(4/3)/r (fall()).
         // Over 0.30-0.35 ES0 lowering the lower lip (5 = -500) crushed the chin to 0.30 and
-        // raising the upper one (4 = -500) crushed the skin below the nose to 0.26; a corner
-        // stretched by 500 MW tore the cheek (3.8x) over 0.35. The upper lip's fade reaches into
-        // the nose base, which a raised upper lip lifts (levator labii).
-        const double r_mid =
-            upper ? std::max(0.30 * c.es0, 1.2 * h.fdp_distance(id(8, 1), id(9, 15)))
-                  : 0.55 * c.es0;
+        // raising the upper one (4 = -500) crushed the skin below the nose to 0.26 (ICT: 0.29
+        // with the ramp over 0.30, none past the limit over 0.36); a corner stretched by 500 MW
+        // tore the cheek (3.8x) over 0.35. The upper lip's fade reaches into the nose base,
+        // which a raised upper lip lifts (levator labii).
+        const double r_mid = upper
+                                 ? std::max(0.36 * c.es0, 1.2 * h.fdp_distance(id(8, 1), id(9, 15)))
+                                 : 0.55 * c.es0;
         const double r_corner = 0.6 * c.es0;
         auto r_out_at = [&](double s) {
             const double e = std::abs(2.0 * s / outer.arc.back() - 1.0);
@@ -309,24 +330,40 @@ void lips(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
             for (std::size_t k = 0; k < knot_x.size(); ++k) {
                 knot_x[k] = inner_x[k] + b * (outer_x[k] - inner_x[k]);
             }
+            // A corner's stretch (6/7, 53/54) moves the whole half lip sideways in proportion to
+            // x from the midline (2.2 / 8.1), so the red widens or narrows evenly from the
+            // corner to the middle: 500 MW doubles the mouth's width, 2x on every edge. Held at
+            // the mid-lip point (2.6/2.7), as the other FAPs of the lip are, 6 = -250 crushed the
+            // quarter lip between it and the corner to 0.26 (MakeHuman) and 0.19 (ICT) and folded
+            // it, and 6 = 500 stretched it 3.1x / 3.4x. No FAP moves 2.6/2.7 sideways, so every
+            // displacement the standard gives an FDP stays exact.
+            auto weight_of = [&](const LineFap& lf) {
+                if (lf.fap == 6 || lf.fap == 7 || lf.fap == 53 || lf.fap == 54) {
+                    const double corner = knot_x[lf.fap == 6 || lf.fap == 53 ? 4 : 0];
+                    return corner != knot_x[2]
+                               ? std::clamp((x - knot_x[2]) / (corner - knot_x[2]), 0.0, 1.0)
+                               : 0.0;
+                }
+                return profile_at(knot_x, lf.coef, x);
+            };
             if (has_i && b < 1.0) {
                 const double off = t <= 0.0 ? fall(fi.d[v] / r_in) : 1.0;
                 for (const LineFap& lf : inner_faps) {
-                    acc.add(v, lf.fap, share * (1.0 - b) * off * profile_at(knot_x, lf.coef, x));
+                    acc.add(v, lf.fap, share * (1.0 - b) * off * weight_of(lf));
                 }
             }
             if (has_o && b > 0.0) {
                 const double s = outer.arc[fo.nearest[v]];
                 const double off = t >= 1.0 ? fall(fo.d[v] / r_out_at(s)) : 1.0;
                 for (const LineFap& lf : outer_faps) {
-                    acc.add(v, lf.fap, share * b * off * profile_at(knot_x, lf.coef, x));
+                    acc.add(v, lf.fap, share * b * off * weight_of(lf));
                 }
             }
         }
     }
 }
 
-// FAPs of single points: a raised cosine of geodesic distance from the point, on its own side
+// FAPs of single points: a fall() of geodesic distance from the point, on its own side
 // of the mouth, and on its own side of the face for the bilateral ones.
 struct PointFap {
     int fap;
