@@ -132,7 +132,10 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
     }
 }
 
-// 151 of its cases fail (session 11: the lower lids opened by 1024 pass with their wider fade,
+// 141 of its cases fail (session 12: MakeHuman 70, ICT 71; the corner stretches 6/7/53/54 at
+// 500 on ICT and 4/51 at -500 pass since the stretch goes linearly from the midline to the
+// corner, fall() is a ramp and the upper lip's fade is 0.36 ES0; 151 in session 11: the lower
+// lids opened by 1024 pass with their wider fade,
 // open_jaw 1080 fails on both heads with the jaw's glide; 155 in session 10: raise_nose below;
 // 154 in session 9, after the lid unfolding and the lip blend; 162 in session 8:
 // MakeHuman 77, ICT 85; 251 in session 7, before the lip
@@ -140,9 +143,9 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
 // Causes, found by printing the flipped triangles and the worst edges with their vertices' weights
 // (session 7 and 8):
 // - the corner FAPs 6/7/53/54 move a corner 0.35-0.38 ES0 at 500 MW: at -500 both corners meet
-//   half way to the midline (the lips between must fold), at 500 the cheek beyond tears (3.8x
-//   over a 0.35 ES0 fade; 0.6 now); 12/13/59/60 on ICT at ±500. The upper lip at 4/51 = -500 (up
-//   0.135 ES0) crushes the skin under the nose; ICT's 8/9/55/56 at 500.
+//   near the midline (the lips between must fold: 500 MW is nearly half the mouth's width); at
+//   -250 one triangle still flips at each corner, at 500 MakeHuman's lip edges reach 2.50x (a
+//   uniform stretch from the midline doubles them); 12/13/59/60 on ICT at ±500.
 // - brows 31-38 at -500 / 500 ENS (0.40 ES0 of motion: the brow passes the lid margin at -500):
 //   crushed or flipped skin below the brow, into the orbit. The squeezes 37/38 at ±250 ES move
 //   each inner brow 0.24 ES0: past the midline inwards, a 3x stretch of the glabella outwards.
@@ -381,11 +384,13 @@ TEST(FapGates, TheTongueFollowsItsFapsOnAHeadWithATongue) {
     EXPECT_LT(moved(body, tip).y, 0.5 * most);
 }
 
-// 18 of its 24 cases fail (sessions 9-11; 19 in session 8: MakeHuman 7, ICT 12; 22 in session 7):
-// shape 3 pulls the corners in by 500 MW (0.38 ES0 each, the mouth's half width: 156-720 flipped
-// triangles at the corners), the others stretch the mouth corners' skin 2.5-3.5x where the jaw's
-// lip-split band (0.2 ES0) and the corner FAPs' fields meet, and shape 2 crushes the skin under the
-// nose.
+// 14 of its 24 cases fail (session 12: MakeHuman 5, ICT 9; 18 in sessions 9-11; 19 in session 8;
+// 22 in session 7). Shape 2 (the upper lip up by 500) passes at jaw 0 on both heads and at 540
+// on MakeHuman since the upper lip's fade is 0.36 ES0, ICT's shape 1 at jaw 0 with the corners'
+// linear stretch. What fails: shape 3 pulls the corners in by 500 MW (0.38 ES0 each, the
+// mouth's half width: 116-754 flipped triangles at the corners), the others stretch the mouth
+// corners' skin 2.5-3.5x where the jaw's lip-split band (0.2 ES0) and the corner FAPs' fields
+// meet.
 TEST(FapGates, DISABLED_SpeechFramesOfJawAndLips) {
     for (const HeadAsset* h : test::both_heads()) {
         SCOPED_TRACE(h->name);
@@ -415,7 +420,8 @@ TEST(FapGates, DISABLED_SpeechFramesOfJawAndLips) {
     }
 }
 
-// 17 of its 36 cases fail (session 10; 19 in sessions 8-9, 22 in session 7), mostly at t = 1.5:
+// 16 of its 36 cases fail (session 12: MakeHuman 7, ICT 9; 17 in sessions 10-11, 19 in sessions
+// 8-9, 22 in session 7), mostly at t = 1.5:
 // disgust's upper-lip raise (flips under the nose, 9.15), smile's corner pull with the cheek
 // (5.1/5.2), surprise's jaw at the corners (2.4/2.5), anger at 1.5 (4.1/4.2 and the lids), and
 // stretches of 2.5-3.4x. Anger and sad at t = 1 no longer fold the brows (the gate above).
@@ -435,7 +441,8 @@ TEST(FapGates, DISABLED_TheSixExpressionsThroughFaps) {
     }
 }
 
-// All 12 fail (session 11: 39-68 %, mean 53.7 %, in docs/fdt.md; what limits it is written there).
+// All 12 fail (session 12: 36-67 %, mean 52.0 %; session 11: 39-68 %, mean 53.7 %; in
+// docs/fdt.md, with what limits it).
 // Deliver 8's measure for one expression at t = 1 on one head: the per-vertex RMS distance
 // between the FDT render's mesh and the FDT -> FAP -> FAP-deformation mesh over face vertices, as
 // a share of the FDT displacement's RMS. `print` adds where the difference lies: the share of the
