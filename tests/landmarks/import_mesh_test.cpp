@@ -105,11 +105,11 @@ void expect_fdps_near(const Annotated& a, const HeadAsset& given, glm::dvec3 shi
 }
 
 // The six expressions of scenes/fdt: the Fig. 3 rules decide as on the hand-annotated head,
-// except rules that head decides by a hair (the feature points differ by up to 0.1-0.2 ES0, and
-// the region weights under them with them): measured, 2 flip on ICT (smile's 2.2y, which the
-// hand-made head fails by 0.095 ES0 and the auto head passes, see below; sad's 4.6y, decided by
-// 0.0002) and 1 on MakeHuman (disgust's 2.4y, decided by 0.014). Each expression renders as a
-// change of the face.
+// except a rule that head decides by a hair (the feature points differ by up to 0.1 ES0, and the
+// region weights under them with them): measured, one flips on ICT (sad's 4.6y, decided by
+// 0.0002 ES0) and one on MakeHuman (disgust's 2.4y, decided by 0.014); each comes from its own
+// point's placement (0.07 and 0.04 ES0 off: with that one point hand-made, the rule decides as on
+// the hand-made head), not from the jaw corners. Each expression renders as a change of the face.
 void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, const char* what) {
     const NeutralFace auto_face = make_neutral_face(head), hand_face = make_neutral_face(given);
     std::vector<HeadInstance> instances(1);
@@ -129,16 +129,10 @@ void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, con
                 ++flips;
                 std::printf("%s %s: %s moved %.4f ES0 (hand-made head %.4f)\n", what, name,
                             m.rule.text().c_str(), m.displacement, t.displacement);
-                // The inner lip midpoints sit on the lip split: an automatic 2.2 0.013 ES0 from
-                // the hand-made one takes the other lip's region weights, and since the smile's
-                // jaw drop became AU26 C (session 10) the two then move 0.1 ES0 apart in y (ICT's
-                // OBJ: -0.001 against +0.095). Such a flip is reported, not failed; every other
-                // flip must be a rule the hand-made head decides by a hair.
-                const std::string point = m.rule.fdp.to_string();
-                if (point != "2.2" && point != "2.3") {
-                    EXPECT_LT(std::abs(t.displacement), 0.065)
-                        << what << " " << name << ": " << m.rule.text() << " flipped";
-                }
+                // ICT's smile 2.2y flipped while its automatic 2.2 took the lower lip's rim
+                // vertex (place_inner_lips): no rule is exempt.
+                EXPECT_LT(std::abs(t.displacement), 0.02)
+                    << what << " " << name << ": " << m.rule.text() << " flipped";
             }
         }
         HeadInstance instance;
@@ -148,7 +142,7 @@ void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, con
     std::printf("%s: conformity %zu of %zu rules pass (hand-made head %zu), %zu decide "
                 "differently\n",
                 what, passed_auto, rules, passed_hand, flips);
-    EXPECT_LE(flips, 2u) << what;
+    EXPECT_LE(flips, 1u) << what;
     RendererOptions options;
     Renderer renderer(head, options);
     const FrameLayout layout{128, 128, 7};

@@ -132,6 +132,63 @@ void place_jaw_corners(const HeadMesh& mesh, AutoFdpResult& result) {
     }
 }
 
+// The inner lip midpoints 2.2 / 2.3 on a closed mouth: the upper and the lower lip's rims touch
+// there, a hundredth of an ES0 apart, and the skin vertex nearest the landmark's hit may be the
+// other lip's (ICT's OBJ: 2.2 took the lower lip's rim vertex, the hand-made 2.3). An FDP on the
+// wrong lip takes that lip's region weights, and its move under the jaw drop is the other lip's
+// (the smile's 2.2y rule flipped on it, docs/own-head.md). Where the lips meet, the upper lip's
+// skin faces down and the lower lip's up: each point keeps its vertex if it faces its own way,
+// else takes the nearest skin vertex to the hit that does, within a tenth of the mouth width.
+constexpr double lip_search_mw = 0.1;
+
+void place_inner_lips(const HeadMesh& mesh, AutoFdpResult& result) {
+    const auto at = [&](FdpId id) -> std::optional<glm::dvec3> {
+        for (const auto& p : result.points) {
+            if (p.id == id) {
+                return glm::dvec3(mesh.positions[p.vertex]);
+            }
+        }
+        return std::nullopt;
+    };
+    const auto left = at({8, 3}), right = at({8, 4});
+    if (!left || !right) {
+        return;
+    }
+    const double radius = lip_search_mw * glm::distance(*left, *right);
+    const auto skin = [&](std::uint32_t v) {
+        return mesh.parts.empty() || mesh.parts[v] == Part::Skin;
+    };
+    // Area-weighted vertical component of the skin's normals, from the triangles: the mesh's
+    // own normals may be welded across the seam.
+    std::vector<double> up(mesh.vertex_count(), 0.0);
+    for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+        const std::uint32_t* tri = &mesh.indices[3 * t];
+        if (!skin(tri[0]) || !skin(tri[1]) || !skin(tri[2])) {
+            continue;
+        }
+        const glm::dvec3 a(mesh.positions[tri[0]]), b(mesh.positions[tri[1]]),
+            c(mesh.positions[tri[2]]);
+        const double n_y = glm::cross(b - a, c - a).y;
+        for (int k = 0; k < 3; ++k) {
+            up[tri[k]] += n_y;
+        }
+    }
+    for (auto& p : result.points) {
+        const double facing = p.id == FdpId{2, 2} ? -1.0 : p.id == FdpId{2, 3} ? 1.0 : 0.0;
+        if (facing == 0.0 || facing * up[p.vertex] > 0.0) {
+            continue;
+        }
+        double nearest = radius;
+        for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v) {
+            const double d = glm::distance(glm::dvec3(mesh.positions[v]), p.hit);
+            if (skin(v) && facing * up[v] > 0.0 && d < nearest) {
+                nearest = d;
+                p.vertex = v;
+            }
+        }
+    }
+}
+
 } // namespace
 
 std::optional<MeshHit> cast_ray(const HeadMesh& mesh, glm::dvec3 origin, glm::dvec3 direction,
@@ -306,6 +363,7 @@ AutoFdpResult auto_fdps(const HeadAsset& head, LandmarkDetector& detector, std::
         result.points.push_back(point);
     }
     place_jaw_corners(head.mesh, result);
+    place_inner_lips(head.mesh, result);
     return result;
 }
 
