@@ -268,6 +268,8 @@ PlacedFdps place_fdps(const HeadAsset& head, const AutoFdpResult& landmarks,
             out.how[p.id] += " + template offset";
         }
     }
+    // An offset can move an inner lip point onto the other lip.
+    settle_inner_lips(mesh, out.fdp_vertex);
     const auto on_front = [&](const FdpTemplatePoint& t) {
         const glm::dvec2 uv = mls_affine(fdp_template.landmarks, detected, glm::dvec2(t.at));
         const auto placed = place_pixel(mesh, front, tile, frame.to_pixel(uv));

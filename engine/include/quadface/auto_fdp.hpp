@@ -85,6 +85,12 @@ struct PixelPlacement {
 std::optional<PixelPlacement> place_pixel(const HeadMesh& mesh, const AutoFdpView& view, int tile,
                                           glm::dvec2 pixel);
 
+/// The inner lip points each on its own lip: 2.2, 2.6 and 2.7 on skin that faces down (the upper
+/// lip's rim), 2.3, 2.8 and 2.9 on skin that faces up; a point on the other lip takes the nearest
+/// skin vertex that faces its way, within a tenth of the mouth width (8.3 to 8.4). auto_fdps
+/// applies it; a caller that moves these points afterwards applies it again.
+void settle_inner_lips(const HeadMesh& mesh, std::map<FdpId, std::uint32_t>& fdp_vertex);
+
 /// Renders `head` (neutral) from every view, detects the landmarks, and places the FDPs
 /// they give: every one from the front view, except the jaw-bone corners 2.13 / 2.14, which the
 /// mesh's shape places (the widest point of the lower face's outline below the mouth corners,

@@ -132,63 +132,6 @@ void place_jaw_corners(const HeadMesh& mesh, AutoFdpResult& result) {
     }
 }
 
-// The inner lip midpoints 2.2 / 2.3 on a closed mouth: the upper and the lower lip's rims touch
-// there, a hundredth of an ES0 apart, and the skin vertex nearest the landmark's hit may be the
-// other lip's (ICT's OBJ: 2.2 took the lower lip's rim vertex, the hand-made 2.3). An FDP on the
-// wrong lip takes that lip's region weights, and its move under the jaw drop is the other lip's
-// (the smile's 2.2y rule flipped on it, docs/own-head.md). Where the lips meet, the upper lip's
-// skin faces down and the lower lip's up: each point keeps its vertex if it faces its own way,
-// else takes the nearest skin vertex to the hit that does, within a tenth of the mouth width.
-constexpr double lip_search_mw = 0.1;
-
-void place_inner_lips(const HeadMesh& mesh, AutoFdpResult& result) {
-    const auto at = [&](FdpId id) -> std::optional<glm::dvec3> {
-        for (const auto& p : result.points) {
-            if (p.id == id) {
-                return glm::dvec3(mesh.positions[p.vertex]);
-            }
-        }
-        return std::nullopt;
-    };
-    const auto left = at({8, 3}), right = at({8, 4});
-    if (!left || !right) {
-        return;
-    }
-    const double radius = lip_search_mw * glm::distance(*left, *right);
-    const auto skin = [&](std::uint32_t v) {
-        return mesh.parts.empty() || mesh.parts[v] == Part::Skin;
-    };
-    // Area-weighted vertical component of the skin's normals, from the triangles: the mesh's
-    // own normals may be welded across the seam.
-    std::vector<double> up(mesh.vertex_count(), 0.0);
-    for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
-        const std::uint32_t* tri = &mesh.indices[3 * t];
-        if (!skin(tri[0]) || !skin(tri[1]) || !skin(tri[2])) {
-            continue;
-        }
-        const glm::dvec3 a(mesh.positions[tri[0]]), b(mesh.positions[tri[1]]),
-            c(mesh.positions[tri[2]]);
-        const double n_y = glm::cross(b - a, c - a).y;
-        for (int k = 0; k < 3; ++k) {
-            up[tri[k]] += n_y;
-        }
-    }
-    for (auto& p : result.points) {
-        const double facing = p.id == FdpId{2, 2} ? -1.0 : p.id == FdpId{2, 3} ? 1.0 : 0.0;
-        if (facing == 0.0 || facing * up[p.vertex] > 0.0) {
-            continue;
-        }
-        double nearest = radius;
-        for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v) {
-            const double d = glm::distance(glm::dvec3(mesh.positions[v]), p.hit);
-            if (skin(v) && facing * up[v] > 0.0 && d < nearest) {
-                nearest = d;
-                p.vertex = v;
-            }
-        }
-    }
-}
-
 } // namespace
 
 std::optional<MeshHit> cast_ray(const HeadMesh& mesh, glm::dvec3 origin, glm::dvec3 direction,
@@ -306,6 +249,65 @@ std::optional<PixelPlacement> place_pixel(const HeadMesh& mesh, const AutoFdpVie
     return out;
 }
 
+// The inner lip points on a closed mouth: the two lips' rims touch there, a hundredth of an ES0
+// apart, and the skin vertex nearest a landmark's hit can be the other lip's (ICT's OBJ: 2.2, 2.6
+// and 2.7 took the lower lip's rim; MakeHuman's Collada: 2.8 and 2.9 the upper's). A point on the
+// wrong lip seeds that lip's region and lip side with the other lip's skin: the lower lip then
+// took the upper lip's region half (weights 0.5 / 0.5 beside the midline) and opened half as far.
+// Where the lips meet, the upper lip's skin faces down and the lower lip's up.
+constexpr double lip_search_mw = 0.1;
+
+void settle_inner_lips(const HeadMesh& mesh, std::map<FdpId, std::uint32_t>& fdp_vertex) {
+    const auto left = fdp_vertex.find({8, 3}), right = fdp_vertex.find({8, 4});
+    if (left == fdp_vertex.end() || right == fdp_vertex.end()) {
+        return;
+    }
+    const auto at = [&](std::uint32_t v) { return glm::dvec3(mesh.positions[v]); };
+    const double radius = lip_search_mw * glm::distance(at(left->second), at(right->second));
+    const auto skin = [&](std::uint32_t v) {
+        return mesh.parts.empty() || mesh.parts[v] == Part::Skin;
+    };
+    // The vertical part of the skin's normals, summed from the triangles (a mesh's own normals
+    // may be welded across the lips).
+    std::vector<double> up(mesh.vertex_count(), 0.0);
+    for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+        const std::uint32_t* tri = &mesh.indices[3 * t];
+        if (!skin(tri[0]) || !skin(tri[1]) || !skin(tri[2])) {
+            continue;
+        }
+        const double n_y = glm::cross(at(tri[1]) - at(tri[0]), at(tri[2]) - at(tri[0])).y;
+        for (int k = 0; k < 3; ++k) {
+            up[tri[k]] += n_y;
+        }
+    }
+    // The skin vertex nearest `from` that faces `facing` (+1 up, -1 down), within the radius.
+    const auto nearest_facing = [&](glm::dvec3 from,
+                                    double facing) -> std::optional<std::uint32_t> {
+        std::optional<std::uint32_t> out;
+        double nearest = radius;
+        for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v) {
+            const double d = glm::distance(at(v), from);
+            if (skin(v) && facing * up[v] > 0.0 && d < nearest) {
+                nearest = d;
+                out = v;
+            }
+        }
+        return out;
+    };
+    // Upper inner lip (2.2, 2.6, 2.7) faces down, lower (2.3, 2.8, 2.9) up.
+    for (const auto& [id, facing] :
+         {std::pair{FdpId{2, 2}, -1.0}, std::pair{FdpId{2, 6}, -1.0}, std::pair{FdpId{2, 7}, -1.0},
+          std::pair{FdpId{2, 3}, 1.0}, std::pair{FdpId{2, 8}, 1.0}, std::pair{FdpId{2, 9}, 1.0}}) {
+        const auto found = fdp_vertex.find(id);
+        if (found == fdp_vertex.end() || facing * up[found->second] > 0.0) {
+            continue;
+        }
+        if (const auto v = nearest_facing(at(found->second), facing)) {
+            found->second = *v;
+        }
+    }
+}
+
 AutoFdpResult auto_fdps(const HeadAsset& head, LandmarkDetector& detector, std::string_view source,
                         const AutoFdpOptions& options) {
     RendererOptions renderer_options = options.renderer;
@@ -363,7 +365,11 @@ AutoFdpResult auto_fdps(const HeadAsset& head, LandmarkDetector& detector, std::
         result.points.push_back(point);
     }
     place_jaw_corners(head.mesh, result);
-    place_inner_lips(head.mesh, result);
+    std::map<FdpId, std::uint32_t> vertices = result.fdp_vertex();
+    settle_inner_lips(head.mesh, vertices);
+    for (auto& p : result.points) {
+        p.vertex = vertices.at(p.id);
+    }
     return result;
 }
 
