@@ -224,6 +224,64 @@ void expect_temples_as_on(const HeadAsset& head, const HeadAsset& given, glm::dv
     }
 }
 
+// The lips' regions as on the hand-annotated head: the RMS difference of the skin's upper and
+// lower lip weights about the mouth (face frame |x| < 0.4, -1.3 < y < -0.95), vertex by vertex
+// (matched by position). With inner lip points on the other lip's rim (ICT's 2.2, 2.6 and 2.7 on
+// the lower lip), the lower lip beside the midline was half upper lip and stayed shut as the jaw
+// dropped: 0.244 RMS, 0.547 at worst; with settle_inner_lips 0.076 and 0.278.
+void expect_lip_regions_as_on(const HeadAsset& head, const HeadAsset& given, glm::dvec3 shift,
+                              const char* what) {
+    std::map<std::array<long, 3>, std::uint32_t> by_position;
+    const auto key = [](glm::dvec3 p) {
+        return std::array<long, 3>{std::lround(p.x * 1e3), std::lround(p.y * 1e3),
+                                   std::lround(p.z * 1e3)};
+    };
+    for (std::uint32_t v = 0; v < given.mesh.vertex_count(); ++v) {
+        if (given.mesh.parts[v] == Part::Skin) {
+            by_position.emplace(key(glm::dvec3(given.mesh.positions[v])), v);
+        }
+    }
+    // The two lip zones are the regions of the hand-made 2.2 and 2.3.
+    const auto main_region = [](const HeadAsset& h, std::uint32_t v) {
+        const RegionWeights& r = h.regions.at(v);
+        return r.region[static_cast<std::size_t>(
+            std::max_element(r.weight.begin(), r.weight.end()) - r.weight.begin())];
+    };
+    const std::uint8_t upper = main_region(given, given.fdp_vertex.at({2, 2}));
+    const std::uint8_t lower = main_region(given, given.fdp_vertex.at({2, 3}));
+    ASSERT_NE(upper, lower) << what;
+    const auto weight_of = [](const RegionWeights& r, std::uint8_t region) {
+        double w = 0.0;
+        for (std::size_t k = 0; k < max_regions_per_vertex; ++k) {
+            w += r.region[k] == region ? static_cast<double>(r.weight[k]) : 0.0;
+        }
+        return w;
+    };
+    double worst = 0.0, sum = 0.0;
+    std::size_t n = 0;
+    for (std::uint32_t v = 0; v < head.mesh.vertex_count(); ++v) {
+        const auto found = by_position.find(key(glm::dvec3(head.mesh.positions[v]) + shift));
+        if (head.mesh.parts[v] != Part::Skin || found == by_position.end()) {
+            continue;
+        }
+        const glm::dvec3 f = given.frame.to_face(glm::dvec3(given.mesh.positions[found->second]));
+        if (std::abs(f.x) < 0.4 && f.y > -1.3 && f.y < -0.95) {
+            for (const std::uint8_t region : {upper, lower}) {
+                const double d = weight_of(head.regions[v], region) -
+                                 weight_of(given.regions[found->second], region);
+                worst = std::max(worst, std::abs(d));
+                sum += d * d;
+            }
+            ++n;
+        }
+    }
+    ASSERT_GT(n, 200u) << what << ": the lips' vertices were not matched";
+    const double rms = std::sqrt(sum / static_cast<double>(2 * n));
+    std::printf("%s: lip regions differ by %.3f RMS, at most %.3f, over %zu vertices\n", what, rms,
+                worst, n);
+    EXPECT_LT(rms, 0.12) << what << ": a lip took the other lip's region";
+}
+
 fs::path scratch(const std::string& what) {
     std::random_device rd;
     const fs::path dir =
@@ -297,6 +355,7 @@ TEST(ImportMesh, IctObjAutoFdpsLandOnTheHandMadeOnes) {
     expect_fdps_near(a, *ict, a.imported.centre, "ict obj");
     expect_expressions_as_on(a.imported.head, *ict, "ict obj");
     expect_temples_as_on(a.imported.head, *ict, a.imported.centre, "ict obj");
+    expect_lip_regions_as_on(a.imported.head, *ict, a.imported.centre, "ict obj");
 }
 
 TEST(ImportMesh, MakeHumanColladaBodyIsCutAndAnnotated) {
