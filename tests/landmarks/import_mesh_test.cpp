@@ -130,7 +130,7 @@ void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, con
                 std::printf("%s %s: %s moved %.4f ES0 (hand-made head %.4f)\n", what, name,
                             m.rule.text().c_str(), m.displacement, t.displacement);
                 // ICT's smile 2.2y flipped while its automatic 2.2 took the lower lip's rim
-                // vertex (place_inner_lips): no rule is exempt.
+                // vertex (settle_inner_lips): no rule is exempt.
                 EXPECT_LT(std::abs(t.displacement), 0.02)
                     << what << " " << name << ": " << m.rule.text() << " flipped";
             }
