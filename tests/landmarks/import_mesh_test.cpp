@@ -105,11 +105,11 @@ void expect_fdps_near(const Annotated& a, const HeadAsset& given, glm::dvec3 shi
 }
 
 // The six expressions of scenes/fdt: the Fig. 3 rules decide as on the hand-annotated head,
-// except rules that head decides by a hair (the feature points differ by up to 0.1-0.2 ES0, and
-// the region weights under them with them): measured, 2 flip on ICT (smile's 2.2y, which the
-// hand-made head fails by 0.095 ES0 and the auto head passes, see below; sad's 4.6y, decided by
-// 0.0002) and 1 on MakeHuman (disgust's 2.4y, decided by 0.014). Each expression renders as a
-// change of the face.
+// except a rule that head decides by a hair (the feature points differ by up to 0.1 ES0, and the
+// region weights under them with them): measured, one flips on ICT (sad's 4.6y, decided by
+// 0.0002 ES0) and one on MakeHuman (disgust's 2.4y, decided by 0.014); each comes from its own
+// point's placement (0.07 and 0.04 ES0 off: with that one point hand-made, the rule decides as on
+// the hand-made head), not from the jaw corners. Each expression renders as a change of the face.
 void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, const char* what) {
     const NeutralFace auto_face = make_neutral_face(head), hand_face = make_neutral_face(given);
     std::vector<HeadInstance> instances(1);
@@ -129,16 +129,10 @@ void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, con
                 ++flips;
                 std::printf("%s %s: %s moved %.4f ES0 (hand-made head %.4f)\n", what, name,
                             m.rule.text().c_str(), m.displacement, t.displacement);
-                // The inner lip midpoints sit on the lip split: an automatic 2.2 0.013 ES0 from
-                // the hand-made one takes the other lip's region weights, and since the smile's
-                // jaw drop became AU26 C (session 10) the two then move 0.1 ES0 apart in y (ICT's
-                // OBJ: -0.001 against +0.095). Such a flip is reported, not failed; every other
-                // flip must be a rule the hand-made head decides by a hair.
-                const std::string point = m.rule.fdp.to_string();
-                if (point != "2.2" && point != "2.3") {
-                    EXPECT_LT(std::abs(t.displacement), 0.065)
-                        << what << " " << name << ": " << m.rule.text() << " flipped";
-                }
+                // ICT's smile 2.2y flipped while its automatic 2.2 took the lower lip's rim
+                // vertex (settle_inner_lips): no rule is exempt.
+                EXPECT_LT(std::abs(t.displacement), 0.02)
+                    << what << " " << name << ": " << m.rule.text() << " flipped";
             }
         }
         HeadInstance instance;
@@ -148,7 +142,7 @@ void expect_expressions_as_on(const HeadAsset& head, const HeadAsset& given, con
     std::printf("%s: conformity %zu of %zu rules pass (hand-made head %zu), %zu decide "
                 "differently\n",
                 what, passed_auto, rules, passed_hand, flips);
-    EXPECT_LE(flips, 2u) << what;
+    EXPECT_LE(flips, 1u) << what;
     RendererOptions options;
     Renderer renderer(head, options);
     const FrameLayout layout{128, 128, 7};
@@ -230,6 +224,64 @@ void expect_temples_as_on(const HeadAsset& head, const HeadAsset& given, glm::dv
     }
 }
 
+// The lips' regions as on the hand-annotated head: the RMS difference of the skin's upper and
+// lower lip weights about the mouth (face frame |x| < 0.4, -1.3 < y < -0.95), vertex by vertex
+// (matched by position). With inner lip points on the other lip's rim (ICT's 2.2, 2.6 and 2.7 on
+// the lower lip), the lower lip beside the midline was half upper lip and stayed shut as the jaw
+// dropped: 0.244 RMS, 0.547 at worst; with settle_inner_lips 0.076 and 0.278.
+void expect_lip_regions_as_on(const HeadAsset& head, const HeadAsset& given, glm::dvec3 shift,
+                              const char* what) {
+    std::map<std::array<long, 3>, std::uint32_t> by_position;
+    const auto key = [](glm::dvec3 p) {
+        return std::array<long, 3>{std::lround(p.x * 1e3), std::lround(p.y * 1e3),
+                                   std::lround(p.z * 1e3)};
+    };
+    for (std::uint32_t v = 0; v < given.mesh.vertex_count(); ++v) {
+        if (given.mesh.parts[v] == Part::Skin) {
+            by_position.emplace(key(glm::dvec3(given.mesh.positions[v])), v);
+        }
+    }
+    // The two lip zones are the regions of the hand-made 2.2 and 2.3.
+    const auto main_region = [](const HeadAsset& h, std::uint32_t v) {
+        const RegionWeights& r = h.regions.at(v);
+        return r.region[static_cast<std::size_t>(
+            std::max_element(r.weight.begin(), r.weight.end()) - r.weight.begin())];
+    };
+    const std::uint8_t upper = main_region(given, given.fdp_vertex.at({2, 2}));
+    const std::uint8_t lower = main_region(given, given.fdp_vertex.at({2, 3}));
+    ASSERT_NE(upper, lower) << what;
+    const auto weight_of = [](const RegionWeights& r, std::uint8_t region) {
+        double w = 0.0;
+        for (std::size_t k = 0; k < max_regions_per_vertex; ++k) {
+            w += r.region[k] == region ? static_cast<double>(r.weight[k]) : 0.0;
+        }
+        return w;
+    };
+    double worst = 0.0, sum = 0.0;
+    std::size_t n = 0;
+    for (std::uint32_t v = 0; v < head.mesh.vertex_count(); ++v) {
+        const auto found = by_position.find(key(glm::dvec3(head.mesh.positions[v]) + shift));
+        if (head.mesh.parts[v] != Part::Skin || found == by_position.end()) {
+            continue;
+        }
+        const glm::dvec3 f = given.frame.to_face(glm::dvec3(given.mesh.positions[found->second]));
+        if (std::abs(f.x) < 0.4 && f.y > -1.3 && f.y < -0.95) {
+            for (const std::uint8_t region : {upper, lower}) {
+                const double d = weight_of(head.regions[v], region) -
+                                 weight_of(given.regions[found->second], region);
+                worst = std::max(worst, std::abs(d));
+                sum += d * d;
+            }
+            ++n;
+        }
+    }
+    ASSERT_GT(n, 200u) << what << ": the lips' vertices were not matched";
+    const double rms = std::sqrt(sum / static_cast<double>(2 * n));
+    std::printf("%s: lip regions differ by %.3f RMS, at most %.3f, over %zu vertices\n", what, rms,
+                worst, n);
+    EXPECT_LT(rms, 0.12) << what << ": a lip took the other lip's region";
+}
+
 fs::path scratch(const std::string& what) {
     std::random_device rd;
     const fs::path dir =
@@ -303,6 +355,7 @@ TEST(ImportMesh, IctObjAutoFdpsLandOnTheHandMadeOnes) {
     expect_fdps_near(a, *ict, a.imported.centre, "ict obj");
     expect_expressions_as_on(a.imported.head, *ict, "ict obj");
     expect_temples_as_on(a.imported.head, *ict, a.imported.centre, "ict obj");
+    expect_lip_regions_as_on(a.imported.head, *ict, a.imported.centre, "ict obj");
 }
 
 TEST(ImportMesh, MakeHumanColladaBodyIsCutAndAnnotated) {
