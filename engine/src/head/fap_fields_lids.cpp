@@ -178,10 +178,13 @@ void unfold_lid(const Helper& h, glm::dvec3 centre, bool upper, std::span<const 
             break;
         }
         // A turn with one weight over a triangle is rigid and folds nothing, so each folded
-        // triangle's free vertices move half way to its mean weight.
+        // triangle's free vertices move a quarter of the way to its mean weight. Half way
+        // overshot where neighbouring folds pull a vertex in opposite directions: the rounds
+        // oscillated, and ICT's inner corner kept 1 folded triangle per eye and an edge crushed
+        // to 0.22 at 19 = 1024 (a white fleck at the closed eye's inner corner).
         for (std::uint32_t v : active) {
             if (count[v] > 0.0 && free[v] != 0) {
-                w[v] = std::max(0.0, w[v] + 0.5 * pull[v] / count[v]);
+                w[v] = std::max(0.0, w[v] + 0.25 * pull[v] / count[v]);
             }
         }
     }
