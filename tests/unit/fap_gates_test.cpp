@@ -132,13 +132,13 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
     }
 }
 
-// 141 of its cases fail (session 12: MakeHuman 70, ICT 71; the corner stretches 6/7/53/54 at
-// 500 on ICT and 4/51 at -500 pass since the stretch goes linearly from the midline to the
-// corner, fall() is a ramp and the upper lip's fade is 0.36 ES0; 151 in session 11: the lower
-// lids opened by 1024 pass with their wider fade,
-// open_jaw 1080 fails on both heads with the jaw's glide; 155 in session 10: raise_nose below;
-// 154 in session 9, after the lid unfolding and the lip blend; 162 in session 8:
-// MakeHuman 77, ICT 85; 251 in session 7, before the lip
+// 139 of its cases fail (session 12, end: ICT's closed upper lids 19/20 = 1024 pass since the lid
+// unfolding eases a quarter of the way per round; 141 before: MakeHuman 70, ICT 71; the corner
+// stretches 6/7/53/54 at 500 on ICT and 4/51 at -500 pass since the stretch goes linearly from the
+// midline to the corner, fall() is a ramp and the upper lip's fade is 0.36 ES0; 151 in session 11:
+// the lower lids opened by 1024 pass with their wider fade, open_jaw 1080 fails on both heads with
+// the jaw's glide; 155 in session 10: raise_nose below; 154 in session 9, after the lid unfolding
+// and the lip blend; 162 in session 8: MakeHuman 77, ICT 85; 251 in session 7, before the lip
 // profiles by x, the fades sized to the range, the wider jaw split band and lower-lid fade).
 // Causes, found by printing the flipped triangles and the worst edges with their vertices' weights
 // (session 7 and 8):
@@ -152,11 +152,10 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
 // - jaw 3 at 1080 (an edge stretched 2.56x / 2.93x since session 11's glide, which moves the
 //   jaw forward where its weight fades; ICT's 2.80x before), 14 at 600 and 15 at any value:
 //   15 at 1080 MW shifts the chin 0.8 ES0 sideways.
-// - lids: 19/20 at -1024 (the upper lid turned up by 90°), 19/20 at 1024 on ICT (1 triangle per
-//   eye at the inner corner, where skin fills the opening between the margins and the closed lid
-//   squeezes an edge to 0.22; 8 per eye and MakeHuman's 3 per eye before session 9's unfolding);
-//   the lower lids 21/22 at 1024 (past their standard range of ±600; MakeHuman's closed lower
-//   lid folds 3 per eye, was 8), and at 512 on MakeHuman; at -1024 they pass since session 11.
+// - lids: 19/20 at -1024 on MakeHuman (the upper lid turned up by 90°: 1 triangle, an edge at
+//   0.27); the lower lids 21/22 at 1024 (past their standard range of ±600; MakeHuman's closed
+//   lower lid folds 4 per eye, was 8), and at 512 on MakeHuman; at -1024 they pass since
+//   session 11.
 // - cheeks 39/40 and 41/42 at 900, nose 61-64: single-point raised cosines of 0.3-0.55 ES0 moving
 //   0.25-0.9 ES0. Sizing their radius to 2.5x the motion (up to 1 ES0) was tried in session 8
 //   and reverted: the wide fields filled the lip vertices' 8 FAP slots, so lip FAPs lost their
@@ -252,29 +251,32 @@ TEST(FapGates, AClosedBlinkStretchesNoLidEdgePastTheLimit) {
     }
 }
 
-// Both upper lids at the closing value fold no face triangle on MakeHuman, and no frame of the
+// Both upper lids at the closing value fold no face triangle on either head, and no frame of the
 // Xface blink stream (tests/data/fap/xface_blink.fap, lids with the brows) breaks a limit. The
 // lid's turn fell from nearly the eye's height to nothing over a few edges beside the inner
 // corner, where the canthus skin is a pocket of thin triangles in depth: 19 = 20 = 1024 folded 3
-// there per eye (900: 2), and 5 of the stream's 15 frames failed. At import the closed lid is
-// now played and the corner's weights are eased until nothing folds (fap_fields_lids.cpp,
-// unfold_lid). ICT's inner corner, where skin fills the opening between the margins and a
-// closed lid squeezes it, still folds 1 triangle per eye and crushes an edge to 0.22 (was 8 per
-// eye; DISABLED_EveryFapAloneKeepsTheMeshWhole), so this gate holds MakeHuman only.
-TEST(FapGates, ClosedUpperLidsFoldNoSkinAtTheCornersOnMakeHuman) {
-    const auto& p = probe(test::makehuman_head());
-    for (double value : {1024.0, 900.0}) {
-        FapFrame closed;
-        closed.set(19, value);
-        closed.set(20, value);
-        const FapFrameQuality q = p.measure(closed);
-        EXPECT_EQ(q.flipped_face, 0u) << "19 = 20 = " << value << ": " << describe(q);
-    }
+// there per eye on MakeHuman (900: 2), and 5 of the stream's 15 frames failed. At import the
+// closed lid is now played and the corner's weights are eased until nothing folds
+// (fap_fields_lids.cpp, unfold_lid). While each round eased half way, ICT's inner corner (skin
+// filling the opening between the margins) kept 1 folded triangle per eye and an edge crushed to
+// 0.22; a quarter of the way per round unfolds it.
+TEST(FapGates, ClosedUpperLidsFoldNoSkinAtTheCorners) {
     const FapStream stream =
         read_fap_stream(test::source_dir() + "/tests/data/fap/xface_blink.fap");
-    for (std::size_t i = 0; i < stream.frames.size(); ++i) {
-        const FapFrameQuality q = p.measure(stream.frames[i]);
-        EXPECT_TRUE(q.defects.empty()) << "frame " << i + 1 << ": " << describe(q);
+    for (const HeadAsset* h : test::both_heads()) {
+        SCOPED_TRACE(h->name);
+        const auto& p = probe(*h);
+        for (double value : {1024.0, 900.0}) {
+            FapFrame closed;
+            closed.set(19, value);
+            closed.set(20, value);
+            const FapFrameQuality q = p.measure(closed);
+            EXPECT_TRUE(q.defects.empty()) << "19 = 20 = " << value << ": " << describe(q);
+        }
+        for (std::size_t i = 0; i < stream.frames.size(); ++i) {
+            const FapFrameQuality q = p.measure(stream.frames[i]);
+            EXPECT_TRUE(q.defects.empty()) << "frame " << i + 1 << ": " << describe(q);
+        }
     }
 }
 
