@@ -285,7 +285,12 @@ void lids(const Helper& h, const FeatureSides& sides, Accumulator& acc,
                 w[v] = weight[f.nearest[v]] * off;
             }
             // The middle of the margin, where the lids must meet (the check measures the gap
-            // over the middle 70 % of the eye's width), keeps its turn.
+            // over the middle 70 % of the eye's width), keeps its turn. The lower margin's ends
+            // are free from 0.16 / 0.84 of the width: MakeHuman's lower lid has thin triangles
+            // running along the margin there, and with its vertex at 0.15-0.16 held, 21/22 = 512
+            // (and anger at t = 1) folded one per eye; freed to 0.2 / 0.8 the closed lower lid
+            // stayed 0.11 IRISD0 open.
+            const double held = m == 0 ? 0.15 : 0.16;
             std::vector<std::uint8_t> free(h.n(), 0);
             for (std::size_t v = 0; v < h.n(); ++v) {
                 free[v] = f.nearest[v] != no_seed && other_d[v] > own_d[v] ? 1 : 0;
@@ -293,7 +298,7 @@ void lids(const Helper& h, const FeatureSides& sides, Accumulator& acc,
             const double x0 = own.face.front().x, x1 = own.face.back().x;
             for (std::size_t k = 0; k < own.face.size(); ++k) {
                 const double along = (own.face[k].x - x0) / (x1 - x0);
-                if (along >= 0.15 && along <= 0.85) {
+                if (along >= held && along <= 1.0 - held) {
                     free[own.line.vertices[k]] = 0;
                 }
             }
