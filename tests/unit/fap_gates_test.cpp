@@ -132,8 +132,10 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
     }
 }
 
-// 139 of its cases fail (session 12, end: ICT's closed upper lids 19/20 = 1024 pass since the lid
-// unfolding eases a quarter of the way per round; 141 before: MakeHuman 70, ICT 71; the corner
+// 137 of its cases fail (session 12, end: ICT's closed upper lids 19/20 = 1024 pass since the lid
+// unfolding eases a quarter of the way per round, MakeHuman's lower lids 21/22 = 512 since the
+// lower margin is free from 0.16 / 0.84 of the eye's width; 141 before: MakeHuman 70, ICT 71; the
+// corner
 // stretches 6/7/53/54 at 500 on ICT and 4/51 at -500 pass since the stretch goes linearly from the
 // midline to the corner, fall() is a ramp and the upper lip's fade is 0.36 ES0; 151 in session 11:
 // the lower lids opened by 1024 pass with their wider fade, open_jaw 1080 fails on both heads with
@@ -153,9 +155,9 @@ TEST(FapGates, AngerAndSadnessThroughFapsKeepTheGlabellaWhole) {
 //   jaw forward where its weight fades; ICT's 2.80x before), 14 at 600 and 15 at any value:
 //   15 at 1080 MW shifts the chin 0.8 ES0 sideways.
 // - lids: 19/20 at -1024 on MakeHuman (the upper lid turned up by 90°: 1 triangle, an edge at
-//   0.27); the lower lids 21/22 at 1024 (past their standard range of ±600; MakeHuman's closed
-//   lower lid folds 4 per eye, was 8), and at 512 on MakeHuman; at -1024 they pass since
-//   session 11.
+//   0.27); the lower lids 21/22 at 1024 on MakeHuman (past their standard range of ±600: from
+//   600 on, 1 to 3 thin triangles per eye that run along the margin beside the outer corner,
+//   where the margin's turn falls steeply; was 8 per eye); at -1024 they pass since session 11.
 // - cheeks 39/40 and 41/42 at 900, nose 61-64: single-point raised cosines of 0.3-0.55 ES0 moving
 //   0.25-0.9 ES0. Sizing their radius to 2.5x the motion (up to 1 ES0) was tried in session 8
 //   and reverted: the wide fields filled the lip vertices' 8 FAP slots, so lip FAPs lost their
@@ -422,10 +424,12 @@ TEST(FapGates, DISABLED_SpeechFramesOfJawAndLips) {
     }
 }
 
-// 16 of its 36 cases fail (session 12: MakeHuman 7, ICT 9; 17 in sessions 10-11, 19 in sessions
-// 8-9, 22 in session 7), mostly at t = 1.5:
-// disgust's upper-lip raise (flips under the nose, 9.15), smile's corner pull with the cheek
-// (5.1/5.2), surprise's jaw at the corners (2.4/2.5), anger at 1.5 (4.1/4.2 and the lids), and
+// 15 of its 36 cases fail (session 12: MakeHuman 6, ICT 9, since MakeHuman's anger at t = 1 keeps
+// its lower lids whole; 16 before, 17 in sessions 10-11, 19 in sessions 8-9, 22 in session 7),
+// mostly at t = 1.5: disgust's upper-lip raise (flips under the nose, 9.15), smile's corner pull
+// with the cheek (5.1/5.2; MakeHuman's smile at t = 1 closes the lower lids by 609, and they fold
+// one triangle per eye, as 21/22 alone do from 600 on), surprise's jaw at the corners (2.4/2.5),
+// anger at 1.5 (4.1/4.2 and the lids), and
 // stretches of 2.5-3.4x. Anger and sad at t = 1 no longer fold the brows (the gate above).
 TEST(FapGates, DISABLED_TheSixExpressionsThroughFaps) {
     const FdtLibrary library = load_fdt_library(test::source_dir() + "/scenes/fdt");
