@@ -178,6 +178,23 @@ std::vector<glm::dvec3> displacements(const HeadAsset& head, const Fdt& fdt) {
     return d;
 }
 
+/// A mesh position rounded to 1e-3 (the two heads' vertices match to far better than that).
+using PositionKey = std::array<long, 3>;
+PositionKey position_key(glm::dvec3 p) {
+    return {std::lround(p.x * 1e3), std::lround(p.y * 1e3), std::lround(p.z * 1e3)};
+}
+
+/// The skin vertices of `head` by their rounded positions.
+std::map<PositionKey, std::uint32_t> skin_by_position(const HeadAsset& head) {
+    std::map<PositionKey, std::uint32_t> by_position;
+    for (std::uint32_t v = 0; v < head.mesh.vertex_count(); ++v) {
+        if (head.mesh.parts[v] == Part::Skin) {
+            by_position.emplace(position_key(glm::dvec3(head.mesh.positions[v])), v);
+        }
+    }
+    return by_position;
+}
+
 // The temples and the skin before the ears (face frame |x| > 0.6, -1 < y < 0.6, z < -0.1 ES0)
 // move under sad, anger and disgust as on the hand-annotated head: the RMS of the difference of
 // the two heads' displacements there, vertex by vertex (matched by position). With iBUG's jaw
@@ -187,23 +204,15 @@ std::vector<glm::dvec3> displacements(const HeadAsset& head, const Fdt& fdt) {
 // template's landmark offsets 0.009, 0.007 and 0.018.
 void expect_temples_as_on(const HeadAsset& head, const HeadAsset& given, glm::dvec3 shift,
                           const char* what) {
-    std::map<std::array<long, 3>, std::uint32_t> by_position;
-    const auto key = [](glm::dvec3 p) {
-        return std::array<long, 3>{std::lround(p.x * 1e3), std::lround(p.y * 1e3),
-                                   std::lround(p.z * 1e3)};
-    };
-    for (std::uint32_t v = 0; v < given.mesh.vertex_count(); ++v) {
-        if (given.mesh.parts[v] == Part::Skin) {
-            by_position.emplace(key(glm::dvec3(given.mesh.positions[v])), v);
-        }
-    }
+    const auto by_position = skin_by_position(given);
     for (const char* name : {"sad", "anger", "disgust"}) {
         const Fdt fdt = read_fdt_file(test::source_dir() + "/scenes/fdt/" + name + ".json").at(0);
         const auto mine = displacements(head, fdt), theirs = displacements(given, fdt);
         double sum = 0.0;
         std::size_t n = 0;
         for (std::uint32_t v = 0; v < head.mesh.vertex_count(); ++v) {
-            const auto found = by_position.find(key(glm::dvec3(head.mesh.positions[v]) + shift));
+            const auto found =
+                by_position.find(position_key(glm::dvec3(head.mesh.positions[v]) + shift));
             if (head.mesh.parts[v] != Part::Skin || found == by_position.end()) {
                 continue;
             }
@@ -231,16 +240,7 @@ void expect_temples_as_on(const HeadAsset& head, const HeadAsset& given, glm::dv
 // dropped: 0.244 RMS, 0.547 at worst; with settle_inner_lips 0.076 and 0.278.
 void expect_lip_regions_as_on(const HeadAsset& head, const HeadAsset& given, glm::dvec3 shift,
                               const char* what) {
-    std::map<std::array<long, 3>, std::uint32_t> by_position;
-    const auto key = [](glm::dvec3 p) {
-        return std::array<long, 3>{std::lround(p.x * 1e3), std::lround(p.y * 1e3),
-                                   std::lround(p.z * 1e3)};
-    };
-    for (std::uint32_t v = 0; v < given.mesh.vertex_count(); ++v) {
-        if (given.mesh.parts[v] == Part::Skin) {
-            by_position.emplace(key(glm::dvec3(given.mesh.positions[v])), v);
-        }
-    }
+    const auto by_position = skin_by_position(given);
     // The two lip zones are the regions of the hand-made 2.2 and 2.3.
     const auto main_region = [](const HeadAsset& h, std::uint32_t v) {
         const RegionWeights& r = h.regions.at(v);
@@ -260,7 +260,8 @@ void expect_lip_regions_as_on(const HeadAsset& head, const HeadAsset& given, glm
     double worst = 0.0, sum = 0.0;
     std::size_t n = 0;
     for (std::uint32_t v = 0; v < head.mesh.vertex_count(); ++v) {
-        const auto found = by_position.find(key(glm::dvec3(head.mesh.positions[v]) + shift));
+        const auto found =
+            by_position.find(position_key(glm::dvec3(head.mesh.positions[v]) + shift));
         if (head.mesh.parts[v] != Part::Skin || found == by_position.end()) {
             continue;
         }
