@@ -247,20 +247,20 @@ void lips(const Helper& h, const FeatureSides& sides, Accumulator& acc) {
         const std::array<FdpId, 5> outer_knots =
             upper ? std::array{id(8, 4), id(8, 6), id(8, 1), id(8, 5), id(8, 3)}
                   : std::array{id(8, 4), id(8, 8), id(8, 2), id(8, 7), id(8, 3)};
-        std::vector<LineFap> inner_faps{{7, {1, 0, 0, 0, 0}},
-                                        {13, {1, 0, 0, 0, 0}},
-                                        {upper ? 9 : 11, {0, 1, 0, 0, 0}},
-                                        {upper ? 4 : 5, {0, 0, 1, 0, 0}},
-                                        {upper ? 8 : 10, {0, 0, 0, 1, 0}},
-                                        {6, {0, 0, 0, 0, 1}},
-                                        {12, {0, 0, 0, 0, 1}}};
-        std::vector<LineFap> outer_faps{{54, {1, 0, 0, 0, 0}},
-                                        {60, {1, 0, 0, 0, 0}},
-                                        {upper ? 56 : 58, {0, 1, 0, 0, 0}},
-                                        {upper ? 51 : 52, {0, 0, 1, 0, 0}},
-                                        {upper ? 55 : 57, {0, 0, 0, 1, 0}},
-                                        {53, {0, 0, 0, 0, 1}},
-                                        {59, {0, 0, 0, 0, 1}}};
+        const std::vector<LineFap> inner_faps{{7, {1, 0, 0, 0, 0}},
+                                              {13, {1, 0, 0, 0, 0}},
+                                              {upper ? 9 : 11, {0, 1, 0, 0, 0}},
+                                              {upper ? 4 : 5, {0, 0, 1, 0, 0}},
+                                              {upper ? 8 : 10, {0, 0, 0, 1, 0}},
+                                              {6, {0, 0, 0, 0, 1}},
+                                              {12, {0, 0, 0, 0, 1}}};
+        const std::vector<LineFap> outer_faps{{54, {1, 0, 0, 0, 0}},
+                                              {60, {1, 0, 0, 0, 0}},
+                                              {upper ? 56 : 58, {0, 1, 0, 0, 0}},
+                                              {upper ? 51 : 52, {0, 0, 1, 0, 0}},
+                                              {upper ? 55 : 57, {0, 0, 0, 1, 0}},
+                                              {53, {0, 0, 0, 0, 1}},
+                                              {59, {0, 0, 0, 0, 1}}};
         const Line inner = h.trace(inner_knots, allowed);
         const Line outer = h.trace(outer_knots, allowed);
         // Lower: the chin has FAP 18 of its own.
