@@ -195,6 +195,22 @@ std::map<PositionKey, std::uint32_t> skin_by_position(const HeadAsset& head) {
     return by_position;
 }
 
+/// Calls visit(v, u, face) for each skin vertex v of `head` whose position + shift is the skin
+/// vertex u of `given` (matched by skin_by_position), with u in `given`'s face frame.
+template <typename Visit>
+void for_each_matched_skin(const HeadAsset& head, const HeadAsset& given, glm::dvec3 shift,
+                           const std::map<PositionKey, std::uint32_t>& by_position, Visit visit) {
+    for (std::uint32_t v = 0; v < head.mesh.vertex_count(); ++v) {
+        const auto found =
+            by_position.find(position_key(glm::dvec3(head.mesh.positions[v]) + shift));
+        if (head.mesh.parts[v] != Part::Skin || found == by_position.end()) {
+            continue;
+        }
+        visit(v, found->second,
+              given.frame.to_face(glm::dvec3(given.mesh.positions[found->second])));
+    }
+}
+
 // The temples and the skin before the ears (face frame |x| > 0.6, -1 < y < 0.6, z < -0.1 ES0)
 // move under sad, anger and disgust as on the hand-annotated head: the RMS of the difference of
 // the two heads' displacements there, vertex by vertex (matched by position). With iBUG's jaw
@@ -210,20 +226,14 @@ void expect_temples_as_on(const HeadAsset& head, const HeadAsset& given, glm::dv
         const auto mine = displacements(head, fdt), theirs = displacements(given, fdt);
         double sum = 0.0;
         std::size_t n = 0;
-        for (std::uint32_t v = 0; v < head.mesh.vertex_count(); ++v) {
-            const auto found =
-                by_position.find(position_key(glm::dvec3(head.mesh.positions[v]) + shift));
-            if (head.mesh.parts[v] != Part::Skin || found == by_position.end()) {
-                continue;
-            }
-            const glm::dvec3 f =
-                given.frame.to_face(glm::dvec3(given.mesh.positions[found->second]));
-            if (std::abs(f.x) > 0.6 && f.y > -1.0 && f.y < 0.6 && f.z < -0.1) {
-                const glm::dvec3 d = (mine[v] - theirs[found->second]) / given.fapu.es0;
-                sum += glm::dot(d, d);
-                ++n;
-            }
-        }
+        for_each_matched_skin(
+            head, given, shift, by_position, [&](std::uint32_t v, std::uint32_t u, glm::dvec3 f) {
+                if (std::abs(f.x) > 0.6 && f.y > -1.0 && f.y < 0.6 && f.z < -0.1) {
+                    const glm::dvec3 d = (mine[v] - theirs[u]) / given.fapu.es0;
+                    sum += glm::dot(d, d);
+                    ++n;
+                }
+            });
         ASSERT_GT(n, 500u) << what << ": the temples' vertices were not matched";
         const double rms = std::sqrt(sum / static_cast<double>(n));
         std::printf("%s %s: temples differ by %.4f ES0 RMS over %zu vertices\n", what, name, rms,
@@ -259,23 +269,18 @@ void expect_lip_regions_as_on(const HeadAsset& head, const HeadAsset& given, glm
     };
     double worst = 0.0, sum = 0.0;
     std::size_t n = 0;
-    for (std::uint32_t v = 0; v < head.mesh.vertex_count(); ++v) {
-        const auto found =
-            by_position.find(position_key(glm::dvec3(head.mesh.positions[v]) + shift));
-        if (head.mesh.parts[v] != Part::Skin || found == by_position.end()) {
-            continue;
-        }
-        const glm::dvec3 f = given.frame.to_face(glm::dvec3(given.mesh.positions[found->second]));
-        if (std::abs(f.x) < 0.4 && f.y > -1.3 && f.y < -0.95) {
-            for (const std::uint8_t region : {upper, lower}) {
-                const double d = weight_of(head.regions[v], region) -
-                                 weight_of(given.regions[found->second], region);
-                worst = std::max(worst, std::abs(d));
-                sum += d * d;
-            }
-            ++n;
-        }
-    }
+    for_each_matched_skin(head, given, shift, by_position,
+                          [&](std::uint32_t v, std::uint32_t u, glm::dvec3 f) {
+                              if (std::abs(f.x) < 0.4 && f.y > -1.3 && f.y < -0.95) {
+                                  for (const std::uint8_t region : {upper, lower}) {
+                                      const double d = weight_of(head.regions[v], region) -
+                                                       weight_of(given.regions[u], region);
+                                      worst = std::max(worst, std::abs(d));
+                                      sum += d * d;
+                                  }
+                                  ++n;
+                              }
+                          });
     ASSERT_GT(n, 200u) << what << ": the lips' vertices were not matched";
     const double rms = std::sqrt(sum / static_cast<double>(2 * n));
     std::printf("%s: lip regions differ by %.3f RMS, at most %.3f, over %zu vertices\n", what, rms,
