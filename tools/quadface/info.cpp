@@ -26,9 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// DejaVu Sans from Debian's fonts-dejavu-core (tools/install-deps.sh).
-constexpr const char* label_font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-
 glm::vec3 part_colour(Part p) {
     switch (p) {
     case Part::Skin: return {0.80f, 0.62f, 0.50f};
@@ -119,8 +116,8 @@ void render_view(const HeadAsset& head, const View& view, ImageRGBA8& image, int
         }
     }
     // Feature points: red dots with labels, only those on the viewer's side in the profile.
-    TextStyle point_style{11,         {255, 255, 77, 255},  TextAlign::Left,
-                          label_font, TextAnchor::Baseline, 1};
+    const TextStyle point_style{
+        11, {255, 255, 77, 255}, TextAlign::Left, default_font_path, TextAnchor::Baseline, 1};
     for (const auto& [id, vertex] : head.fdp_vertex) {
         const glm::vec3 p = mesh.positions[vertex];
         const glm::vec3 q = project(p);
@@ -144,8 +141,8 @@ void render_view(const HeadAsset& head, const View& view, ImageRGBA8& image, int
         }
         draw_text(image, cx + 5, cy - 3, id.to_string(), point_style);
     }
-    const TextStyle title_style{18,         {255, 255, 255, 255}, TextAlign::Left,
-                                label_font, TextAnchor::Baseline, 0};
+    const TextStyle title_style{
+        18, {255, 255, 255, 255}, TextAlign::Left, default_font_path, TextAnchor::Baseline, 0};
     draw_text(image, x0 + 10, 24, std::string(head.name) + " " + view.title, title_style);
 }
 

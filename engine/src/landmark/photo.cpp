@@ -22,16 +22,19 @@ ImageRGBA8 read_photo(const std::filesystem::path& path, std::uint64_t max_pixel
     case detail::ReadStatus::CannotOpen:
         // OpenImageIO's own message is dropped: "not an image" says what the user needs.
         throw_input(name + ": not an image OpenImageIO can read");
-    case detail::ReadStatus::Rejected:
-        if (read.width < 16 || read.height < 16 ||
-            static_cast<std::uint64_t>(read.width) * static_cast<std::uint64_t>(read.height) <=
-                max_pixels) { // a header without channels says the same
-            throw_input(name + ": image is " + std::to_string(read.width) + "x" +
-                        std::to_string(read.height) + " pixels, too small to hold a face");
+    case detail::ReadStatus::Rejected: {
+        // Refused for its size: over the budget when both sides are big enough, else too small
+        // (a header without channels is reported as too small too).
+        const std::string size = std::to_string(read.width) + "x" + std::to_string(read.height);
+        const bool big_enough = read.width >= 16 && read.height >= 16;
+        if (big_enough &&
+            static_cast<std::uint64_t>(read.width) * static_cast<std::uint64_t>(read.height) >
+                max_pixels) {
+            throw_input(name + ": image is " + size + " pixels, over the " +
+                        std::to_string(max_pixels / 1'000'000) + " Mpx a photo may have");
         }
-        throw_input(name + ": image is " + std::to_string(read.width) + "x" +
-                    std::to_string(read.height) + " pixels, over the " +
-                    std::to_string(max_pixels / 1'000'000) + " Mpx a photo may have");
+        throw_input(name + ": image is " + size + " pixels, too small to hold a face");
+    }
     case detail::ReadStatus::CannotDecode:
         throw_input(name + ": cannot decode the image: " + read.message);
     }
